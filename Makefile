@@ -39,22 +39,25 @@ $(PY):
 
 # The build tools and run-time dependencies go into the venv once; the package is rebuilt
 # whenever a tracked source changes.
+# Build requirements come from pyproject.toml's [build-system] (stated once, there); the run-time
+# and test dependencies from its [project] tables, through pip's resolution of ".[test]".
+BUILD_REQUIRES = $(shell $(PY) -c "import tomllib; print(' '.join(repr(r) for r in tomllib.load(open('pyproject.toml', 'rb'))['build-system']['requires']))" 2>/dev/null)
+
 $(VENV)/.deps: pyproject.toml | $(PY)
-	$(PIP) install "scikit-build-core>=0.10" "pybind11>=2.12" "casadi==3.8.2" cmake ninja \
-	  numpy scipy matplotlib pytest
+	$(PIP) install $(BUILD_REQUIRES) cmake ninja
 	touch $@
 
 $(VENV)/.installed: $(VENV)/.deps $(SOURCES)
 	$(MAKE) --no-print-directory system-deps
-	$(PIP) install --no-build-isolation --no-deps .
+	$(PIP) install --no-build-isolation ".[test]"
 	touch $@
 
 install: $(VENV)/.installed
 
 lint: install
-	$(PIP) install ruff
 	$(VENV)/bin/ruff format --check python tests benchmarks studies
 	$(VENV)/bin/ruff check python tests benchmarks studies
+	$(VENV)/bin/mypy
 
 clean:
 	rm -rf build $(VENV) $(OUT)

@@ -4,7 +4,12 @@ The package imports without the compiled core (``shockheat._core``); the core is
 first simulation.
 """
 
+from importlib import metadata as _metadata
+
 from .simulate import Scenario, SimulationResult, simulate, simulate_many
 
-__version__ = "0.1.0"
+try:
+    __version__ = _metadata.version("shockheat")  # stated once, in pyproject.toml
+except _metadata.PackageNotFoundError:  # pragma: no cover - a source tree that is not installed
+    __version__ = "0+unknown"
 __all__ = ["Scenario", "SimulationResult", "simulate", "simulate_many"]
