@@ -1,11 +1,21 @@
-"""Three independent paths agree: the C++ core (CVODES and RK4), CasADi's own CVODES
-integrator on the same symbolic model, and scipy's Radau on an independent NumPy transcription
-of the paper's equations (tests/oracle_numpy.py)."""
+"""Three independent paths agree: the C++ core (CVODES and RK4), CasADi's own CVODES integrator
+on the same symbolic model, and scipy's Radau on an independent NumPy transcription of the
+paper's equations (tests/oracle_numpy.py), which builds its parameters from the TOML file and
+Table 2 and finds its rest point by its own code.
+
+The grid: both shipped sets new and at 200 000 km (Table 2 degradation), and the consistent set
+written with its damper in cm/s (coefficients divided by 100 here, so the same damper), new and
+at 200 000 km. The literal set is not run in cm/s: it diverges there (README).
+"""
+
+import re
+from dataclasses import replace
+from importlib import resources
 
 import casadi as ca
 import numpy as np
 import pytest
-from oracle_numpy import PaperQuarterCar, harmonic_road
+from oracle_numpy import PaperQuarterCar, harmonic_road, oracle_parameters
 from scipy.integrate import solve_ivp
 from shockheat import Scenario, simulate
 from shockheat.road import HarmonicRoad
@@ -14,17 +24,47 @@ from shockheat.road import HarmonicRoad
 N = np.array([0.05, 0.13, 0.31, 0.62, 1.2])  # cycles/m
 AMPLITUDES = np.array([1.0e-3, 0.8e-3, 0.5e-3, 0.4e-3, 0.3e-3])  # m
 PHASES = np.array([0.3, 1.9, 4.0, 2.2, 5.5])  # rad
-SPEED = 10.0
-DURATION = 3.0
+SPEED, DURATION, SIGMA_DZ = 10.0, 2.0, 0.004
 
 
-@pytest.fixture(scope="module", params=["zastava1100-paper", "zastava1100-consistent"])
-def case(request):
+def shipped_set_file(name: str):
+    return resources.files("shockheat.parameters") / "sets" / f"{name}.toml"
+
+
+def consistent_set_in_cm_per_s(folder):
+    """The consistent set's TOML with ``velocity_unit = "cm/s"`` and k2, k3, k4 rescaled (N per cm/s)."""
+    text = shipped_set_file("zastava1100-consistent").read_text(encoding="utf-8")
+    text, n_unit = re.subn(r'(?m)^velocity_unit\s*=\s*"m/s"', 'velocity_unit = "cm/s"', text)
+
+    def rescale(match, factor):
+        return f"{match.group(1)}{float(match.group(2)) / factor!r}"
+
+    for key, factor in (("k2", 100.0), ("k3", 100.0), ("k4", 1e4)):
+        text, n = re.subn(rf"(?m)^({key}\s*=\s*)([-+0-9.eE]+)", lambda m, f=factor: rescale(m, f), text)
+        assert n == 1, key
+    assert n_unit == 1
+    path = folder / "zastava1100-consistent-cm.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+CASES = [("zastava1100-paper", 0.0), ("zastava1100-paper", 200_000.0), ("zastava1100-consistent", 0.0),
+         ("zastava1100-consistent", 200_000.0), ("consistent-cm/s", 0.0), ("consistent-cm/s", 200_000.0)]  # fmt: skip
+
+
+@pytest.fixture(scope="module", params=CASES, ids=[f"{v}@{km:g}km" for v, km in CASES])
+def case(request, tmp_path_factory):
+    vehicle, km = request.param
+    if vehicle == "consistent-cm/s":
+        path = consistent_set_in_cm_per_s(tmp_path_factory.mktemp("sets"))
+    else:
+        with resources.as_file(shipped_set_file(vehicle)) as p:
+            path = p
     scenario = Scenario(
-        vehicle=request.param, speed=SPEED, duration=DURATION, output_step=0.01,
-        road=HarmonicRoad(N, AMPLITUDES, PHASES), parameters={"sigma_dz": 0.004}, rtol=1e-9, atol=1e-12,
+        vehicle=str(path), mileage_km=km, speed=SPEED, duration=DURATION, output_step=0.01,
+        road=HarmonicRoad(N, AMPLITUDES, PHASES), parameters={"sigma_dz": SIGMA_DZ}, rtol=1e-9, atol=1e-12,
     )  # fmt: skip
-    return scenario, simulate(scenario)
+    return path, scenario, simulate(scenario)
 
 
 def _scale(r, name):
@@ -32,12 +72,11 @@ def _scale(r, name):
 
 
 def test_core_cvodes_agrees_with_scipy_radau_on_numpy_oracle(case):
-    scenario, r = case
-    model = scenario.model()
-    p = dict(zip(model.parameter_names, scenario.parameter_vector(model)))
-    omegas = 2 * np.pi * N * SPEED
-    oracle = PaperQuarterCar(p, harmonic_road(AMPLITUDES, omegas, PHASES), model.tyre_reference)
-    x0 = model.equilibrium(scenario.parameter_vector(model))[:5] + np.r_[r["zr"][0], r["zr"][0], 0, 0, 0]
+    path, scenario, r = case
+    p, tyre_reference = oracle_parameters(path, scenario.mileage_km, SIGMA_DZ)
+    road = harmonic_road(AMPLITUDES, 2 * np.pi * N * SPEED, PHASES)
+    oracle = PaperQuarterCar(p, road, tyre_reference)
+    x0 = oracle.rest_point(zr=road(0.0)[0])
     ref = solve_ivp(oracle, (0, DURATION), x0, method="Radau", t_eval=r.t, rtol=1e-11, atol=1e-13)
     assert ref.success
     # Agreement to 1e-6 of each signal's range: the oracle's road is the analytic sum of sines,
@@ -49,7 +88,7 @@ def test_core_cvodes_agrees_with_scipy_radau_on_numpy_oracle(case):
 
 
 def test_core_cvodes_agrees_with_casadi_integrator(case):
-    scenario, r = case
+    _, scenario, r = case
     model = scenario.model()
     s = model._symbolic
     omegas = 2 * np.pi * N * SPEED
@@ -71,9 +110,7 @@ def test_core_cvodes_agrees_with_casadi_integrator(case):
 
 
 def test_fixed_step_rk4_agrees_with_cvodes(case):
-    scenario, r = case
-    from dataclasses import replace
-
+    _, scenario, r = case
     rk = simulate(replace(scenario, method="rk4", fixed_step=5e-4))
     # RK4 at 0.5 ms on body and wheel modes up to ~12 Hz: global error O(h^4), well under 1e-4.
     for name in ["z1", "z2", "F_sh", "P"]:
