@@ -2,6 +2,8 @@
 #   make demo   installs what is missing, then runs the main job (the paper reproduction study)
 #   make study  regenerates the committed outputs in studies/paper_reproduction/
 #   make test   installs what is missing, then runs the whole test suite
+#   make fuzz   the parser fuzz tests (tests/fuzz) with a large hypothesis budget
+#   make mutate the planted-slip check and mutation testing of the physics layer (tests/mutation)
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -10,7 +12,7 @@ OUT    ?= out
 SOURCES := $(shell git ls-files cpp python CMakeLists.txt pyproject.toml 2>/dev/null)
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo study test system-deps install bench lint clean
+.PHONY: demo study test fuzz mutate system-deps install bench lint clean
 
 # The main job: the paper reproduction study (figures, tables, REPORT.md) into $(OUT)/paper_reproduction.
 demo: install
@@ -22,6 +24,18 @@ study: install
 
 test: install
 	$(PY) -m pytest -q
+
+# The parser fuzz tests with the "fuzz" hypothesis profile (tests/fuzz/conftest.py); make test runs
+# the same tests with a budget of a few seconds per parser.
+fuzz: install
+	HYPOTHESIS_PROFILE=fuzz nice -n 10 $(PY) -m pytest -q tests/fuzz
+
+# Not part of make test (tens of minutes): re-plant the review's four slips, then mutate the
+# physics layer with cosmic-ray. MUTANTS = mutants per module (0: all of them).
+MUTANTS ?= 20
+mutate: install
+	nice -n 10 $(PY) tests/mutation/planted_slips.py
+	nice -n 10 $(PY) tests/mutation/run_mutation.py --sample $(MUTANTS)
 
 bench: install
 	$(PY) benchmarks/bench_core.py
