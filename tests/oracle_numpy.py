@@ -45,8 +45,8 @@ def oracle_parameters(toml_path: str | Path, mileage_km: float, sigma_dz: float)
     """
     data = tomllib.loads(Path(toml_path).read_text(encoding="utf-8"))
     stated = data.get("degradation", {})
-    for group, xi in TABLE2.items():
-        if stated.get(group, xi) != xi or stated.get("reference_km", TABLE2_KM) != TABLE2_KM:
+    for group, factor in TABLE2.items():
+        if stated.get(group, factor) != factor or stated.get("reference_km", TABLE2_KM) != TABLE2_KM:
             raise ValueError(f"{toml_path}: the oracle knows only the factors of Table 2")
     v = {k: float(x) for k, x in data["values"].items()}
     damper = data.get("damper", {})
@@ -85,7 +85,6 @@ class PaperQuarterCar:
         return p["c3"] * d + p["c4"] * d**2 + p["c5"] * d**3
 
     def forces(self, t: float, x: np.ndarray) -> tuple[float, float, float, float]:
-        p = self.p
         z1, z2, v1, v2 = x[0], x[1], x[2], x[3]
         zr, _ = self.road(t)
         return self._forces(z1, z2, v1, v2, zr)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Any
 
 from hypothesis import strategies as st
 
@@ -53,6 +54,8 @@ JSON_VALUES = st.recursive(
     lambda children: st.lists(children, max_size=3) | st.dictionaries(st.text(max_size=8), children, max_size=3),
     max_leaves=8,
 )
+
+
 def _not_json_or_object(text: str) -> bool:
     try:
         return isinstance(json.loads(text), dict)
@@ -98,8 +101,7 @@ TOML_VALUES = st.recursive(
 )
 
 
-
-def toml_document(data: dict) -> str:
+def toml_document(data: dict[str, object]) -> str:
     """TOML text of a two-level mapping: top-level scalars first, then one table per dict value."""
     head = [f"{json.dumps(k)} = {toml_scalar(v)}" for k, v in data.items() if not isinstance(v, dict)]
     tables = [
@@ -111,9 +113,9 @@ def toml_document(data: dict) -> str:
 
 
 @st.composite
-def edited_parameter_document(draw: st.DrawFn, base: dict) -> str:
+def edited_parameter_document(draw: st.DrawFn, base: dict[str, object]) -> str:
     """A valid parameter file's mapping with keys dropped, values replaced and keys added."""
-    data = {k: dict(v) if isinstance(v, dict) else v for k, v in base.items()}
+    data: dict[str, Any] = {k: dict(v) if isinstance(v, dict) else v for k, v in base.items()}
     paths = [(k, None) for k in data] + [(k, kk) for k, v in data.items() if isinstance(v, dict) for kk in v]
     for section, key in draw(st.lists(st.sampled_from(paths), max_size=4, unique=True)):
         action = draw(st.sampled_from(["drop", "replace", "number"]))

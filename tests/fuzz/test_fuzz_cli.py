@@ -22,7 +22,9 @@ TEXT_VALUES = st.one_of(
     st.integers(min_value=-(10**25), max_value=10**25).map(str),
     st.text(max_size=12),
 )
-ROADS = st.one_of(st.sampled_from(["flat", "good-asphalt", "iso-A", "iso-h", "iso-Z", "iso-", "x.csv", "."]), TEXT_VALUES)
+ROADS = st.one_of(
+    st.sampled_from(["flat", "good-asphalt", "iso-A", "iso-h", "iso-Z", "iso-", "x.csv", "."]), TEXT_VALUES
+)
 #: Vehicle names and paths; one naming a directory (``""``, ``"."``) is tested on its own below.
 VEHICLES = st.one_of(st.sampled_from(["zastava1100-paper", "zastava1100-consistent", "no-such", "x.toml"]),
                      TEXT_VALUES).filter(lambda v: not Path(v).is_dir())  # fmt: skip

@@ -137,7 +137,9 @@ def test_parameter_file_on_arbitrary_bytes(content):
     ],
     ids=["measurement", "road-profile", "parameters"],
 )
-@pytest.mark.xfail(strict=True, reason="a file that is not UTF-8 raises a bare UnicodeDecodeError without the file's name")
+@pytest.mark.xfail(
+    strict=True, reason="a file that is not UTF-8 raises a bare UnicodeDecodeError without the file's name"
+)
 def test_undecodable_file_error_names_the_file(tmp_path, reader, name, content):
     path = tmp_path / name
     path.write_bytes(content)
@@ -148,7 +150,9 @@ def test_undecodable_file_error_names_the_file(tmp_path, reader, name, content):
 
 # ------------------------------------------------------------------------- found by the fuzzer
 @pytest.mark.parametrize("sidecar", ["3", "null", '[["x"]]', '["vehicle"]'])
-@pytest.mark.xfail(strict=True, reason="a JSON sidecar that is not an object escapes as TypeError or is returned as metadata")
+@pytest.mark.xfail(
+    strict=True, reason="a JSON sidecar that is not an object escapes as TypeError or is returned as metadata"
+)
 def test_sidecar_that_is_not_a_json_object_is_refused(tmp_path, sidecar):
     path = tmp_path / "m.csv"
     path.write_text("t [s],zr [m]\n0,0\n1,1\n", encoding="utf-8")

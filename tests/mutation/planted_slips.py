@@ -79,7 +79,9 @@ def main() -> int:
                 print(f"SURVIVED {slip.name} [{where}]: every relevant test passed")
             else:
                 survivors += 1
-                print(f"ERROR    {slip.name} [{where}]: pytest exit {proc.returncode}\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+                print(
+                    f"ERROR    {slip.name} [{where}]: pytest exit {proc.returncode}\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}"
+                )
     print(f"{len(SLIPS) - survivors} of {len(SLIPS)} planted slips fail at least one test")
     return 1 if survivors else 0
 

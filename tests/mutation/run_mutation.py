@@ -72,7 +72,7 @@ def write_config(path: Path, module: Path, timeout: float) -> None:
         f"timeout = {timeout}\n"
         "excluded-modules = []\n"
         f"test-command = {test_command(MUTATION_TESTS)!r}\n"
-        "[cosmic-ray.distributor]\nname = \"local\"\n"
+        '[cosmic-ray.distributor]\nname = "local"\n'
         "[cosmic-ray.filters.operators-filter]\n"
         f"exclude-operators = [{excluded}]\n",
         encoding="utf-8",
@@ -123,7 +123,9 @@ def main(argv: list[str] | None = None) -> int:
     cosmic_ray = [sys.executable, "-m", "cosmic_ray.cli"]
 
     start = time.perf_counter()
-    baseline = subprocess.run(test_command(MUTATION_TESTS), shell=True, cwd=REPO, env=env, capture_output=True, text=True)
+    baseline = subprocess.run(
+        test_command(MUTATION_TESTS), shell=True, cwd=REPO, env=env, capture_output=True, text=True
+    )
     elapsed = time.perf_counter() - start
     if baseline.returncode != 0:
         print(f"baseline: the mutation tests fail on the unmutated copy\n{baseline.stdout[-3000:]}")

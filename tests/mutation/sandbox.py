@@ -52,7 +52,9 @@ def pytest_command(tests: list[str], extra: tuple[str, ...] = ()) -> list[str]:
             *extra, *tests]  # fmt: skip
 
 
-def run_tests(copy_root: Path, tests: list[str], extra: tuple[str, ...] = (), timeout: float = 600.0):
+def run_tests(
+    copy_root: Path, tests: list[str], extra: tuple[str, ...] = (), timeout: float = 600.0
+) -> subprocess.CompletedProcess[str]:
     """Run pytest on ``tests`` with ``copy_root`` first on the import path; the completed process."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(copy_root), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)

@@ -6,7 +6,6 @@ at 200 000 km, a straight line from 1 at 0 km, extrapolated past 200 000 km as t
 Nothing here reads the product's mapping except the value under test.
 """
 
-
 import pytest
 from shockheat.model import BASE_PARAMETERS
 from shockheat.parameters import DegradationFactors, load_parameter_set
