@@ -37,6 +37,7 @@ MUTATION_TESTS = [
     "tests/unit/test_degradation_mapping.py",
     "tests/unit/test_parameters.py",
     "tests/unit/test_model.py",
+    "tests/unit/test_effect_equations.py",
     "tests/unit/test_thermal.py",
     "tests/integration/test_velocity_units.py",
     "tests/integration/test_effect_physics.py",
