@@ -36,6 +36,7 @@ from sandbox import REPO, STALE_BUILTIN_WARNING, files_containing, make_copy  # 
 MUTATION_TESTS = [
     "tests/unit/test_degradation_mapping.py",
     "tests/unit/test_parameters.py",
+    "tests/unit/test_parameter_bounds.py",
     "tests/unit/test_model.py",
     "tests/unit/test_effect_equations.py",
     "tests/unit/test_tyre_statics.py",
