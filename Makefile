@@ -32,8 +32,11 @@ fuzz: install
 
 # Not part of make test (tens of minutes): re-plant the review's four slips, then mutate the
 # physics layer with cosmic-ray. MUTANTS = mutants per module (0: all of them).
+# The mutation tool is pinned in pyproject.toml's "mutate" extra and installed only here.
 MUTANTS ?= 20
+MUTATE_REQUIRES = $(shell $(PY) -c "import tomllib; print(' '.join(repr(r) for r in tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['mutate']))" 2>/dev/null)
 mutate: install
+	$(PIP) install $(MUTATE_REQUIRES)
 	nice -n 10 $(PY) tests/mutation/planted_slips.py
 	nice -n 10 $(PY) tests/mutation/run_mutation.py --sample $(MUTANTS)
 

@@ -170,3 +170,42 @@ def test_parameter_section_that_is_not_a_table_is_refused(tmp_path, section):
     path.write_text(toml_document(data), encoding="utf-8")
     with pytest.raises(ValueError, match=section):
         load_parameter_set(path)
+
+
+# ------------------------------------------------------------------------- the package's own errors
+@pytest.mark.xfail(
+    strict=True, reason="the measurement reader raises its own MeasurementFileError, not shockheat.errors'"
+)
+def test_measurement_error_is_an_input_error_with_its_position(tmp_path):
+    from shockheat.errors import MeasurementFileError
+
+    path = tmp_path / "m.csv"
+    path.write_text("t [s],zr [m]\n0,0\n1,abc\n", encoding="utf-8")
+    with pytest.raises(MeasurementFileError) as info:
+        read_measurement(path)
+    assert (info.value.source, info.value.line, info.value.column) == (str(path), 3, 2)
+
+
+@pytest.mark.xfail(strict=True, reason="the road-profile reader raises a plain ValueError")
+def test_road_profile_error_is_an_input_error_with_its_line(tmp_path):
+    from shockheat.errors import RoadProfileError
+
+    path = tmp_path / "road.csv"
+    path.write_text("x [m],z [m]\n0,0\n1,nan\n", encoding="utf-8")
+    with pytest.raises(RoadProfileError) as info:
+        MeasuredProfile.from_file(path)
+    assert (info.value.source, info.value.line) == (str(path), 3)
+
+
+@pytest.mark.xfail(strict=True, reason="the parameter loader raises a plain ValueError without the key")
+def test_parameter_error_is_an_input_error_naming_the_key(tmp_path):
+    from shockheat.errors import ParameterError
+
+    path = tmp_path / "car.toml"
+    text = (resources.files("shockheat.parameters") / "sets" / "zastava1100-consistent.toml").read_text(
+        encoding="utf-8"
+    )
+    path.write_text(text.replace('velocity_unit = "m/s"', 'velocity_unit = "furlong/s"'), encoding="utf-8")
+    with pytest.raises(ParameterError) as info:
+        load_parameter_set(path)
+    assert info.value.source == str(path) and info.value.key == "damper.velocity_unit"
