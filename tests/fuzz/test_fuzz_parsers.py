@@ -173,9 +173,7 @@ def test_parameter_section_that_is_not_a_table_is_refused(tmp_path, section):
 
 
 # ------------------------------------------------------------------------- the package's own errors
-@pytest.mark.xfail(
-    strict=True, reason="the measurement reader raises its own MeasurementFileError, not shockheat.errors'"
-)
+@pytest.mark.xfail(strict=True, raises=ValueError, reason="the measurement reader raises its own MeasurementFileError")
 def test_measurement_error_is_an_input_error_with_its_position(tmp_path):
     from shockheat.errors import MeasurementFileError
 
@@ -186,7 +184,7 @@ def test_measurement_error_is_an_input_error_with_its_position(tmp_path):
     assert (info.value.source, info.value.line, info.value.column) == (str(path), 3, 2)
 
 
-@pytest.mark.xfail(strict=True, reason="the road-profile reader raises a plain ValueError")
+@pytest.mark.xfail(strict=True, raises=ValueError, reason="the road-profile reader raises a plain ValueError")
 def test_road_profile_error_is_an_input_error_with_its_line(tmp_path):
     from shockheat.errors import RoadProfileError
 
@@ -197,7 +195,9 @@ def test_road_profile_error_is_an_input_error_with_its_line(tmp_path):
     assert (info.value.source, info.value.line) == (str(path), 3)
 
 
-@pytest.mark.xfail(strict=True, reason="the parameter loader raises a plain ValueError without the key")
+@pytest.mark.xfail(
+    strict=True, raises=ValueError, reason="the parameter loader raises a plain ValueError without the key"
+)
 def test_parameter_error_is_an_input_error_naming_the_key(tmp_path):
     from shockheat.errors import ParameterError
 
