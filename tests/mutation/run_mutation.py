@@ -42,6 +42,8 @@ MUTATION_TESTS = [
     "tests/unit/test_tyre_statics.py",
     "tests/unit/test_quantities.py",
     "tests/unit/test_model_identity.py",
+    "tests/unit/test_model_defaults.py",
+    "tests/unit/test_thermal_correlations.py",
     "tests/unit/test_thermal.py",
     "tests/integration/test_velocity_units.py",
     "tests/integration/test_effect_physics.py",

@@ -59,3 +59,17 @@ def test_mileage_zero_is_new_and_negative_or_infinite_mileage_is_refused():
     for bad in (-1e-9, math.inf, math.nan):
         with pytest.raises(ValueError, match="mileage"):
             DegradationFactors().at(bad)
+
+
+def test_integer_values_in_a_file_are_read_as_floats(tmp_path):
+    # TOML distinguishes 27 from 27.0; the parameter set holds SI floats either way.
+    from importlib import resources
+
+    text = (resources.files("shockheat.parameters") / "sets" / "zastava1100-consistent.toml").read_text(
+        encoding="utf-8"
+    )
+    path = tmp_path / "integers.toml"
+    path.write_text(text.replace("m1 = 27.5", "m1 = 27").replace("m2 = 250.0", "m2 = 250"), encoding="utf-8")
+    pset = load_parameter_set(path)
+    assert type(pset.values["m1"]) is float and type(pset.values["m2"]) is float
+    assert pset.model_values()["m1"] == 27.0 and type(pset.model_values()["m2"]) is float
