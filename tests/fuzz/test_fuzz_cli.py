@@ -11,6 +11,7 @@ import math
 import tempfile
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
@@ -85,7 +86,10 @@ def check(argv: list[str]) -> None:
 @given(argv=simulate_argv())
 def test_simulate_options_run_or_end_in_an_error_message(argv):
     with tempfile.TemporaryDirectory() as tmp:
-        check([a.replace("{tmp}", tmp) for a in argv])
+        try:
+            check([a.replace("{tmp}", tmp) for a in argv])
+        finally:
+            plt.close("all")  # a failed --plot leaves its figure open (tested on its own below)
 
 
 @given(tokens=st.lists(st.one_of(st.sampled_from(["simulate", "list", "export-c", "reproduce-paper", "demo", "--help",
@@ -117,3 +121,12 @@ def test_vehicle_naming_a_directory_is_an_error_message(tmp_path, vehicle):
     argv = ["simulate", "--duration", "0.05", "--road", "flat", "--vehicle", vehicle.format(tmp=tmp_path)]
     status, stderr = run_cli(argv)
     assert status == 2 and "error:" in stderr
+
+
+@pytest.mark.xfail(strict=True, reason="a --plot that cannot be saved leaves its matplotlib figure open")
+def test_failed_plot_closes_its_figure(tmp_path):
+    plt.close("all")
+    argv = ["simulate", "--duration", "0.05", "--road", "flat", "--plot", str(tmp_path / "run.unknown-format")]
+    status, stderr = run_cli(argv)
+    assert status == 2 and "error:" in stderr
+    assert plt.get_fignums() == []

@@ -73,3 +73,9 @@ def test_integer_values_in_a_file_are_read_as_floats(tmp_path):
     pset = load_parameter_set(path)
     assert type(pset.values["m1"]) is float and type(pset.values["m2"]) is float
     assert pset.model_values()["m1"] == 27.0 and type(pset.model_values()["m2"]) is float
+
+
+@pytest.mark.parametrize("name", ["no-such-car", "no-such.yaml", "no-such.json"])
+def test_an_unknown_name_that_is_no_toml_file_is_an_unknown_set(name):
+    with pytest.raises(ValueError, match="unknown parameter set"):
+        load_parameter_set(name)

@@ -26,3 +26,12 @@ def test_every_default_lies_within_its_bounds(effects):
         assert q.lower <= q.default <= q.upper, q.name
         if q.off is not None:
             assert q.lower <= q.off <= q.upper, q.name
+
+
+def test_a_quantity_is_immutable():
+    import dataclasses
+
+    q = Quantity("x", "m")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        q.default = 1.0  # type: ignore[misc]
+    assert hash(q) == hash(Quantity("x", "m"))
