@@ -17,7 +17,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # The generator is run by file path with the build's Python at configure time (the list of
 # generated files must be known to CMake); it is re-run when the generator or the model package
 # changes. Layout of its output: cpp/README.md, "Built-in models".
-set(_real_generator "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/model/_generate_builtin.py")
+set(_real_generator "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/codegen/generate_builtin.py")
 set(_toy_generator "${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/toy_model_generator.py")
 if(EXISTS "${_real_generator}")
   set(_default_generator "${_real_generator}")

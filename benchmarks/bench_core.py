@@ -25,9 +25,9 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from oracle_numpy import PaperQuarterCar  # noqa: E402
-from shockheat import Scenario, core  # noqa: E402
+from shockheat import Scenario, engine  # noqa: E402
 from shockheat.road import FlatRoad, HarmonicRoad, polyharmonic_good_asphalt  # noqa: E402
-from shockheat.simulate import core_request  # noqa: E402
+from shockheat.simulation import core_request  # noqa: E402
 
 DURATION, SPEED, RTOL, ATOL = 10.24, 10.0, 1e-6, 1e-9
 
@@ -47,7 +47,7 @@ def main() -> None:
                         parameters={"sigma_dz": 0.005}, rtol=RTOL, atol=ATOL)  # fmt: skip
     model, request = core_request(scenario)
     p = request.p
-    handle = core.load_core_model(model)
+    handle = engine.load_core_model(model)
     t_out = request.t_out
     names = model.output_names
     pdict = dict(zip(model.parameter_names, p))
@@ -77,8 +77,8 @@ def main() -> None:
 
     # ---------------------------------------------------------------- our core
     def core_run(method, req=request, **kw):
-        r = core.CoreRequest(**{**req.__dict__, "method": method, **kw})
-        return core.run(handle, [r])[0]
+        r = engine.CoreRequest(**{**req.__dict__, "method": method, **kw})
+        return engine.run(handle, [r])[0]
 
     t_cv, out = best_time(lambda: core_run("cvodes"))
     err_cv = errors(out["y"][:, iz2], out["x"][-1, 4])
@@ -96,12 +96,12 @@ def main() -> None:
     )
 
     # ---------------------------------------------------------------- CasADi integrator
-    s = model._symbolic
+    s = model.symbolic()
     grid = request.road_t0 + request.road_dt * np.arange(request.road_zr.size)
     zr_i = ca.interpolant("zr", "linear", [grid], request.road_zr)
     zrd_i = ca.interpolant("zrd", "linear", [grid], request.road_zr_dot)
-    ode = ca.substitute(s["xdot"], s["u"], ca.vertcat(zr_i(s["t"]), zrd_i(s["t"])))
-    integ = ca.integrator("I", "cvodes", {"t": s["t"], "x": s["x"], "p": s["p"], "ode": ode}, 0.0, t_out[1:],
+    ode = ca.substitute(s.rhs, s.u, ca.vertcat(zr_i(s.t), zrd_i(s.t)))
+    integ = ca.integrator("I", "cvodes", {"t": s.t, "x": s.x, "p": s.p, "ode": ode}, 0.0, t_out[1:],
                           {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 500000})  # fmt: skip
     t_ca, X = best_time(lambda: np.asarray(integ(x0=x0, p=p)["xf"]))
     rows.append(("CasADi integrator('cvodes')", t_ca, None, *errors(np.r_[x0[1], X[1]], X[4, -1])))
@@ -157,8 +157,8 @@ def main() -> None:
     scen = [Scenario(vehicle="zastava1100-paper", speed=v, duration=DURATION, road=polyharmonic_good_asphalt(seed=k),
                      parameters={"sigma_dz": 0.005}) for k in range(16) for v in (10.0, 35.0)]  # fmt: skip
     reqs = [core_request(sc)[1] for sc in scen]
-    t1, _ = best_time(lambda: core.run(handle, reqs, threads=1), repeats=3)
-    t2, _ = best_time(lambda: core.run(handle, reqs, threads=2), repeats=3)
+    t1, _ = best_time(lambda: engine.run(handle, reqs, threads=1), repeats=3)
+    t2, _ = best_time(lambda: engine.run(handle, reqs, threads=2), repeats=3)
     print(f"\nbatch of {len(reqs)} CVODES runs: 1 thread {t1 * 1e3:.0f} ms, 2 threads {t2 * 1e3:.0f} ms, "
           f"speed-up {t1 / t2:.2f}x (target >= 1.8; {os.cpu_count()} cores)")  # fmt: skip
 

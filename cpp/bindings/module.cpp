@@ -27,7 +27,7 @@ using ModelPtr = std::shared_ptr<Model>;
 const std::set<std::string> kRequestKeys = {
     "p",      "x0",         "t_out",    "t0",         "road_t0",      "road_dt",
     "road_zr", "road_zr_dot", "method",  "rtol",       "atol",         "max_step",
-    "max_steps", "initial_step", "fixed_step", "sens_params"};
+    "max_steps", "initial_step", "fixed_step", "sens_params", "sx0"};
 
 std::vector<double> vector_arg(const py::dict& d, const char* key) {
   if (!d.contains(key)) throw RequestError(std::string("missing request key '") + key + "'");
@@ -100,6 +100,20 @@ Request parse_request(const Model& model, const py::dict& d) {
     } catch (const py::cast_error&) {
       throw RequestError("sens_params must be a list of parameter indices (int)");
     }
+  }
+  if (d.contains("sx0") && !d["sx0"].is_none()) {
+    // (nx, ns) array, column k = d x0 / d p[sens_params[k]]; stored row-major.
+    using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    Array a = Array::ensure(d["sx0"]);
+    if (!a) {
+      PyErr_Clear();
+      throw RequestError("sx0 must be a 2-D array of numbers, shape (nx, ns)");
+    }
+    if (a.ndim() != 2 || a.shape(0) != model.nx() ||
+        a.shape(1) != static_cast<py::ssize_t>(r.sens_params.size()))
+      throw RequestError("sx0 must have shape (nx, ns) = (" + std::to_string(model.nx()) + ", " +
+                         std::to_string(r.sens_params.size()) + ")");
+    r.sx0.assign(a.data(), a.data() + a.size());
   }
   shockheat::validate(model, r);
   return r;

@@ -283,7 +283,11 @@ void CvodesRun::setup() {
   if (ns_ > 0) {
     yS_.reset(ns_, y_.get());
     check_ptr(yS_.get(), "N_VCloneVectorArray");
-    for (int k = 0; k < ns_; ++k) N_VConst(0.0, yS_[k]);  // x0 does not depend on p
+    // s_k(t0) = d x0 / d p_k: the initial state may depend on the parameters (a rest point).
+    for (int k = 0; k < ns_; ++k) {
+      double* s = N_VGetArrayPointer(yS_[k]);
+      for (int i = 0; i < nx_; ++i) s[i] = req_.sx0.empty() ? 0.0 : req_.sx0[i * ns_ + k];
+    }
     check(CVodeSensInit(mem, ns_, CV_STAGGERED, sens_cb, yS_.get()), "CVodeSensInit");
     // Tolerances of s_k scaled by the parameter's magnitude (atol / |p_k|).
     std::vector<double> pbar(ns_);
@@ -416,15 +420,13 @@ Result CvodesRun::run() {
       throw SolverError("generated function 'outputs' returned an error at t = " +
                         std::to_string(tout) + " s");
     if (ns_ > 0) {
-      if (!advanced) {
-        std::fill(sk.begin(), sk.end(), 0.0);
-      } else {
+      if (advanced) {  // else yS_ still holds the initial sensitivities sx0
         sun::real ts = 0;
         check(CVodeGetSens(mem, &ts, yS_.get()), "CVodeGetSens");
-        for (int s = 0; s < ns_; ++s)
-          std::copy(N_VGetArrayPointer(yS_[s]), N_VGetArrayPointer(yS_[s]) + nx_,
-                    sk.begin() + static_cast<std::size_t>(s) * nx_);
       }
+      for (int s = 0; s < ns_; ++s)
+        std::copy(N_VGetArrayPointer(yS_[s]), N_VGetArrayPointer(yS_[s]) + nx_,
+                  sk.begin() + static_cast<std::size_t>(s) * nx_);
       model_.eval(Fn::out_jac_x, tout, x, cb_.u, req_.p.data(), ojx.data(), *cb_.ws);
       model_.eval(Fn::out_jac_p, tout, x, cb_.u, req_.p.data(), ojp.data(), *cb_.ws);
       Eigen::Map<const Eigen::MatrixXd> Gx(ojx.data(), ny, nx_), Gp(ojp.data(), ny, np);

@@ -79,14 +79,21 @@ void validate(const Model& model, const Request& r) {
         if (r.sens_params[j] == i)
           throw RequestError("sens_params lists parameter " + std::to_string(i) + " twice");
     }
+    if (!r.sx0.empty()) {
+      const std::size_t want = static_cast<std::size_t>(model.nx()) * r.sens_params.size();
+      if (r.sx0.size() != want)
+        throw RequestError("sx0 must have shape (nx, ns) = (" + std::to_string(model.nx()) + ", " +
+                           std::to_string(r.sens_params.size()) + ")");
+      require_finite(r.sx0, "sx0");
+    }
   } else {
     require_positive(r.fixed_step, "fixed_step");
     if (model.ng() > 0)
       throw RequestError("model '" + model.identifier() + "' has " + std::to_string(model.ng()) +
                          " switching function(s); the fixed-step integrator does not locate "
                          "discontinuities; use method='cvodes'");
-    if (!r.sens_params.empty())
-      throw RequestError("sens_params needs method='cvodes' (forward sensitivities are CVODES's)");
+    if (!r.sens_params.empty() || !r.sx0.empty())
+      throw RequestError("sens_params and sx0 need method='cvodes' (forward sensitivities are CVODES's)");
   }
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Toy model generator for the C++ core: the contract of ``cpp/README.md``, no physics of the paper.
 
-It writes the same layout as the real generator (``python/shockheat/model/_generate_builtin.py``)::
+It writes the same layout as the real generator (``python/shockheat/codegen/generate_builtin.py``)::
 
     OUT/{m}.c, OUT/{m}.h        CasADi code of the seven functions + ``{m}_manifest()``, per model
     OUT/builtin_models.cpp      the symbol table compiled into ``shockheat._core``

@@ -68,6 +68,7 @@ class Request(TypedDict, total=False):
     max_steps: int  # CVODES, steps of the whole run, default 500000
     fixed_step: float  # RK4 step [s], default 1e-3
     sens_params: Sequence[int]  # parameter indices for forward sensitivities (CVODES)
+    sx0: ArrayLike  # (nx, ns) initial sensitivities, column k = d x0 / d p[sens_params[k]]; default 0
 
 class Result(TypedDict, total=False):
     t: FloatArray  # (nt,)

@@ -25,7 +25,7 @@ def road_from_spec(spec: str, seed: int) -> roads.Road:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulate import Scenario, simulate
+    from .simulation import Scenario, simulate
 
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road_from_spec(args.road, args.seed),
@@ -50,13 +50,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_export_c(args: argparse.Namespace) -> int:
-    from .export import export_c
-    from .simulate import Scenario
+    from .codegen import identifier
+    from .embed import export_c
+    from .simulation import Scenario
 
     scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect))
     model = scenario.model()
     files = export_c(model, Path(args.out), scenario.parameter_vector(model))
-    print(f"exported {model.identifier} to {args.out}: " + ", ".join(p.name for p in files.values()))
+    print(f"exported {identifier(model)} to {args.out}: " + ", ".join(p.name for p in files.values()))
     return 0
 
 
@@ -93,14 +94,14 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    from .model import EFFECTS
+    from .model import registered_effects
     from .parameters import available_parameter_sets, load_parameter_set
 
     print("parameter sets:")
     for name in available_parameter_sets():
         print(f"  {name}: {load_parameter_set(name).description}")
     print("effects:")
-    for name, cls in EFFECTS.items():
+    for name, cls in registered_effects().items():
         print(f"  {name}: {(cls.__doc__ or '').strip().splitlines()[0]}")
     return 0
 
@@ -160,7 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--dpi", type=int, help="figure resolution (default 100)")
     rep.set_defaults(func=_cmd_reproduce)
 
-    lst = sub.add_parser("list", help="list shipped parameter sets and effects")
+    lst = sub.add_parser("list", help="list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)
     return parser
 

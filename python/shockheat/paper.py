@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .road import Road
-from .simulate import Scenario
+from .simulation import Scenario
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .simulate import SimulationResult  # noqa: E402
+from .simulation import SimulationResult  # noqa: E402
 
 #: Axis labels of the result channels.
 CHANNEL_LABELS = {

@@ -6,8 +6,9 @@ import json
 import numpy as np
 import pytest
 from shockheat import codegen
-from shockheat.core import _core_module, load_core_model
-from shockheat.model import FUNCTION_NAMES, CoulombFriction, DamperTemperature, QuarterCar, TyreDamping
+from shockheat.codegen import FUNCTION_NAMES, content_hash, contract_functions
+from shockheat.engine import core_module, load_core_model
+from shockheat.model import CoulombFriction, DamperTemperature, QuarterCar, TyreDamping
 
 RNG = np.random.default_rng(7)
 MODELS = {
@@ -21,9 +22,9 @@ MODELS = {
 def test_generated_functions_match_casadi(name):
     model = MODELS[name]
     handle = load_core_model(model)
-    assert json.loads(handle.manifest)["hash"] == model.content_hash
+    assert json.loads(handle.manifest)["hash"] == content_hash(model)
     assert (handle.nx, handle.np, handle.ny) == (len(model.states), len(model.parameters), len(model.output_names))
-    functions = model.functions()
+    functions = contract_functions(model)
     p = model.default_parameters()
     for _ in range(5):
         x = model.initial_state() + np.r_[RNG.normal(0, 0.01, 2), RNG.normal(0, 0.5, 2), RNG.normal(0, 10, 3),
@@ -48,7 +49,7 @@ def test_run_time_models_are_cached_by_content_hash(tmp_path):
 
 
 def test_a_wrong_library_is_refused(tmp_path):
-    core = _core_module()
+    core = core_module()
     with pytest.raises(Exception, match="no_such.so"):
         core.load_model(str(tmp_path / "no_such.so"), "qc_x")
     library = codegen.compile_model(QuarterCar(effects=(TyreDamping(),)), tmp_path)

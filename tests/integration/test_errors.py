@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 from shockheat import Scenario, simulate
-from shockheat.core import _core_module
+from shockheat.engine import core_module as _core_module
 from shockheat.road import polyharmonic_good_asphalt
 
 

@@ -6,7 +6,7 @@ import subprocess
 import numpy as np
 import pytest
 from shockheat import Scenario, simulate
-from shockheat.export import export_c
+from shockheat.embed import export_c
 from shockheat.model import DamperTemperature
 from shockheat.road import HarmonicRoad
 

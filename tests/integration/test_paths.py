@@ -37,7 +37,7 @@ def test_core_cvodes_agrees_with_scipy_radau_on_numpy_oracle(case):
     p = dict(zip(model.parameter_names, scenario.parameter_vector(model)))
     omegas = 2 * np.pi * N * SPEED
     oracle = PaperQuarterCar(p, harmonic_road(AMPLITUDES, omegas, PHASES), model.tyre_reference)
-    x0 = model.equilibrium(scenario.parameter_vector(model))[:5] + np.r_[r["zr"][0], r["zr"][0], 0, 0, 0]
+    x0 = model.rest_point(scenario.parameter_vector(model))[:5] + np.r_[r["zr"][0], r["zr"][0], 0, 0, 0]
     ref = solve_ivp(oracle, (0, DURATION), x0, method="Radau", t_eval=r.t, rtol=1e-11, atol=1e-13)
     assert ref.success
     # Agreement to 1e-6 of each signal's range: the oracle's road is the analytic sum of sines,
@@ -51,18 +51,18 @@ def test_core_cvodes_agrees_with_scipy_radau_on_numpy_oracle(case):
 def test_core_cvodes_agrees_with_casadi_integrator(case):
     scenario, r = case
     model = scenario.model()
-    s = model._symbolic
+    s = model.symbolic()
     omegas = 2 * np.pi * N * SPEED
-    t = s["t"]
+    t = s.t
     zr = ca.sum1(ca.DM(AMPLITUDES) * ca.sin(ca.DM(omegas) * t + ca.DM(PHASES)))
     zr_dot = ca.sum1(ca.DM(AMPLITUDES * omegas) * ca.cos(ca.DM(omegas) * t + ca.DM(PHASES)))
-    ode = ca.substitute(s["xdot"], s["u"], ca.vertcat(zr, zr_dot))
+    ode = ca.substitute(s.rhs, s.u, ca.vertcat(zr, zr_dot))
     integrator = ca.integrator(
-        "I", "cvodes", {"t": t, "x": s["x"], "p": s["p"], "ode": ode}, 0.0, r.t[1:],
+        "I", "cvodes", {"t": t, "x": s.x, "p": s.p, "ode": ode}, 0.0, r.t[1:],
         {"abstol": 1e-12, "reltol": 1e-10, "max_num_steps": 100000},
     )  # fmt: skip
     p = scenario.parameter_vector(model)
-    x0 = model.equilibrium(p)
+    x0 = model.rest_point(p)
     x0[:2] += r["zr"][0]
     X = np.asarray(integrator(x0=x0, p=p)["xf"])
     for k, name in enumerate(["z1", "z2", "v1", "v2", "A"]):

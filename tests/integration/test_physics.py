@@ -96,7 +96,7 @@ def test_batch_equals_single_runs_on_one_and_two_threads():
 
 def test_iterated_sigma_dz_is_the_standard_deviation_of_dz():
     # sigma_dz = "iterate" (the shipped sets): the value used equals std(dz) of its own run.
-    from shockheat.simulate import SIGMA_DZ_TOLERANCE
+    from shockheat.simulation import SIGMA_DZ_TOLERANCE
 
     r = simulate(Scenario(vehicle="zastava1100-consistent", speed=20.0, duration=5.0))
     assert r.stats["sigma_dz_iterations"] >= 2

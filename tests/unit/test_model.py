@@ -3,10 +3,17 @@
 import casadi as ca
 import numpy as np
 import pytest
+from shockheat.codegen import content_hash, identifier
 from shockheat.model import CoulombFriction, DamperTemperature, QuarterCar, TyreDamping, elements
 from shockheat.parameters import load_parameter_set
 
 RNG = np.random.default_rng(1)
+
+
+def rhs_function(model):
+    """dx/dt = rhs(t, x, u, p) of the model, straight from its symbolic description."""
+    s = model.symbolic()
+    return ca.Function("rhs", [s.t, s.x, s.u, s.p], [s.rhs])
 
 
 def _values(model, pset_name):
@@ -61,12 +68,12 @@ def test_energy_balance_holds_pointwise(tyre, effects):
     """d/dt W_road = d/dt (A + A_other + E) at random states and inputs: the rates of eq. 7 and of
     the road work close on the stored energy, exactly (symbolic chain rule)."""
     model = QuarterCar(tyre, "tanh", effects)
-    s = model._symbolic
-    E = s["y"][model.output_names.index("E")]
-    dE = ca.jtimes(E, s["x"], s["xdot"]) + ca.jtimes(E, s["u"][0], s["u"][1])
+    s = model.symbolic()
+    E = s.output("E")
+    dE = ca.jtimes(E, s.x, s.rhs) + ca.jtimes(E, s.u[0], s.u[1])
     i = {n: k for k, n in enumerate(model.state_names)}
-    residual = s["xdot"][i["W_road"]] - s["xdot"][i["A"]] - s["xdot"][i["A_other"]] - dE
-    f = ca.Function("r", [s["x"], s["u"], s["p"]], [residual, s["xdot"][i["A"]]])
+    residual = s.rhs[i["W_road"]] - s.rhs[i["A"]] - s.rhs[i["A_other"]] - dE
+    f = ca.Function("r", [s.x, s.u, s.p], [residual, s.rhs[i["A"]]])
     p = _values(model, "zastava1100-paper")
     for _ in range(20):
         x = (
@@ -83,8 +90,8 @@ def test_equilibrium_is_a_rest_point(pset):
     params = load_parameter_set(pset)
     model = QuarterCar(params.tyre_reference, params.damper_shape)
     p = _values(model, pset)
-    x = model.equilibrium(p)
-    xdot = np.asarray(model.functions()["rhs"](0.0, x, [0.0, 0.0], p)).ravel()
+    x = model.rest_point(p)
+    xdot = np.asarray(rhs_function(model)(0.0, x, [0.0, 0.0], p)).ravel()
     assert np.max(np.abs(xdot[:4])) < 1e-10
     if pset == "zastava1100-paper":
         # k1*k5 = -42.3 N at rest is carried by the spring: dz = 42.3 N / 50 kN/m = 0.85 mm.
@@ -103,7 +110,7 @@ def test_effects_off_values_recover_the_base_model():
         if q.off is not None:
             values[q.name] = q.off
     p_full = np.array([values[n] for n in full.parameter_names])
-    fb, ff = base.functions()["rhs"], full.functions()["rhs"]
+    fb, ff = rhs_function(base), rhs_function(full)
     for _ in range(10):
         xb = np.r_[RNG.normal(0, 0.01, 2), RNG.normal(0, 0.3, 2), np.zeros(3)]
         xf = np.r_[xb, 330.0]
@@ -126,7 +133,7 @@ def test_structural_options_are_validated():
 
 
 def test_content_hash_distinguishes_equations():
-    assert QuarterCar().content_hash == QuarterCar().content_hash
-    hashes = {QuarterCar(t, s).content_hash for t in ("equilibrium", "free_radius") for s in ("tanh", "maclaurin3")}
+    assert content_hash(QuarterCar()) == content_hash(QuarterCar())
+    hashes = {content_hash(QuarterCar(t, s)) for t in ("equilibrium", "free_radius") for s in ("tanh", "maclaurin3")}
     assert len(hashes) == 4
-    assert QuarterCar(effects=(TyreDamping(),)).identifier.startswith("qc_")
+    assert identifier(QuarterCar(effects=(TyreDamping(),))) == f"qc_{content_hash(QuarterCar(effects=(TyreDamping(),)))[:16]}"

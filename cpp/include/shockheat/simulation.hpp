@@ -29,6 +29,8 @@ struct Request {
   long max_steps = 500000;      // CVODES: steps over the whole run (across restarts)
   double fixed_step = 1e-3;     // RK4 step [s]
   std::vector<int> sens_params; // parameter indices for forward sensitivities (CVODES only)
+  std::vector<double> sx0;      // nx x ns, row-major: sx0[i*ns + k] = d x0_i / d p[sens_params[k]];
+                                // empty = zeros (x0 independent of p)
 };
 
 struct Result {

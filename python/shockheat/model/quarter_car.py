@@ -1,8 +1,8 @@
-"""The nonlinear quarter car (paper eqs. 2-6) assembled from its elements and effects.
+"""The nonlinear quarter car (paper eqs. 2-7) assembled from its elements and effects.
 
-:class:`QuarterCar` is the single source of truth for the equations: it produces the CasADi
-functions of the generated-code contract (``cpp/README.md``): ``rhs``, ``jac_x``, ``jac_p``,
-``outputs``, ``out_jac_x``, ``out_jac_p``, ``switches``, all of ``(t, x, u, p)``.
+:class:`QuarterCar` is the single source of truth for the equations: :meth:`QuarterCar.symbolic`
+gives them as a :class:`~shockheat.model.symbolic.SymbolicModel`, from which code generation
+(``shockheat.codegen``), optimisation and estimation derive their functions.
 
 States ``x`` [SI]: ``z1, z2`` [m] unsprung and sprung displacement from static equilibrium,
 ``v1, v2`` [m/s], the quadratures ``A`` [J] damper work (eq. 7), ``W_road`` [J] work done by the
@@ -13,38 +13,27 @@ equations: ``W_road = A + A_other + E - E(0)`` with ``E`` the stored mechanical 
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Sequence
 from functools import cached_property
 
 import casadi as ca
 import numpy as np
 
-from . import elements
 from .effects import Effect, ModelContext
+from .elements import CubicSpring, CubicTyre, DemicBelingardiDamper, Element, ElementContext
 from .quantities import Quantity
+from .rest_point import RestPointFunctions
+from .symbolic import SymbolicModel
 
-#: Names of the generated functions, in the order of the contract.
-FUNCTION_NAMES = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
-
-BASE_PARAMETERS: tuple[Quantity, ...] = (
+MASSES: tuple[Quantity, ...] = (
     Quantity("m1", "kg", "unsprung mass of the quarter car", 27.5, 1.0, 500.0),
     Quantity("m2", "kg", "sprung mass of the quarter car", 250.0, 10.0, 5000.0),
-    Quantity("c1", "N/m", "linear spring stiffness (eq. 2)", 50000.0, 0.0, 1e6),
-    Quantity("c2", "N/m^3", "cubic spring stiffness (eq. 2)", 10000.0, -1e9, 1e9),
-    Quantity("k1", "N", "constant term of the damper's velocity factor (eq. 3)", 20.25),
-    Quantity("k_rebound", "N/(velocity unit)", "linear damper coefficient for dv > 0 (eq. 3)", -9.51),
-    Quantity("k_compression", "N/(velocity unit)", "linear damper coefficient for dv <= 0 (eq. 3)", 0.008),
-    Quantity("k4", "N/(velocity unit)^2", "quadratic damper coefficient (eq. 3)", 0.02),
-    Quantity("k5", "-", "constant term of the damper's position factor (eq. 3)", -2.091),
-    Quantity("k6", "-", "tanh term of the damper's position factor (eq. 3)", 0.0015),
-    Quantity("sigma_dz", "m", "standard deviation of dz scaling the tanh argument (eq. 3)", 0.01, 1e-6, 1.0),
-    Quantity("v_scale", "-", "damper velocity units in 1 m/s (1, 100 for cm/s, 1000 for mm/s)", 1.0, 1e-6, 1e6),
-    Quantity("c3", "N/m", "linear tyre stiffness (eq. 4)", 5000.0),
-    Quantity("c4", "N/m^2", "quadratic tyre stiffness (eq. 4)", 500000.0),
-    Quantity("c5", "N/m^3", "cubic tyre stiffness (eq. 4)", 500000.0),
-    Quantity("g", "m/s^2", "gravitational acceleration (static tyre load)", 9.80665, 0.0, 20.0),
+)
+GRAVITY = Quantity("g", "m/s^2", "gravitational acceleration (static tyre load)", 9.80665, 0.0, 20.0)
+
+#: The parameters of the paper's model, in manifest order: masses, spring, damper, tyre, g.
+BASE_PARAMETERS: tuple[Quantity, ...] = (
+    MASSES + CubicSpring.parameters + DemicBelingardiDamper.parameters + CubicTyre.parameters + (GRAVITY,)
 )
 
 BASE_STATES: tuple[Quantity, ...] = (
@@ -76,45 +65,58 @@ class QuarterCar:
     ----------
     tyre_reference:
         ``"equilibrium"`` (eq. 4 literally) or ``"free_radius"``; see
-        :func:`shockheat.model.elements.tyre_force`.
+        :func:`shockheat.model.elements.tyre_force`. Ignored when ``tyre`` is given.
     damper_shape:
-        ``"tanh"`` (eq. 3) or ``"maclaurin3"``.
+        ``"tanh"`` (eq. 3) or ``"maclaurin3"``. Ignored when ``damper`` is given.
     effects:
         :class:`~shockheat.model.effects.Effect` instances, applied in order.
+    spring, damper, tyre:
+        :class:`~shockheat.model.elements.Element` instances replacing the paper's
+        :class:`CubicSpring`, :class:`DemicBelingardiDamper` and :class:`CubicTyre`.
 
     Structural choices (these) change the equations and so the generated code; numeric choices
     (parameter values, the damper's velocity unit, which coefficient is rebound) are run-time
     parameters and never recompile.
     """
 
+    inputs = INPUTS
+
     def __init__(
         self,
         tyre_reference: str = "equilibrium",
         damper_shape: str = "tanh",
         effects: Sequence[Effect] = (),
+        *,
+        spring: Element | None = None,
+        damper: Element | None = None,
+        tyre: Element | None = None,
     ) -> None:
-        if tyre_reference not in elements.TYRE_REFERENCES:
-            raise ValueError(f"unknown tyre_reference {tyre_reference!r}; choose one of {elements.TYRE_REFERENCES}")
-        if damper_shape not in elements.DAMPER_SHAPES:
-            raise ValueError(f"unknown damper_shape {damper_shape!r}; choose one of {elements.DAMPER_SHAPES}")
-        self.tyre_reference = tyre_reference
-        self.damper_shape = damper_shape
+        self.spring: Element = spring if spring is not None else CubicSpring()
+        self.damper: Element = damper if damper is not None else DemicBelingardiDamper(damper_shape)
+        self.tyre: Element = tyre if tyre is not None else CubicTyre(tyre_reference)
+        self.tyre_reference = getattr(self.tyre, "reference", tyre_reference)
+        self.damper_shape = getattr(self.damper, "shape", damper_shape)
         self.effects: tuple[Effect, ...] = tuple(effects)
         names = [q.name for q in self.parameters] + [q.name for q in self.states]
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
-            raise ValueError(f"effects declare names twice or clash with the base model: {duplicates}")
+            raise ValueError(f"effects or elements declare names twice or clash with the base model: {duplicates}")
 
     # ----------------------------------------------------------------- description
+    @property
+    def elements(self) -> tuple[Element, Element, Element]:
+        """The spring, damper and tyre, in this order."""
+        return (self.spring, self.damper, self.tyre)
+
     @cached_property
     def parameters(self) -> tuple[Quantity, ...]:
-        return BASE_PARAMETERS + tuple(q for e in self.effects for q in e.parameters)
+        """Masses, the elements' parameters, g, then the effects' parameters (manifest order)."""
+        elements = tuple(q for e in self.elements for q in e.parameters)
+        return MASSES + elements + (GRAVITY,) + tuple(q for e in self.effects for q in e.parameters)
 
     @cached_property
     def states(self) -> tuple[Quantity, ...]:
         return BASE_STATES + tuple(q for e in self.effects for q in e.states)
-
-    inputs = INPUTS
 
     @property
     def parameter_names(self) -> list[str]:
@@ -126,23 +128,27 @@ class QuarterCar:
 
     @property
     def outputs(self) -> tuple[Quantity, ...]:
-        return tuple(Quantity(name, unit) for name, unit in self._symbolic["output_units"].items())
+        return self.symbolic().outputs
 
     @property
     def output_names(self) -> list[str]:
-        return list(self._symbolic["output_units"])
+        return [q.name for q in self.outputs]
 
     def default_parameters(self) -> np.ndarray:
         """Default parameter vector (paper Table 1 and the effects' defaults), SI."""
         return np.array([q.default for q in self.parameters], dtype=float)
 
-    def initial_state(self) -> np.ndarray:
-        """Initial state with every state at its default (rest at static equilibrium)."""
-        return np.array([q.default for q in self.states], dtype=float)
+    def key(self) -> str:
+        """What distinguishes this model's structure: elements and effects."""
+        return "; ".join([e.key() for e in self.elements] + [e.key() for e in self.effects])
 
     # ------------------------------------------------------------------- equations
+    def symbolic(self) -> SymbolicModel:
+        """The model's equations as CasADi SX (built once, then cached)."""
+        return self._symbolic
+
     @cached_property
-    def _symbolic(self) -> dict:
+    def _symbolic(self) -> SymbolicModel:
         t = ca.SX.sym("t")
         x = ca.SX.sym("x", len(self.states))
         u = ca.SX.sym("u", len(INPUTS))
@@ -155,15 +161,12 @@ class QuarterCar:
         dv = xs["v2"] - xs["v1"]
         D = xs["z1"] - zr
         D_dot = xs["v1"] - zr_dot
-        static_load = (ps["m1"] + ps["m2"]) * ps["g"]
-        forces = {
-            "F_s": elements.spring_force(dz, ps["c1"], ps["c2"]),
-            "F_sh": elements.damper_force(
-                dz, dv, ps["k1"], ps["k_rebound"], ps["k_compression"], ps["k4"], ps["k5"], ps["k6"],
-                ps["sigma_dz"], ps["v_scale"], self.damper_shape,
-            ),
-            "F_t": elements.tyre_force(D, ps["c3"], ps["c4"], ps["c5"], self.tyre_reference, static_load),
-        }  # fmt: skip
+        element_ctx = ElementContext(
+            kinematics={"dz": dz, "dv": dv, "D": D, "D_dot": D_dot}, p=ps,
+            static_load=(ps["m1"] + ps["m2"]) * ps["g"],
+        )  # fmt: skip
+        forces = {"F_s": self.spring.force(element_ctx), "F_sh": self.damper.force(element_ctx),
+                  "F_t": self.tyre.force(element_ctx)}  # fmt: skip
         ctx = ModelContext(
             t=t, x=xs, p=ps, forces=forces,
             kinematics={"dz": dz, "dv": dv, "D": D, "D_dot": D_dot, "zr": zr, "zr_dot": zr_dot,
@@ -184,12 +187,11 @@ class QuarterCar:
         missing = [q.name for q in self.states if q.name not in derivatives]
         if missing:
             raise ValueError(f"no equation for the states {missing}")
-        xdot = ca.vertcat(*[derivatives[q.name] for q in self.states])
+        rhs = ca.vertcat(*[derivatives[q.name] for q in self.states])
 
         energy = (
             ps["m1"] * xs["v1"] ** 2 / 2 + ps["m2"] * xs["v2"] ** 2 / 2
-            + elements.spring_energy(dz, ps["c1"], ps["c2"])
-            + elements.tyre_energy(D, ps["c3"], ps["c4"], ps["c5"], self.tyre_reference, static_load)
+            + sum((e.energy(element_ctx) for e in self.elements), ca.SX(0))
             + sum(ctx.stored_energy, ca.SX(0))
         )  # fmt: skip
         values = {
@@ -205,86 +207,48 @@ class QuarterCar:
             if name in values:
                 raise ValueError(f"effect output {name!r} clashes with an existing output")
             values[name], units[name] = expr, unit
-        y = ca.vertcat(*values.values())
-        return {"t": t, "x": x, "u": u, "p": p, "xdot": xdot, "y": y, "g": ca.SX(0, 1), "output_units": units}
+        return SymbolicModel(
+            t=t, x=x, u=u, p=p, rhs=rhs, y=ca.vertcat(*values.values()), g=ca.SX(0, 1),
+            states=self.states, inputs=INPUTS, parameters=self.parameters,
+            outputs=tuple(Quantity(name, unit) for name, unit in units.items()),
+            initial_state=self._initial_state(ps),
+        )  # fmt: skip
 
-    def functions(self, prefix: str | None = None) -> dict[str, ca.Function]:
-        """The seven CasADi functions of the contract, named ``{prefix}_{f}`` (default: plain ``f``)."""
-        s = self._symbolic
-        args = [s["t"], s["x"], s["u"], s["p"]]
-        arg_names = ["t", "x", "u", "p"]
-        exprs = {
-            "rhs": s["xdot"],
-            "jac_x": ca.densify(ca.jacobian(s["xdot"], s["x"])),
-            "jac_p": ca.densify(ca.jacobian(s["xdot"], s["p"])),
-            "outputs": s["y"],
-            "out_jac_x": ca.densify(ca.jacobian(s["y"], s["x"])),
-            "out_jac_p": ca.densify(ca.jacobian(s["y"], s["p"])),
-            "switches": s["g"],
-        }
-        out = {}
-        for name in FUNCTION_NAMES:
-            full = f"{prefix}_{name}" if prefix else name
-            out[name] = ca.Function(full, args, [ca.densify(exprs[name])], arg_names, [name])
-        return out
-
-    # ---------------------------------------------------------------- identity
-    @cached_property
-    def content_hash(self) -> str:
-        """SHA-256 of the model's equations (serialised CasADi functions) and CasADi version."""
-        digest = hashlib.sha256(ca.__version__.encode())
-        for f in self.functions().values():
-            digest.update(f.serialize().encode())
-        return digest.hexdigest()
-
-    @property
-    def identifier(self) -> str:
-        """C identifier of the model: ``qc_{tyre}_{shape}`` for a base model, else ``qc_{hash}``."""
-        if not self.effects:
-            return f"qc_{self.tyre_reference}_{self.damper_shape}"
-        return f"qc_{self.content_hash[:16]}"
-
-    def manifest(self) -> dict:
-        """The manifest that travels with the compiled model (``cpp/README.md``)."""
-        return {
-            "name": self.identifier,
-            "hash": self.content_hash,
-            "casadi_version": ca.__version__,
-            "tyre_reference": self.tyre_reference,
-            "damper_shape": self.damper_shape,
-            "effects": [e.key() for e in self.effects],
-            "states": [q.as_dict() for q in self.states],
-            "inputs": [q.as_dict() for q in INPUTS],
-            "parameters": [q.as_dict() for q in self.parameters],
-            "outputs": [q.as_dict() for q in self.outputs],
-            "switches": [],
-        }
-
-    def manifest_json(self) -> str:
-        return json.dumps(self.manifest(), sort_keys=True)
+    def _initial_state(self, ps: dict[str, ca.SX]) -> ca.SX:
+        initial = {q.name: ca.SX(q.default) for q in BASE_STATES}
+        for effect in self.effects:
+            given = effect.initial_state(ps)
+            unknown = sorted(set(given) - {q.name for q in effect.states})
+            if unknown:
+                raise ValueError(f"effect {effect.name!r} gives initial values of states it does not own: {unknown}")
+            initial.update({q.name: given.get(q.name, ca.SX(q.default)) for q in effect.states})
+        return ca.vertcat(*[initial[q.name] for q in self.states])
 
     # ---------------------------------------------------------------- statics
-    def equilibrium(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
-        """Rest state on a flat road: positions where the accelerations vanish [SI].
+    @cached_property
+    def _rest_point(self) -> RestPointFunctions:
+        return RestPointFunctions.of(self.symbolic())
 
-        The paper's coordinates are measured from the static equilibrium, but a damper law with
-        a force at zero velocity (Table 1: ``k1*k5 = -42.3 N``) or an effect with a preload moves
-        the rest point. Newton's method on ``(a1, a2) = 0`` over ``(z1, z2)``, from zero.
-        """
-        s = self._symbolic
-        x0 = self.initial_state()
-        positions = ca.vertcat(s["x"][0], s["x"][1])
-        accelerations = ca.substitute(ca.vertcat(s["xdot"][2], s["xdot"][3]), s["u"], ca.SX.zeros(2))
-        residual = ca.Function("rest", [s["x"], s["p"], s["t"]], [accelerations, ca.jacobian(accelerations, positions)])
-        x = x0.copy()
-        for _ in range(max_iterations):
-            r, J = residual(x, p, 0.0)
-            step = np.linalg.solve(np.asarray(J, dtype=float), -np.asarray(r, dtype=float).ravel())
-            x[:2] += step
-            if np.max(np.abs(step)) < tol:
-                return x
-        raise RuntimeError(f"no static equilibrium found in {max_iterations} Newton steps (last step {step})")
+    def initial_state(self, p: np.ndarray | None = None) -> np.ndarray:
+        """The initial-state expression at ``p`` (default: the defaults), positions at 0 [SI]."""
+        p = self.default_parameters() if p is None else np.asarray(p, dtype=float)
+        return np.asarray(self._rest_point.state(np.zeros(2), p), dtype=float).ravel()
+
+    def rest_point(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
+        """Rest state x0(p) on a flat road [SI]: positions where the accelerations vanish
+        (Newton from 0), velocities and quadratures 0, effect states at their initial expression."""
+        rest = self._rest_point
+        q = rest.solve(np.asarray(p, dtype=float), tol, max_iterations)
+        return np.asarray(rest.state(q, p), dtype=float).ravel()
+
+    def rest_point_sensitivity(self, p: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+        """``dx0/dp`` (nx × np) at the rest point ``x0`` of ``p`` (computed when not given), by the
+        implicit-function theorem on the rest-point equations, through the effect states' initial
+        expressions (see :mod:`shockheat.model.rest_point`)."""
+        p = np.asarray(p, dtype=float)
+        x0 = self.rest_point(p) if x0 is None else np.asarray(x0, dtype=float)
+        return np.asarray(self._rest_point.sensitivity(x0[:2], p), dtype=float)
 
     def __repr__(self) -> str:
         effects = ", ".join(e.name for e in self.effects) or "none"
-        return f"QuarterCar(tyre_reference={self.tyre_reference!r}, damper_shape={self.damper_shape!r}, effects: {effects})"
+        return f"QuarterCar(spring={self.spring!r}, damper={self.damper!r}, tyre={self.tyre!r}, effects: {effects})"

@@ -1,6 +1,8 @@
-"""Vehicle parameter sets (TOML data shipped with the package) and their degradation with mileage."""
+"""Vehicle parameter sets (TOML data shipped with the package or offered by installed packages)
+and their degradation with mileage."""
 
+from .catalog import ENTRY_POINT_GROUP, available_parameter_sets, load_parameter_set
 from .degradation import DegradationFactors
-from .parameter_set import ParameterSet, available_parameter_sets, load_parameter_set
+from .parameter_set import ParameterSet
 
-__all__ = ["DegradationFactors", "ParameterSet", "available_parameter_sets", "load_parameter_set"]
+__all__ = ["ENTRY_POINT_GROUP", "DegradationFactors", "ParameterSet", "available_parameter_sets", "load_parameter_set"]

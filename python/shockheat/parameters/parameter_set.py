@@ -6,13 +6,14 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import tomllib
 
 from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES
 from .degradation import DegradationFactors
+from .effect_tables import check_effect_tables
 
 #: Keys a parameter file gives under [values] (SI; damper k's per damper velocity unit).
 FILE_VALUES = ("m1", "m2", "c1", "c2", "k1", "k2", "k3", "k4", "k5", "k6", "c3", "c4", "c5", "g")
@@ -27,7 +28,9 @@ class ParameterSet:
     ``values`` holds the file's coefficients in SI (``k2``, ``k3`` as printed in Table 1);
     ``rebound_coefficient`` names which of them acts for ``dv > 0``; ``velocity_unit`` is the
     unit of dv the damper coefficients are read in; ``sigma_dz`` is a length [m] or
-    ``"iterate"``; ``mileage_km`` the mileage the values are degraded to.
+    ``"iterate"``; ``mileage_km`` the mileage the values are degraded to; ``effects`` maps the
+    name of each effect the vehicle's model carries to its parameter values (SI), the file's
+    ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model).
     """
 
     name: str
@@ -42,9 +45,11 @@ class ParameterSet:
     mileage_km: float = 0.0
     description: str = ""
     source: str = ""
+    effects: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         where = f"parameter set {self.name!r}"
+        object.__setattr__(self, "effects", check_effect_tables(self.effects))
         missing = [k for k in FILE_VALUES if k not in self.values]
         if missing:
             raise ValueError(f"{where}: missing values {missing}")
@@ -85,13 +90,14 @@ class ParameterSet:
             raise FileNotFoundError(f"parameter file {path} does not exist") from None
         except tomllib.TOMLDecodeError as err:
             raise ValueError(f"parameter file {path}: {err}") from None
+        check_effect_tables(data.get("effects", {}), source=str(path))  # errors naming the file and key
         try:
             return cls._from_mapping(data, default_name=path.stem)
         except (KeyError, TypeError, ValueError) as err:
             raise ValueError(f"parameter file {path}: {err}") from None
 
     @classmethod
-    def _from_mapping(cls, data: Mapping, default_name: str) -> ParameterSet:
+    def _from_mapping(cls, data: Mapping[str, Any], default_name: str) -> ParameterSet:
         model, damper = data.get("model", {}), data.get("damper", {})
         degradation = dict(data.get("degradation", {}))
         return cls(
@@ -107,6 +113,7 @@ class ParameterSet:
             degradation=DegradationFactors(**degradation),
             description=data.get("description", ""),
             source=data.get("source", ""),
+            effects=data.get("effects", {}),
         )  # fmt: skip
 
     # ---------------------------------------------------------------- deriving
@@ -151,28 +158,3 @@ class ParameterSet:
 def _check_choice(where: str, key: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
         raise ValueError(f"{where}: {key} must be one of {list(choices)}, got {value!r}")
-
-
-def _shipped() -> dict[str, resources.abc.Traversable]:
-    folder = resources.files(__package__) / "sets"
-    return {p.name[: -len(".toml")]: p for p in folder.iterdir() if p.name.endswith(".toml")}
-
-
-def available_parameter_sets() -> list[str]:
-    """Names of the parameter sets shipped with shockheat."""
-    return sorted(_shipped())
-
-
-def load_parameter_set(name_or_path: str | Path | ParameterSet) -> ParameterSet:
-    """A shipped parameter set by name (e.g. ``"zastava1100-paper"``) or a TOML file by path."""
-    if isinstance(name_or_path, ParameterSet):
-        return name_or_path
-    shipped = _shipped()
-    key = str(name_or_path)
-    if key in shipped:
-        with resources.as_file(shipped[key]) as path:
-            return ParameterSet.from_file(path)
-    path = Path(key)
-    if path.suffix == ".toml" or path.exists():
-        return ParameterSet.from_file(path)
-    raise ValueError(f"unknown parameter set {key!r}; shipped sets: {', '.join(available_parameter_sets())}")

@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import analysis
 from ..paper import PAPER_CASES, PaperCase
-from ..simulate import Scenario, SimulationResult, simulate, simulate_many
+from ..simulation import Scenario, SimulationResult, simulate, simulate_many
 from .config import Reading, StudyConfig
 
 #: Paper's reported mean heat flux [W] (Data analysis section) by case letter.
@@ -267,7 +267,7 @@ def summarise(letter: str, result: SimulationResult | BaseException, case: Paper
     out.negative_share = float(-np.sum(neg) / np.sum(pos)) + 0.0 if np.sum(pos) > 0 else math.nan
     out.negative_time = float(np.mean(y < 0))
     model = result.scenario.model()
-    rest = model.equilibrium(result.scenario.parameter_vector(model))
+    rest = model.rest_point(result.scenario.parameter_vector(model))
     out.rest_offset = float(rest[1])
     if keep:
         out.pair = pair

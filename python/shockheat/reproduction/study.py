@@ -11,7 +11,7 @@ from pathlib import Path
 from .. import thermal
 from ..paper import PaperCase
 from ..road import Road
-from ..simulate import Scenario
+from ..simulation import Scenario
 from .cases import CaseOutcome, ReadingOutcome, run_isolated, summarise
 from .config import CONSISTENT, LITERAL, Progress, Reading, RoadSpec, StudyConfig, default_readings
 

@@ -1,72 +1,16 @@
-"""Force laws of the quarter car's elastic and damping elements (paper eqs. 2-4).
-
-Every force law of shockheat is written here, once, as a CasADi expression. The C++ core, the
-generated C and the optimiser all reach these expressions through :mod:`shockheat.model.quarter_car`.
-
-Sign conventions (DESIGN.md §3): z positive up from static equilibrium; suspension deflection
-``dz = z2 - z1`` (extension positive), ``dv = v2 - v1``; tyre deflection ``D = z1 - zr``.
-A positive element force acts *up* on the unsprung mass and *down* on the sprung mass
-(``m1 z1'' = F_s + F_sh - F_t``, ``m2 z2'' = -F_s - F_sh``, eqs. 5-6).
-"""
+"""The cubic tyre (paper eq. 4), read from the static equilibrium or from the free radius."""
 
 from __future__ import annotations
 
 import casadi as ca
 
-#: Velocity units the Demić–Belingardi law may be read in, as the number of units in 1 m/s.
-DAMPER_VELOCITY_UNITS = {"m/s": 1.0, "cm/s": 100.0, "mm/s": 1000.0}
-
-#: Shapes of the position factor of the damper law: the hyperbolic tangent of eq. (3), or the
-#: third-order Maclaurin polynomial the paper mentions (≈9 % error at argument 1).
-DAMPER_SHAPES = ("tanh", "maclaurin3")
+from ..quantities import Quantity
+from .base import Element, ElementContext
 
 #: References of the tyre cubic: ``equilibrium`` reads eq. (4) literally with D from the static
 #: equilibrium; ``free_radius`` reads it as radial compression from the unloaded radius, so the
 #: dynamic force is the change about the static compression under the static load.
 TYRE_REFERENCES = ("equilibrium", "free_radius")
-
-
-def spring_force(dz: ca.SX, c1: ca.SX, c2: ca.SX) -> ca.SX:
-    """Spring force ``F_s = c1*dz + c2*dz**3`` [N] (eq. 2), dz [m], c1 [N/m], c2 [N/m^3]."""
-    return c1 * dz + c2 * dz**3
-
-
-def spring_energy(dz: ca.SX, c1: ca.SX, c2: ca.SX) -> ca.SX:
-    """Energy stored in the spring, ``∫ F_s d(dz)`` from dz = 0 [J]."""
-    return c1 * dz**2 / 2 + c2 * dz**4 / 4
-
-
-def damper_force(
-    dz: ca.SX,
-    dv: ca.SX,
-    k1: ca.SX,
-    k_rebound: ca.SX,
-    k_compression: ca.SX,
-    k4: ca.SX,
-    k5: ca.SX,
-    k6: ca.SX,
-    sigma_dz: ca.SX,
-    velocity_scale: ca.SX,
-    shape: str = "tanh",
-) -> ca.SX:
-    """Demić–Belingardi black-box damper force [N] (eq. 3).
-
-    ``F_sh = {k1 + k23*w + k4*w*|w|} * {k5 + k6*h(dz / (3*sigma_dz))}`` with ``w = velocity_scale*dv``
-    the relative velocity in the unit the coefficients are read in, ``k23 = k_rebound`` for
-    ``dv > 0`` (extension) and ``k_compression`` otherwise, and ``h = tanh`` or its third-order
-    Maclaurin polynomial ``a - a**3/3``. ``sign(dv)*dv**2 = dv*|dv|`` is a kink, not a jump.
-
-    Units: the first factor in N (k1 [N], k23 [N per velocity unit], k4 [N per velocity unit
-    squared]); the second factor is dimensionless (k5, k6 [-]); dz, sigma_dz [m]; dv [m/s].
-    """
-    if shape not in DAMPER_SHAPES:
-        raise ValueError(f"unknown damper shape {shape!r}; choose one of {DAMPER_SHAPES}")
-    w = velocity_scale * dv
-    k23 = ca.if_else(dv > 0, k_rebound, k_compression)
-    velocity_factor = k1 + k23 * w + k4 * w * ca.fabs(w)
-    a = dz / (3 * sigma_dz)
-    h = ca.tanh(a) if shape == "tanh" else a - a**3 / 3
-    return velocity_factor * (k5 + k6 * h)
 
 
 def tyre_cubic(delta: ca.SX, c3: ca.SX, c4: ca.SX, c5: ca.SX) -> ca.SX:
@@ -123,3 +67,35 @@ def tyre_energy(D: ca.SX, c3: ca.SX, c4: ca.SX, c5: ca.SX, reference: str, stati
             _tyre_cubic_antiderivative(delta0, c3, c4, c5) - _tyre_cubic_antiderivative(delta0 - D, c3, c4, c5)
         )
     raise ValueError(f"unknown tyre reference {reference!r}; choose one of {TYRE_REFERENCES}")
+
+
+class CubicTyre(Element):
+    """The tyre cubic of eq. 4 on the deflection D [m], from the ``reference`` of
+    :data:`TYRE_REFERENCES`; the free-radius reading uses the static compression under the
+    static load (:func:`static_tyre_compression`)."""
+
+    parameters = (
+        Quantity("c3", "N/m", "linear tyre stiffness (eq. 4)", 5000.0),
+        Quantity("c4", "N/m^2", "quadratic tyre stiffness (eq. 4)", 500000.0),
+        Quantity("c5", "N/m^3", "cubic tyre stiffness (eq. 4)", 500000.0),
+    )
+
+    def __init__(self, reference: str = "equilibrium") -> None:
+        if reference not in TYRE_REFERENCES:
+            raise ValueError(f"unknown tyre_reference {reference!r}; choose one of {TYRE_REFERENCES}")
+        self.reference = reference
+
+    def _coefficients(self, ctx: ElementContext) -> tuple[ca.SX, ca.SX, ca.SX]:
+        return ctx.p["c3"], ctx.p["c4"], ctx.p["c5"]
+
+    def force(self, ctx: ElementContext) -> ca.SX:
+        return tyre_force(ctx.kinematics["D"], *self._coefficients(ctx), self.reference, ctx.static_load)
+
+    def energy(self, ctx: ElementContext) -> ca.SX:
+        return tyre_energy(ctx.kinematics["D"], *self._coefficients(ctx), self.reference, ctx.static_load)
+
+    def key(self) -> str:
+        return f"CubicTyre({self.reference})"
+
+    def __repr__(self) -> str:
+        return f"CubicTyre(reference={self.reference!r})"

@@ -1,0 +1,94 @@
+"""The functions of the generated-code contract (``cpp/README.md``), derived from the model's
+:meth:`~shockheat.model.QuarterCar.symbolic`, and the model's identity: content hash,
+C identifier and manifest.
+
+Every function is of ``(t, x, u, p)`` and returns one dense matrix: ``rhs`` (nx), ``jac_x``
+(nx × nx), ``jac_p`` (nx × np), ``outputs`` (ny), ``out_jac_x`` (ny × nx), ``out_jac_p``
+(ny × np), ``switches`` (ng).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Any
+
+import casadi as ca
+
+from ..model import QuarterCar
+from ..model.elements import CubicSpring, CubicTyre, DemicBelingardiDamper
+
+#: Names of the generated functions, in the order of the contract.
+FUNCTION_NAMES = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
+
+
+def contract_functions(model: QuarterCar, prefix: str | None = None) -> dict[str, ca.Function]:
+    """The seven CasADi functions of the contract, named ``{prefix}_{f}`` (default: plain ``f``)."""
+    s = model.symbolic()
+    args, arg_names = [s.t, s.x, s.u, s.p], ["t", "x", "u", "p"]
+    exprs = {
+        "rhs": s.rhs,
+        "jac_x": ca.jacobian(s.rhs, s.x),
+        "jac_p": ca.jacobian(s.rhs, s.p),
+        "outputs": s.y,
+        "out_jac_x": ca.jacobian(s.y, s.x),
+        "out_jac_p": ca.jacobian(s.y, s.p),
+        "switches": s.g,
+    }
+    out = {}
+    for name in FUNCTION_NAMES:
+        full = f"{prefix}_{name}" if prefix else name
+        out[name] = ca.Function(full, args, [ca.densify(exprs[name])], arg_names, [name])
+    return out
+
+
+def content_hash(model: QuarterCar) -> str:
+    """SHA-256 of the model's equations (the serialised contract functions) and CasADi version."""
+    cached: str | None = getattr(model, "_content_hash", None)
+    if cached is None:
+        digest = hashlib.sha256(ca.__version__.encode())
+        for f in contract_functions(model).values():
+            digest.update(f.serialize().encode())
+        cached = digest.hexdigest()
+        model._content_hash = cached  # type: ignore[attr-defined]  # memo on the immutable model
+    return cached
+
+
+def is_base_structure(model: QuarterCar) -> bool:
+    """Whether ``model`` is one of the paper's structural variants (no effects, the paper's elements)."""
+    return (
+        not model.effects
+        and type(model.spring) is CubicSpring
+        and type(model.damper) is DemicBelingardiDamper
+        and type(model.tyre) is CubicTyre
+    )
+
+
+def identifier(model: QuarterCar) -> str:
+    """C identifier of the model: ``qc_{tyre}_{shape}`` for a base variant, else ``qc_{hash}``."""
+    if is_base_structure(model):
+        return f"qc_{model.tyre_reference}_{model.damper_shape}"
+    return f"qc_{content_hash(model)[:16]}"
+
+
+def manifest(model: QuarterCar) -> dict[str, Any]:
+    """The manifest that travels with the compiled model (``cpp/README.md``)."""
+    return {
+        "name": identifier(model),
+        "hash": content_hash(model),
+        "casadi_version": ca.__version__,
+        "tyre_reference": model.tyre_reference,
+        "damper_shape": model.damper_shape,
+        "elements": [e.key() for e in model.elements],
+        "effects": [e.key() for e in model.effects],
+        "states": [q.as_dict() for q in model.states],
+        "inputs": [q.as_dict() for q in model.inputs],
+        "parameters": [q.as_dict() for q in model.parameters],
+        "outputs": [q.as_dict() for q in model.outputs],
+        "switches": [],
+    }
+
+
+def manifest_json(model: QuarterCar) -> str:
+    """:func:`manifest` as canonical JSON (sorted keys)."""
+    return json.dumps(manifest(model), sort_keys=True)

@@ -1,0 +1,68 @@
+"""Standalone C export of a quarter-car model, for embedding in other programs.
+
+``export_c(model, directory)`` writes the generated functions of the contract (``cpp/README.md``)
+as ``{m}.c`` and ``{m}.h``, an example program ``{m}_example.c`` that drives the model with a
+fixed-step RK4 over a sinusoidal road and prints the mean heat flux, a ``Makefile`` and a
+``README.md`` (from the templates in ``embed/templates``, placeholders ``@NAME@``). The example
+embeds the parameter values and rest state it was exported with.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..codegen import contract_functions, identifier, write_sources
+from ..model import QuarterCar
+
+_PLACEHOLDER = re.compile(r"@([A-Z0-9_]+)@")
+
+
+def render_template(name: str, values: dict[str, str]) -> str:
+    """The template ``embed/templates/{name}`` with every ``@KEY@`` replaced by ``values[KEY]``."""
+    text = (resources.files(__package__) / "templates" / name).read_text(encoding="utf-8")
+    missing = sorted(set(_PLACEHOLDER.findall(text)) - set(values))
+    if missing:
+        raise KeyError(f"template {name} needs values for {missing}")
+    return _PLACEHOLDER.sub(lambda match: values[match.group(1)], text)
+
+
+def _c_list(values: Iterable[float]) -> str:
+    return ", ".join(repr(float(v)) for v in values)
+
+
+def export_c(model: QuarterCar, directory: str | Path, p: Sequence[float] | None = None) -> dict[str, Path]:
+    """Write the standalone C export of ``model`` into ``directory``; return the files by role.
+
+    ``p`` [SI, manifest order] is embedded in the example program (default: the model's defaults);
+    the example starts from the model's rest point for ``p``.
+    """
+    directory = Path(directory)
+    values = np.asarray(model.default_parameters() if p is None else p, dtype=float)
+    if values.shape != (len(model.parameters),) or not np.all(np.isfinite(values)):
+        raise ValueError(f"p must hold {len(model.parameters)} finite values (the model's parameters)")
+    c_file, h_file = write_sources(model, directory)
+    m = identifier(model)
+    rhs = contract_functions(model, m)["rhs"]
+    fields = {
+        "M": m, "NX": str(len(model.states)), "NP": str(len(values)),
+        "P": _c_list(values), "X0": _c_list(model.rest_point(values)),
+        "SZ_ARG": str(max(rhs.sz_arg(), 4)), "SZ_RES": str(max(rhs.sz_res(), 1)),
+        "SZ_IW": str(max(rhs.sz_iw(), 1)), "SZ_W": str(max(rhs.sz_w(), 1)),
+        "I_A": str(model.state_names.index("A")), "I_Z2": str(model.state_names.index("z2")),
+        "DESCRIPTION": repr(model),
+        "STATES": ", ".join(q.label for q in model.states),
+        "PARAMETERS": ", ".join(q.label for q in model.parameters),
+    }  # fmt: skip
+    files = {
+        "example": (directory / f"{m}_example.c", "example.c", "ascii"),
+        "makefile": (directory / "Makefile", "Makefile", "ascii"),
+        "readme": (directory / "README.md", "README.md", "utf-8"),
+    }
+    for path, template, encoding in files.values():
+        path.write_text(render_template(template, fields), encoding=encoding)
+    return {"source": c_file, "header": h_file, **{role: path for role, (path, _, _) in files.items()}}

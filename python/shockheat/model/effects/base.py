@@ -1,0 +1,76 @@
+"""The interface of an effect: a physical term the paper's base model lacks.
+
+An effect is a small object that, given the symbolic context of the quarter car, may
+
+1. declare parameters (each with an ``off`` value for which the effect vanishes) and states,
+2. change the element forces ``F_s``, ``F_sh``, ``F_t`` (:meth:`Effect.modify_forces`),
+3. give the time derivatives of its own states (:meth:`Effect.state_equations`), evaluated after
+   every effect has had its say on the forces, so an effect may read the final damper power,
+4. give the initial value of each of its states as an expression of the parameters
+   (:meth:`Effect.initial_state`, e.g. a temperature starting at the ambient one),
+5. add output channels and energy terms for the energy balance.
+
+Every force an effect adds to ``F_sh`` is damper force: its power ``F_sh*dv`` is heat in the
+damper. Power dissipated elsewhere (tyre damping) goes to ``ctx.other_dissipation``, energy an
+effect stores to ``ctx.stored_energy``, so that the energy balance
+``W_road = A + A_other + E - E(0)`` closes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+
+from ..quantities import Quantity
+
+
+@dataclass
+class ModelContext:
+    """The symbolic quantities an effect sees and may change. All in SI.
+
+    ``x`` and ``p`` map state and parameter names to symbols; ``forces`` holds ``F_s``, ``F_sh``,
+    ``F_t`` [N] in the sign convention of eqs. 5-6; ``kinematics`` holds ``dz``, ``dv``, ``D``,
+    ``D_dot``, ``zr``, ``zr_dot``, ``v1``, ``v2``; ``outputs`` maps added channel names to
+    ``(expression, unit)``.
+    """
+
+    t: ca.SX
+    x: dict[str, ca.SX]
+    p: dict[str, ca.SX]
+    kinematics: dict[str, ca.SX]
+    forces: dict[str, ca.SX]
+    outputs: dict[str, tuple[ca.SX, str]] = field(default_factory=dict)
+    other_dissipation: list[ca.SX] = field(default_factory=list)
+    stored_energy: list[ca.SX] = field(default_factory=list)
+
+
+class Effect:
+    """Base class of an effect; subclasses set ``name``, ``parameters``, ``states``.
+
+    Register a subclass with :func:`~shockheat.model.effects.register_effect` (or the entry-point
+    group ``shockheat.effects``) to make it available by name to scenarios and parameter files.
+    """
+
+    name: str = "effect"
+    parameters: tuple[Quantity, ...] = ()
+    states: tuple[Quantity, ...] = ()
+
+    def modify_forces(self, ctx: ModelContext) -> None:
+        """Change ``ctx.forces`` in place (default: no change)."""
+
+    def state_equations(self, ctx: ModelContext) -> dict[str, ca.SX]:
+        """Time derivatives of this effect's states, by state name (default: none)."""
+        return {}
+
+    def initial_state(self, p: dict[str, ca.SX]) -> dict[str, ca.SX]:
+        """Initial values of this effect's states as expressions of the parameters ``p``, by
+        state name (default: each state's constant ``default``)."""
+        return {q.name: ca.SX(q.default) for q in self.states}
+
+    def key(self) -> str:
+        """What distinguishes this effect's equations, for the model's content hash."""
+        return self.name
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"

@@ -1,0 +1,65 @@
+"""The rest point of the quarter car on a flat road and its derivative with respect to p.
+
+Every run starts at rest: velocities and quadratures 0, effect states at their initial
+expression, and the positions ``(z1, z2)`` where the accelerations vanish. The paper measures z
+from the static equilibrium, but a damper law with a force at zero velocity (Table 1:
+``k1*k5 = -42.3 N``) or an effect with a preload moves the rest point, and so does a change of
+the parameters: ``x0 = x0(p)``. Forward sensitivities must start from ``dx0/dp``, given by the
+implicit-function theorem on the rest-point equations ``a(q, p) = 0``::
+
+    dq/dp = -(da/dq)^-1 da/dp,
+
+where ``da/dp`` is the total derivative, through the effect states' initial expressions too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .symbolic import SymbolicModel
+
+#: Indices of the position states z1, z2 and of their accelerations (dv1/dt, dv2/dt) in x.
+POSITIONS = (0, 1)
+ACCELERATIONS = (2, 3)
+
+
+@dataclass(frozen=True)
+class RestPointFunctions:
+    """CasADi functions of ``(q, p)`` with ``q = (z1, z2)`` [m]: ``residual`` (the accelerations
+    [m/s^2] and their Jacobian in q), ``state`` (the full rest state x0) and ``sensitivity``
+    (``dx0/dp``, nx × np)."""
+
+    residual: ca.Function
+    state: ca.Function
+    sensitivity: ca.Function
+
+    @classmethod
+    def of(cls, s: SymbolicModel) -> RestPointFunctions:
+        q = ca.SX.sym("q", len(POSITIONS))
+        rest = ca.vertcat(q, s.initial_state[len(POSITIONS) :])  # x0 as a function of (q, p)
+        flat_road = ca.SX.zeros(s.u.shape[0])
+        accelerations = ca.vertcat(*[s.rhs[i] for i in ACCELERATIONS])
+        a = ca.substitute([accelerations], [s.x, s.u, s.t], [rest, flat_road, ca.SX(0)])[0]
+        da_dq, da_dp = ca.jacobian(a, q), ca.jacobian(a, s.p)
+        dq_dp = -ca.solve(da_dq, da_dp)
+        dx0_dp = ca.vertcat(dq_dp, ca.jacobian(rest[len(POSITIONS) :], s.p))
+        return cls(
+            residual=ca.Function("rest_residual", [q, s.p], [a, da_dq], ["q", "p"], ["a", "da_dq"]),
+            state=ca.Function("rest_state", [q, s.p], [rest], ["q", "p"], ["x0"]),
+            sensitivity=ca.Function("rest_sensitivity", [q, s.p], [dx0_dp], ["q", "p"], ["dx0_dp"]),
+        )
+
+    def solve(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
+        """The positions q [m] of the rest point for the parameters p: Newton's method from 0."""
+        q = np.zeros(len(POSITIONS))
+        step = np.full(len(POSITIONS), np.inf)
+        for _ in range(max_iterations):
+            r, J = self.residual(q, p)
+            step = np.linalg.solve(np.asarray(J, dtype=float), -np.asarray(r, dtype=float).ravel())
+            q = q + step
+            if np.max(np.abs(step)) < tol:
+                return q
+        raise RuntimeError(f"no rest point found in {max_iterations} Newton steps (last step {step} m)")

@@ -1,0 +1,13 @@
+"""Scenarios and their simulation: the user's question, answered through the C++ core.
+
+(The package is called ``simulation`` so that ``shockheat.simulate`` stays the function.)
+"""
+
+from .result import SimulationResult
+from .runner import SIGMA_DZ_TOLERANCE, core_request, simulate, simulate_many, with_label
+from .scenario import MAX_SAMPLES, Scenario
+
+__all__ = [
+    "MAX_SAMPLES", "SIGMA_DZ_TOLERANCE", "Scenario", "SimulationResult", "core_request", "simulate",
+    "simulate_many", "with_label",
+]  # fmt: skip

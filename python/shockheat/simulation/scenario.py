@@ -1,0 +1,125 @@
+"""A scenario: the drive to simulate, resolved into a model, a parameter vector and a road."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..engine import METHODS
+from ..errors import ParameterError
+from ..model import Effect, QuarterCar, effect_by_name
+from ..parameters import ParameterSet, load_parameter_set
+from ..road import Road, RoadTable, polyharmonic_good_asphalt
+
+#: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
+#: against a mistyped step that would run for hours or exhaust memory).
+MAX_SAMPLES = 50_000_000
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A drive to simulate.
+
+    ``vehicle``: parameter-set name, TOML path or :class:`ParameterSet`; ``mileage_km`` [km];
+    ``speed`` [m/s]; ``road``: a :class:`~shockheat.road.Road` (default: the polyharmonic
+    good-asphalt road with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points
+    at 0.01 s); ``output_step`` [s]; ``effects``: effect instances or registered names, added to
+    the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
+    model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
+    ``atol`` (cvodes); ``fixed_step`` [s] (rk4); ``road_step`` [s], the step of the road table
+    the core interpolates; ``max_steps``, the most CVODES steps of the whole run.
+    """
+
+    vehicle: str | Path | ParameterSet = "zastava1100-paper"
+    mileage_km: float = 0.0
+    speed: float = 10.0
+    road: Road | None = None
+    duration: float = 10.24
+    output_step: float = 0.01
+    effects: tuple[Effect | str, ...] = ()
+    parameters: Mapping[str, float] = field(default_factory=dict)
+    method: str = "cvodes"
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    fixed_step: float = 1e-3
+    road_step: float = 1e-3
+    max_steps: int = 500_000
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        _positive("speed [m/s]", self.speed)
+        _positive("duration [s]", self.duration)
+        _positive("output_step [s]", self.output_step)
+        _positive("fixed_step [s]", self.fixed_step)
+        _positive("road_step [s]", self.road_step)
+        _positive("rtol", self.rtol)
+        _positive("atol", self.atol)
+        if self.output_step > self.duration:
+            raise ValueError(f"output_step {self.output_step} s is longer than the duration {self.duration} s")
+        if not math.isfinite(self.mileage_km) or self.mileage_km < 0:
+            raise ValueError(f"mileage_km must be a finite number >= 0, got {self.mileage_km!r}")
+        for what, step in (
+            ("output_step", self.output_step),
+            ("road_step", self.road_step),
+            ("fixed_step", self.fixed_step if self.method == "rk4" else self.duration),
+        ):
+            if self.duration / step > MAX_SAMPLES:
+                raise ValueError(f"{what} {step} s over {self.duration} s asks for more than {MAX_SAMPLES:.0e} points")
+        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, int) or self.max_steps < 1:
+            raise ValueError(f"max_steps must be an integer >= 1, got {self.max_steps!r}")
+        if self.method not in METHODS:
+            raise ValueError(f"unknown method {self.method!r}; choose one of {METHODS}")
+        object.__setattr__(self, "effects", tuple(self.effects))
+
+    # ------------------------------------------------------------------ resolution
+    def parameter_set(self) -> ParameterSet:
+        """The vehicle's parameter set at this scenario's mileage."""
+        return load_parameter_set(self.vehicle).at_mileage(self.mileage_km)
+
+    def model(self) -> QuarterCar:
+        """The quarter car for this vehicle's structural choices and effects, and the scenario's."""
+        pset = self.parameter_set()
+        effects = [effect_by_name(name) for name in pset.effects]
+        for e in self.effects:
+            effect = effect_by_name(e) if isinstance(e, str) else e
+            if effect.name not in pset.effects:  # a set's effect named again is the same effect
+                effects.append(effect)
+        return QuarterCar(pset.tyre_reference, pset.damper_shape, effects)
+
+    def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
+        """Model parameter values [SI]: the effects' defaults, the set's values (base and
+        ``[effects.NAME]``), then the scenario's overrides."""
+        model = model or self.model()
+        pset = self.parameter_set()
+        values = dict(zip(model.parameter_names, model.default_parameters().tolist()))
+        values.update(pset.model_values())
+        for table in pset.effects.values():
+            values.update(table)
+        unknown = sorted(set(self.parameters) - set(values))
+        if unknown:
+            raise ParameterError(f"unknown parameters {unknown}; this model has {model.parameter_names}", key=unknown[0])
+        for name, value in self.parameters.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ParameterError(f"parameter {name} must be a finite number, got {value!r}", key=name)
+            values[name] = float(value)
+        for name in ("m1", "m2", "sigma_dz", "v_scale"):
+            if name in values and values[name] <= 0:
+                raise ParameterError(f"parameter {name} must be > 0, got {values[name]!r}", key=name)
+        return np.array([values[n] for n in model.parameter_names], dtype=float)
+
+    def road_table(self) -> RoadTable:
+        road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)
+        return road.time_table(self.speed, self.duration, dt=self.road_step)
+
+    def output_times(self) -> np.ndarray:
+        n = int(math.floor(self.duration / self.output_step + 1e-9))
+        return np.arange(n + 1) * self.output_step
+
+
+def _positive(what: str, value: float) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{what} must be a finite number > 0, got {value!r}")

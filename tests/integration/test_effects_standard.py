@@ -1,0 +1,83 @@
+"""The standard checks every registered effect passes (one test set, parametrised by name).
+
+1. At its ``off`` values the effect vanishes: the outputs of the extended model, run through
+   the core, equal the base model's (same fixed-step RK4 run, so equal to rounding).
+2. The mechanical energy balance closes through the core: the road's work equals the damper's
+   work, the work dissipated elsewhere and the change of stored energy,
+   ``W_road = A + A_other + E - E(0)`` (exact for the equations; the test bounds the error of
+   the integration).
+3. The generated Jacobians (``jac_x``, ``jac_p``, ``out_jac_x``, ``out_jac_p``, evaluated by the
+   core from the generated C) match central differences of the generated ``rhs`` and ``outputs``.
+"""
+
+import numpy as np
+import pytest
+from shockheat import Scenario, simulate
+from shockheat.engine import load_core_model
+from shockheat.model import QuarterCar, effect_by_name, registered_effects
+from shockheat.road import HarmonicRoad
+
+EFFECTS = sorted(registered_effects())
+VEHICLE = "zastava1100-consistent"
+RNG = np.random.default_rng(11)
+
+
+def _scenario(effects=(), method="cvodes", **parameters):
+    return Scenario(vehicle=VEHICLE, speed=10.0, duration=2.0, effects=effects, method=method, fixed_step=5e-4,
+                    rtol=1e-10, atol=1e-12, road=HarmonicRoad([0.3, 1.1], [0.004, 0.001], [0.0, 1.0]),
+                    parameters={"sigma_dz": 0.004, **parameters})  # fmt: skip
+
+
+def _off_values(name):
+    off = {q.name: q.off for q in effect_by_name(name).parameters if q.off is not None}
+    assert off, f"effect {name} declares no parameter with an 'off' value; the base model cannot nest in it"
+    return off
+
+
+def test_the_shipped_effects_are_registered():
+    assert {"coulomb_friction", "tyre_damping", "damper_temperature"} <= set(EFFECTS)
+
+
+@pytest.mark.parametrize("name", EFFECTS)
+def test_off_values_recover_the_base_model(name):
+    base = simulate(_scenario(method="rk4"))
+    extended = simulate(_scenario((name,), method="rk4", **_off_values(name)))
+    for channel, values in base.channels.items():
+        np.testing.assert_allclose(extended[channel], values, rtol=1e-12, atol=1e-15, err_msg=channel)
+
+
+@pytest.mark.parametrize("name", EFFECTS)
+def test_energy_balance_closes_through_the_core(name):
+    r = simulate(_scenario((name,)))
+    balance = r["A"] + r["A_other"] + r["E"] - r["E"][0]
+    scale = max(np.max(np.abs(r["W_road"])), np.max(np.abs(r["E"] - r["E"][0])))
+    assert scale > 0 and r["A"][-1] > 0  # the drive does work, the damper dissipates
+    np.testing.assert_allclose(r["W_road"], balance, rtol=0, atol=1e-7 * scale)
+
+
+@pytest.mark.parametrize("name", EFFECTS)
+def test_generated_jacobians_match_finite_differences(name):
+    model = QuarterCar("free_radius", "tanh", (effect_by_name(name),))
+    handle = load_core_model(model)
+    p0 = _scenario((name,)).parameter_vector(model)
+    for _ in range(3):
+        x = model.rest_point(p0) + np.r_[RNG.normal(0, 0.005, 2), RNG.normal(0, 0.3, 2), RNG.normal(0, 5, 3),
+                                        RNG.normal(0, 5, len(model.states) - 7)]  # fmt: skip
+        u = RNG.normal(0, [0.003, 0.1])
+        p = p0 * RNG.uniform(0.9, 1.1, p0.size)
+        for f, jx, jp in (("rhs", "jac_x", "jac_p"), ("outputs", "out_jac_x", "out_jac_p")):
+            for jac, point, where in ((jx, x, "x"), (jp, p, "p")):
+                J = np.asarray(handle.evaluate(jac, 0.0, x, u, p))
+                fd = np.empty_like(J)
+                for k in range(point.size):
+                    h = 1e-6 * max(abs(point[k]), 1e-3)
+                    hi, lo = point.copy(), point.copy()
+                    hi[k] += h
+                    lo[k] -= h
+                    args = {"x": (hi, lo)} if where == "x" else {"p": (hi, lo)}
+                    xs = args.get("x", (x, x))
+                    ps = args.get("p", (p, p))
+                    fd[:, k] = (np.asarray(handle.evaluate(f, 0.0, xs[0], u, ps[0])).ravel()
+                                - np.asarray(handle.evaluate(f, 0.0, xs[1], u, ps[1])).ravel()) / (2 * h)  # fmt: skip
+                scale = np.max(np.abs(J), axis=1, keepdims=True) + 1e-12
+                np.testing.assert_array_less(np.abs(J - fd) / scale, 1e-5, err_msg=f"{name}: {jac}")
