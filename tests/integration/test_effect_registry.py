@@ -53,7 +53,9 @@ def test_a_registered_custom_effect_runs_end_to_end(gas_preload):
 
 
 def test_an_unknown_effect_name_names_the_known_ones_and_the_nearest():
-    with pytest.raises(InputError, match=r"unknown effect 'coulomb_frictoin' \(did you mean 'coulomb_friction'\?\)") as err:
+    with pytest.raises(
+        InputError, match=r"unknown effect 'coulomb_frictoin' \(did you mean 'coulomb_friction'\?\)"
+    ) as err:
         effect_by_name("coulomb_frictoin")
     assert "damper_temperature" in str(err.value) and "tyre_damping" in str(err.value)
 

@@ -28,8 +28,8 @@ RTOL = 1e-4
 #: of a parameter of small influence (k6, the cubic c2, ...), so its step grows as
 #: STEP / sqrt(influence), up to MAX_STEP: such a parameter acts nearly linearly, and the
 #: remaining truncation scales with the influence too.
-STEP = 3e-3
-MAX_STEP = 0.3
+STEP = 1e-3
+MAX_STEP = 0.1
 #: Magnitudes of parameters that are 0 in a set (perturbation STEP * magnitude): a velocity-
 #: independent damper force of 10 N, a quadratic damping of 1000 N/(m/s)^2 (30 % of the
 #: linear one at 1 m/s).

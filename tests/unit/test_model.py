@@ -136,4 +136,7 @@ def test_content_hash_distinguishes_equations():
     assert content_hash(QuarterCar()) == content_hash(QuarterCar())
     hashes = {content_hash(QuarterCar(t, s)) for t in ("equilibrium", "free_radius") for s in ("tanh", "maclaurin3")}
     assert len(hashes) == 4
-    assert identifier(QuarterCar(effects=(TyreDamping(),))) == f"qc_{content_hash(QuarterCar(effects=(TyreDamping(),)))[:16]}"
+    assert (
+        identifier(QuarterCar(effects=(TyreDamping(),)))
+        == f"qc_{content_hash(QuarterCar(effects=(TyreDamping(),)))[:16]}"
+    )

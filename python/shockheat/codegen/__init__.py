@@ -8,7 +8,15 @@ compiled once into a cache named by its content hash (:mod:`.cache`).
 
 from .c_writer import generate_source, manifest_source, write_sources
 from .cache import c_compiler, cache_directory, compile_model
-from .contract import FUNCTION_NAMES, content_hash, contract_functions, identifier, is_base_structure, manifest, manifest_json
+from .contract import (
+    FUNCTION_NAMES,
+    content_hash,
+    contract_functions,
+    identifier,
+    is_base_structure,
+    manifest,
+    manifest_json,
+)
 
 __all__ = [
     "FUNCTION_NAMES", "c_compiler", "cache_directory", "compile_model", "content_hash", "contract_functions",

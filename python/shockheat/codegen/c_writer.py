@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 
 from ..model import QuarterCar
 from .contract import contract_functions, identifier, manifest_json
 
-CODEGEN_OPTIONS = {"casadi_real": "double", "casadi_int": "long long int", "with_header": False}
+CODEGEN_OPTIONS: dict[str, Any] = {"casadi_real": "double", "casadi_int": "long long int", "with_header": False}
 
 
 def _c_string_literal(text: str) -> str:
@@ -33,7 +34,7 @@ def manifest_source(model: QuarterCar) -> str:
 
 
 def _code_generator(model: QuarterCar, with_header: bool) -> ca.CodeGenerator:
-    options = dict(CODEGEN_OPTIONS, with_header=with_header)
+    options: dict[str, Any] = dict(CODEGEN_OPTIONS, with_header=with_header)
     m = identifier(model)
     cg = ca.CodeGenerator(f"{m}.c", options)
     for f in contract_functions(model, m).values():

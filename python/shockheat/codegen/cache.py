@@ -19,7 +19,10 @@ from .contract import content_hash, identifier
 
 def cache_directory() -> Path:
     """Where run-time compiled models live: ``$SHOCKHEAT_CACHE`` or ``~/.cache/shockheat/models``."""
-    root = os.environ.get("SHOCKHEAT_CACHE") or Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "shockheat"
+    root = (
+        os.environ.get("SHOCKHEAT_CACHE")
+        or Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "shockheat"
+    )
     return Path(root) / "models"
 
 

@@ -18,6 +18,9 @@ import casadi as ca
 from ..model import QuarterCar
 from ..model.elements import CubicSpring, CubicTyre, DemicBelingardiDamper
 
+#: The CasADi version the code is generated with (part of the model's identity).
+CASADI_VERSION: str = getattr(ca, "__version__", "unknown")
+
 #: Names of the generated functions, in the order of the contract.
 FUNCTION_NAMES = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
 
@@ -46,7 +49,7 @@ def content_hash(model: QuarterCar) -> str:
     """SHA-256 of the model's equations (the serialised contract functions) and CasADi version."""
     cached: str | None = getattr(model, "_content_hash", None)
     if cached is None:
-        digest = hashlib.sha256(ca.__version__.encode())
+        digest = hashlib.sha256(CASADI_VERSION.encode())
         for f in contract_functions(model).values():
             digest.update(f.serialize().encode())
         cached = digest.hexdigest()
@@ -76,7 +79,7 @@ def manifest(model: QuarterCar) -> dict[str, Any]:
     return {
         "name": identifier(model),
         "hash": content_hash(model),
-        "casadi_version": ca.__version__,
+        "casadi_version": CASADI_VERSION,
         "tyre_reference": model.tyre_reference,
         "damper_shape": model.damper_shape,
         "elements": [e.key() for e in model.elements],

@@ -24,8 +24,12 @@ class Observable:
 
 #: The measurable channels, in the order an estimation problem lists them.
 OBSERVABLES: tuple[Observable, ...] = (
-    Observable("a1", "m/s^2", 0.15, "accelerometer on the wheel carrier (unsprung mass); noise of a road-load MEMS sensor"),
-    Observable("a2", "m/s^2", 0.03, "accelerometer on the body above the damper (sprung mass); noise of a seismic sensor"),
+    Observable(
+        "a1", "m/s^2", 0.15, "accelerometer on the wheel carrier (unsprung mass); noise of a road-load MEMS sensor"
+    ),
+    Observable(
+        "a2", "m/s^2", 0.03, "accelerometer on the body above the damper (sprung mass); noise of a seismic sensor"
+    ),
     Observable("dz", "m", 1e-4, "displacement transducer (LVDT / draw-wire) across the damper; 0.1 mm resolution"),
     Observable("dv", "m/s", 5e-3, "relative velocity across the damper, differentiated from dz; assumed"),
     Observable("F_sh", "N", 4.0, "load cell in the damper's top mount; 4 N noise"),

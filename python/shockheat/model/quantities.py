@@ -28,8 +28,13 @@ class Quantity:
         """The channel label ``name [unit]`` used in results and files."""
         return f"{self.name} [{self.unit}]"
 
-    def as_dict(self) -> dict:
-        out = {"name": self.name, "unit": self.unit, "description": self.description, "default": self.default}
+    def as_dict(self) -> dict[str, str | float]:
+        out: dict[str, str | float] = {
+            "name": self.name,
+            "unit": self.unit,
+            "description": self.description,
+            "default": self.default,
+        }
         if math.isfinite(self.lower):
             out["lower"] = self.lower
         if math.isfinite(self.upper):

@@ -59,7 +59,7 @@ class RestPointFunctions:
         for _ in range(max_iterations):
             r, J = self.residual(q, p)
             step = np.linalg.solve(np.asarray(J, dtype=float), -np.asarray(r, dtype=float).ravel())
-            q = q + step
+            q = np.asarray(q + step, dtype=float)
             if np.max(np.abs(step)) < tol:
                 return q
         raise RuntimeError(f"no rest point found in {max_iterations} Newton steps (last step {step} m)")

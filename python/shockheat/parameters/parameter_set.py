@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES
 from .degradation import DegradationFactors
@@ -117,7 +116,7 @@ class ParameterSet:
         )  # fmt: skip
 
     # ---------------------------------------------------------------- deriving
-    def replace(self, **changes) -> ParameterSet:
+    def replace(self, **changes: Any) -> ParameterSet:
         """A copy with fields (or, for names in :data:`FILE_VALUES`, values) replaced."""
         values = dict(self.values)
         for key in [k for k in changes if k in FILE_VALUES]:

@@ -101,7 +101,9 @@ class Scenario:
             values.update(table)
         unknown = sorted(set(self.parameters) - set(values))
         if unknown:
-            raise ParameterError(f"unknown parameters {unknown}; this model has {model.parameter_names}", key=unknown[0])
+            raise ParameterError(
+                f"unknown parameters {unknown}; this model has {model.parameter_names}", key=unknown[0]
+            )
         for name, value in self.parameters.items():
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ParameterError(f"parameter {name} must be a finite number, got {value!r}", key=name)

@@ -1,6 +1,12 @@
-"""Effects the paper's base model lacks, and the open registry they are found in by name."""
+"""Effects the paper's base model lacks, and the open registry they are found in by name.
+
+The shipped effects register themselves (``@register_effect``) when their modules are imported
+here.
+"""
 
 from .base import Effect, ModelContext
+from .coulomb_friction import CoulombFriction
+from .damper_temperature import DamperTemperature
 from .registry import (
     ENTRY_POINT_GROUP,
     effect_by_name,
@@ -9,11 +15,7 @@ from .registry import (
     registered_effects,
     unregister_effect,
 )
-
-# The shipped effects register themselves on import.
-from .coulomb_friction import CoulombFriction  # noqa: E402  (after the registry)
-from .damper_temperature import DamperTemperature  # noqa: E402
-from .tyre_damping import TyreDamping  # noqa: E402
+from .tyre_damping import TyreDamping
 
 __all__ = [
     "ENTRY_POINT_GROUP", "CoulombFriction", "DamperTemperature", "Effect", "ModelContext", "TyreDamping",

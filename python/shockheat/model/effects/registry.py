@@ -39,7 +39,9 @@ def register_effect(cls: E) -> E:
         raise ValueError(f"effect class {cls.__qualname__} must set a name of its own")
     known = _registry.get(cls.name)
     if known is not None and known is not cls:
-        raise ValueError(f"an effect named {cls.name!r} is registered already ({known.__module__}.{known.__qualname__})")
+        raise ValueError(
+            f"an effect named {cls.name!r} is registered already ({known.__module__}.{known.__qualname__})"
+        )
     _registry[cls.name] = cls
     return cls
 
