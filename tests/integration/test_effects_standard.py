@@ -81,3 +81,14 @@ def test_generated_jacobians_match_finite_differences(name):
                                 - np.asarray(handle.evaluate(f, 0.0, xs[1], u, ps[1])).ravel()) / (2 * h)  # fmt: skip
                 scale = np.max(np.abs(J), axis=1, keepdims=True) + 1e-12
                 np.testing.assert_array_less(np.abs(J - fd) / scale, 1e-5, err_msg=f"{name}: {jac}")
+
+
+def test_the_damper_heat_balance_closes():
+    # DamperTemperature: the damper's work A is heat, stored (C_th (T_sh - T_sh(0))) or given
+    # to the air (the integral of P_cool). The integral is the trapezoid rule on the 10 ms
+    # output grid (error ~ dt^2/12 of the second derivative of the slowly varying P_cool).
+    r = simulate(_scenario(("damper_temperature",), C_th=300.0, h_conv=200.0, T_amb=300.0))
+    stored = r.parameters["C_th"] * (r["T_sh"] - r["T_sh"][0])
+    cooled = np.concatenate([[0.0], np.cumsum(np.diff(r.t) * (r["P_cool"][1:] + r["P_cool"][:-1]) / 2)])
+    assert r["A"][-1] > 0 and np.max(np.abs(cooled)) > 0
+    np.testing.assert_allclose(stored + cooled, r["A"], rtol=0, atol=1e-3 * r["A"][-1])
