@@ -4,7 +4,7 @@ import casadi as ca
 import numpy as np
 import pytest
 from shockheat.codegen import content_hash, identifier
-from shockheat.model import CoulombFriction, DamperTemperature, QuarterCar, TyreDamping, elements
+from shockheat.model import CoulombFriction, DamperTemperature, Element, Quantity, QuarterCar, TyreDamping, elements
 from shockheat.parameters import load_parameter_set
 
 RNG = np.random.default_rng(1)
@@ -140,3 +140,34 @@ def test_content_hash_distinguishes_equations():
         identifier(QuarterCar(effects=(TyreDamping(),)))
         == f"qc_{content_hash(QuarterCar(effects=(TyreDamping(),)))[:16]}"
     )
+
+
+class ViscousDamper(Element):
+    """A linear damper ``F = c_d * dv`` [N], c_d [N s/m]: a swapped element for the tests."""
+
+    parameters = (Quantity("c_d", "N*s/m", "linear damping", 1500.0, 0.0, 1e5),)
+
+    def force(self, ctx):
+        return ctx.p["c_d"] * ctx.kinematics["dv"]
+
+
+def test_a_swapped_damper_changes_the_law_and_the_parameters_only():
+    model = QuarterCar("free_radius", damper=ViscousDamper())
+    assert model.parameter_names == ["m1", "m2", "c1", "c2", "c_d", "c3", "c4", "c5", "g"]
+    s = model.symbolic()
+    F_sh = ca.Function("F", [s.x, s.u, s.p], [s.output("F_sh")])
+    x = np.r_[0.001, 0.003, -0.2, 0.1, 0, 0, 0]
+    p = model.default_parameters()
+    assert float(F_sh(x, [0, 0], p)) == pytest.approx(1500.0 * (0.1 - -0.2), rel=1e-14)  # c_d * dv
+    assert identifier(model) != identifier(QuarterCar("free_radius"))
+    np.testing.assert_allclose(model.rest_point(p)[:2], 0.0, atol=1e-15)  # no force at rest: rest at 0
+
+
+def test_observables_are_outputs_with_a_sensor_noise():
+    # The channel list and noise levels are the documented sensor choices (observables.py).
+    base, thermal = QuarterCar(), QuarterCar(effects=(DamperTemperature(),))
+    names = [o.name for o in base.observables]
+    assert set(names) <= set(base.output_names) and "T_sh" not in names
+    sigma = {o.name: o.sigma for o in thermal.observables}
+    assert sigma["a1"] == 0.15 and sigma["a2"] == 0.03 and sigma["dz"] == 1e-4
+    assert sigma["F_sh"] == 4.0 and sigma["T_sh"] == 0.2

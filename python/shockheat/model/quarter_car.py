@@ -21,6 +21,7 @@ import numpy as np
 
 from .effects import Effect, ModelContext
 from .elements import CubicSpring, CubicTyre, DemicBelingardiDamper, Element, ElementContext
+from .observables import Observable, observables_of
 from .quantities import Quantity
 from .rest_point import RestPointFunctions
 from .symbolic import SymbolicModel
@@ -133,6 +134,11 @@ class QuarterCar:
     @property
     def output_names(self) -> list[str]:
         return [q.name for q in self.outputs]
+
+    @property
+    def observables(self) -> tuple[Observable, ...]:
+        """The measurable channels among this model's outputs, with their sensor noise."""
+        return observables_of(self.output_names)
 
     def default_parameters(self) -> np.ndarray:
         """Default parameter vector (paper Table 1 and the effects' defaults), SI."""
