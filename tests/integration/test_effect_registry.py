@@ -1,7 +1,7 @@
 """The effects extension point: a custom effect end to end, entry points, ``[effects.NAME]``
 tables in parameter files, and the errors for names that do not exist."""
 
-from importlib import metadata
+from importlib import metadata, resources
 from pathlib import Path
 
 import casadi as ca
@@ -13,9 +13,9 @@ from shockheat.errors import InputError, ParameterError
 from shockheat.model import Effect, ModelContext, Quantity, effect_by_name, register_effect
 from shockheat.model.effects import registry, unregister_effect
 from shockheat.parameters import ParameterSet, catalog, load_parameter_set
-from shockheat.road import FlatRoad
+from shockheat.road import FlatRoad, HarmonicRoad
 
-SHIPPED = Path(load_parameter_set.__code__.co_filename).parent / "sets"
+SHIPPED = Path(str(resources.files("shockheat.parameters") / "sets"))
 
 
 class GasPreload(Effect):
@@ -50,6 +50,12 @@ def test_a_registered_custom_effect_runs_end_to_end(gas_preload):
     np.testing.assert_allclose(r["dz"], dz_rest, rtol=1e-9)
     assert r["F_gas"][0] == 150.0 and r.unit("F_gas") == "N"
     np.testing.assert_allclose(r["v2"], 0.0, atol=1e-12)  # at rest it stays at rest
+    # Driven, the energy the preload stores (F_gas * dz) closes the balance W_road = A + A_other + E - E(0).
+    driven = simulate(Scenario(vehicle="zastava1100-consistent", road=HarmonicRoad([0.2], [0.01], [0.0]),
+                               duration=2.0, rtol=1e-10, atol=1e-12, effects=("test_gas_preload",),
+                               parameters={"sigma_dz": 0.004, "F_gas": 150.0}))  # fmt: skip
+    balance = driven["A"] + driven["A_other"] + driven["E"] - driven["E"][0]
+    np.testing.assert_allclose(driven["W_road"], balance, rtol=0, atol=1e-7 * np.max(np.abs(driven["E"])))
 
 
 def test_an_unknown_effect_name_names_the_known_ones_and_the_nearest():
