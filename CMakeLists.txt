@@ -14,59 +14,23 @@ find_package(SUNDIALS CONFIG REQUIRED COMPONENTS cvodes nvecserial sunmatrixdens
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # ---- built-in models: generated C code compiled into the extension -----------------------------
-# The generator is run by file path with the build's Python at configure time (the list of
-# generated files must be known to CMake); it is re-run when the generator or the model package
-# changes. Layout of its output: cpp/README.md, "Built-in models".
-set(_real_generator "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/model/_generate_builtin.py")
-set(_toy_generator "${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/toy_model_generator.py")
-if(EXISTS "${_real_generator}")
-  set(_default_generator "${_real_generator}")
-else()
-  set(_default_generator "${_toy_generator}")
-endif()
-set(SHOCKHEAT_MODEL_GENERATOR "${_default_generator}" CACHE FILEPATH
-    "Python script writing the built-in models (run as: python SCRIPT --out DIR)")
-option(SHOCKHEAT_WITH_TOY_MODELS
-       "Also compile the toy models of cpp/tests/toy_model_generator.py in (test fixtures)" ON)
-
-function(shockheat_generate script out_dir)
-  message(STATUS "shockheat: generating models with ${script}")
-  execute_process(
-    COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python"
-            "${Python_EXECUTABLE}" "${script}" --out "${out_dir}" ${ARGN}
-    RESULT_VARIABLE _rc)
-  if(NOT _rc EQUAL 0)
-    message(FATAL_ERROR "model generator ${script} failed (${_rc})")
-  endif()
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${script}")
-endfunction()
-
+# The generator runs by file path with the build's Python at configure time (CMake must know the
+# generated file names) and again when the model package changes. Output layout: cpp/README.md.
+set(SHOCKHEAT_MODEL_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/model/_generate_builtin.py"
+    CACHE FILEPATH "Python script writing the built-in models (run as: python SCRIPT --out DIR)")
 set(_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
 file(REMOVE_RECURSE "${_gen_dir}")
-shockheat_generate("${SHOCKHEAT_MODEL_GENERATOR}" "${_gen_dir}")
-include("${_gen_dir}/sources.cmake")  # sets SHOCKHEAT_BUILTIN_SOURCES (names relative to the dir)
-set(_model_sources "${_gen_dir}/builtin_models.cpp")
-foreach(_src IN LISTS SHOCKHEAT_BUILTIN_SOURCES)
-  list(APPEND _model_sources "${_gen_dir}/${_src}")
-endforeach()
-set(_model_include_dirs "${_gen_dir}")
-file(GLOB _model_py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/model/*.py")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_model_py})
-
-set(_toy_table OFF)
-if(SHOCKHEAT_WITH_TOY_MODELS AND NOT SHOCKHEAT_MODEL_GENERATOR STREQUAL _toy_generator)
-  set(_toy_dir "${CMAKE_CURRENT_BINARY_DIR}/generated_toy")
-  file(REMOVE_RECURSE "${_toy_dir}")
-  shockheat_generate("${_toy_generator}" "${_toy_dir}" --table toy)
-  set(SHOCKHEAT_BUILTIN_SOURCES "")
-  include("${_toy_dir}/sources.cmake")
-  list(APPEND _model_sources "${_toy_dir}/toy_models.cpp")
-  foreach(_src IN LISTS SHOCKHEAT_BUILTIN_SOURCES)
-    list(APPEND _model_sources "${_toy_dir}/${_src}")
-  endforeach()
-  list(APPEND _model_include_dirs "${_toy_dir}")
-  set(_toy_table ON)
+execute_process(
+  COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python"
+          "${Python_EXECUTABLE}" "${SHOCKHEAT_MODEL_GENERATOR}" --out "${_gen_dir}"
+  RESULT_VARIABLE _rc)
+if(NOT _rc EQUAL 0)
+  message(FATAL_ERROR "model generator ${SHOCKHEAT_MODEL_GENERATOR} failed (${_rc})")
 endif()
+include("${_gen_dir}/sources.cmake")  # sets SHOCKHEAT_BUILTIN_SOURCES (names relative to the dir)
+list(TRANSFORM SHOCKHEAT_BUILTIN_SOURCES PREPEND "${_gen_dir}/")
+file(GLOB_RECURSE _model_py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/*.py")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SHOCKHEAT_MODEL_GENERATOR}" ${_model_py})
 
 # ---- the extension ---------------------------------------------------------------------------
 python_add_library(_core MODULE WITH_SOABI
@@ -79,11 +43,8 @@ python_add_library(_core MODULE WITH_SOABI
   cpp/src/rk4_integrator.cpp
   cpp/src/road_table.cpp
   cpp/src/simulation.cpp
-  ${_model_sources})
-target_include_directories(_core PRIVATE cpp/include ${_model_include_dirs})
-if(_toy_table)
-  target_compile_definitions(_core PRIVATE SHOCKHEAT_WITH_TOY_TABLE)
-endif()
+  "${_gen_dir}/builtin_models.cpp" ${SHOCKHEAT_BUILTIN_SOURCES})
+target_include_directories(_core PRIVATE cpp/include "${_gen_dir}")
 # Generated C: keep its symbols out of the module's dynamic symbol table (no clash with a
 # run-time library of the same model) and build it as CasADi expects (no fast-math).
 set_target_properties(_core PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden

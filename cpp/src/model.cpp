@@ -135,16 +135,8 @@ struct BuiltinTable {
 const BuiltinTable& builtin_table() {
   static const BuiltinTable table = [] {
     BuiltinTable t;
-    auto add = [&t](const std::vector<BuiltinSymbol>& symbols,
-                    const std::vector<std::string>& names) {
-      for (const auto& s : symbols) t.symbols.emplace(s.name, s.address);
-      for (const auto& n : names)
-        if (std::find(t.names.begin(), t.names.end(), n) == t.names.end()) t.names.push_back(n);
-    };
-    add(builtin_symbols(), builtin_model_names());
-#ifdef SHOCKHEAT_WITH_TOY_TABLE
-    add(toy_symbols(), toy_model_names());
-#endif
+    for (const auto& s : builtin_symbols()) t.symbols.emplace(s.name, s.address);
+    t.names = builtin_model_names();
     return t;
   }();
   return table;

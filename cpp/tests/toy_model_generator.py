@@ -1,11 +1,9 @@
 #!/usr/bin/env python3
-"""Toy model generator for the C++ core: the contract of ``cpp/README.md``, no physics of the paper.
+"""Toy models for the tests of the C++ core: the contract of ``cpp/README.md``, no physics of the paper.
 
-It writes the same layout as the real generator (``python/shockheat/model/_generate_builtin.py``)::
-
-    OUT/{m}.c, OUT/{m}.h        CasADi code of the seven functions + ``{m}_manifest()``, per model
-    OUT/builtin_models.cpp      the symbol table compiled into ``shockheat._core``
-    OUT/sources.cmake           ``set(SHOCKHEAT_BUILTIN_SOURCES {m}.c ...)`` (names relative to OUT)
+The toy models are test fixtures, never part of the product extension: the tests generate their C
+code here, compile it into one shared object with the system C compiler (the flags of the run-time
+path of models with effects) and load each model with ``shockheat._core.load_model(path, name)``.
 
 Models (SI units):
 
@@ -19,9 +17,8 @@ Models (SI units):
     damping ``c_s`` engage, a true discontinuity of the force (c_s dv jumps), ``ng = 1``,
     g = dz - gap. x = [z, v], p = [m, k, c, k_s, c_s, gap], y = [F_stop (N), dz (m)].
 
-Usage: ``python toy_model_generator.py --out DIR [--table builtin|toy]``. With ``--table toy`` the
-table file is ``toy_models.cpp`` and defines ``toy_symbols()`` / ``toy_model_names()`` instead, so
-the toy models can be compiled into the extension beside the real ones (test fixtures).
+Usage: ``python toy_model_generator.py --out DIR`` writes ``DIR/{m}.c``, ``DIR/{m}.h`` per model and
+``DIR/libtoy_models.so``, and prints the library's path.
 """
 
 from __future__ import annotations
@@ -29,33 +26,39 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import os
 import pathlib
+import shutil
+import subprocess
+from typing import Any
 
 import casadi as ca
+
+Manifest = dict[str, Any]  # the manifest of cpp/README.md, before the generator adds hash and inputs
 
 FUNCTIONS = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
 
 
-def _functions(m: str, t: ca.SX, x: ca.SX, u: ca.SX, p: ca.SX, xdot, y, g) -> list[ca.Function]:
-    xdot = ca.densify(ca.vertcat(*xdot))
-    y = ca.densify(ca.vertcat(*y))
-    g = ca.densify(ca.vertcat(*g)) if g else ca.SX(0, 1)
-    exprs = {
-        "rhs": xdot,
-        "jac_x": ca.densify(ca.jacobian(xdot, x)),
-        "jac_p": ca.densify(ca.jacobian(xdot, p)),
-        "outputs": y,
-        "out_jac_x": ca.densify(ca.jacobian(y, x)),
-        "out_jac_p": ca.densify(ca.jacobian(y, p)),
-        "switches": g,
+def _functions(
+    m: str, t: ca.SX, x: ca.SX, u: ca.SX, p: ca.SX, xdot: list[ca.SX], y: list[ca.SX], g: list[ca.SX]
+) -> list[ca.Function]:
+    f_x = ca.densify(ca.vertcat(*xdot))
+    f_y = ca.densify(ca.vertcat(*y))
+    f_g = ca.densify(ca.vertcat(*g)) if g else ca.SX(0, 1)
+    exprs: dict[str, ca.SX] = {
+        "rhs": f_x,
+        "jac_x": ca.densify(ca.jacobian(f_x, x)),
+        "jac_p": ca.densify(ca.jacobian(f_x, p)),
+        "outputs": f_y,
+        "out_jac_x": ca.densify(ca.jacobian(f_y, x)),
+        "out_jac_p": ca.densify(ca.jacobian(f_y, p)),
+        "switches": f_g,
     }
     names_in = ["t", "x", "u", "p"]
-    return [
-        ca.Function(f"{m}_{f}", [t, x, u, p], [exprs[f]], names_in, [f"{f}_out"]) for f in FUNCTIONS
-    ]
+    return [ca.Function(f"{m}_{f}", [t, x, u, p], [exprs[f]], names_in, [f"{f}_out"]) for f in FUNCTIONS]
 
 
-def toy_oscillator() -> tuple[list[ca.Function], dict]:
+def toy_oscillator() -> tuple[list[ca.Function], Manifest]:
     m = "toy_oscillator"
     t, x, u, p = ca.SX.sym("t"), ca.SX.sym("x", 3), ca.SX.sym("u", 2), ca.SX.sym("p", 3)
     mass, k, c = p[0], p[1], p[2]
@@ -86,7 +89,7 @@ def toy_oscillator() -> tuple[list[ca.Function], dict]:
     return _functions(m, t, x, u, p, xdot, y, []), manifest
 
 
-def toy_stop() -> tuple[list[ca.Function], dict]:
+def toy_stop() -> tuple[list[ca.Function], Manifest]:
     m = "toy_stop"
     t, x, u, p = ca.SX.sym("t"), ca.SX.sym("x", 2), ca.SX.sym("u", 2), ca.SX.sym("p", 6)
     mass, k, c, k_s, c_s, gap = (p[i] for i in range(6))
@@ -122,11 +125,9 @@ def _c_string(text: str) -> str:
     return json.dumps(text)
 
 
-def write_model(out: pathlib.Path, functions: list[ca.Function], manifest: dict) -> str:
-    m = manifest["name"]
-    cg = ca.CodeGenerator(
-        f"{m}.c", {"with_header": True, "casadi_real": "double", "casadi_int": "long long int"}
-    )
+def write_model(out: pathlib.Path, functions: list[ca.Function], manifest: Manifest) -> str:
+    m: str = manifest["name"]
+    cg = ca.CodeGenerator(f"{m}.c", {"with_header": True, "casadi_real": "double", "casadi_int": "long long int"})
     for f in functions:
         cg.add(f)
     cg.generate(str(out) + "/")
@@ -135,7 +136,7 @@ def write_model(out: pathlib.Path, functions: list[ca.Function], manifest: dict)
     full = {
         "name": m,
         "hash": hashlib.sha256(source.encode()).hexdigest(),
-        "casadi_version": ca.__version__,
+        "casadi_version": str(ca.CasadiMeta.version()),
         "states": manifest["states"],
         "inputs": [{"name": "zr", "unit": "m"}, {"name": "zr_dot", "unit": "m/s"}],
         "parameters": manifest["parameters"],
@@ -144,55 +145,42 @@ def write_model(out: pathlib.Path, functions: list[ca.Function], manifest: dict)
     }
     text = json.dumps(full, ensure_ascii=True, separators=(",", ":"))
     c_file.write_text(
-        source
-        + f"\nCASADI_SYMBOL_EXPORT const char* {m}_manifest(void) {{\n"
-        + f"  return {_c_string(text)};\n}}\n"
+        source + f"\nCASADI_SYMBOL_EXPORT const char* {m}_manifest(void) {{\n" + f"  return {_c_string(text)};\n}}\n"
     )
     h_file.write_text(
         h_file.read_text()
-        + "#ifdef __cplusplus\nextern \"C\" {\n#endif\n"
+        + '#ifdef __cplusplus\nextern "C" {\n#endif\n'
         + f"const char* {m}_manifest(void);\n"
         + "#ifdef __cplusplus\n}\n#endif\n"
     )
     return m
 
 
-def write_table(out: pathlib.Path, names: list[str], table: str) -> None:
-    lines = [
-        "// Generated by cpp/tests/toy_model_generator.py: do not edit.",
-        '#include "shockheat/builtin_models.hpp"',
-        "",
-    ]
-    lines += [f'#include "{m}.h"' for m in names]
-    lines += ["", "namespace shockheat {", ""]
-    lines += [f"const std::vector<BuiltinSymbol>& {table}_symbols() {{"]
-    lines += ["  static const std::vector<BuiltinSymbol> table = {"]
-    for m in names:
-        for f in FUNCTIONS:
-            for suffix in ("", "_work", "_sparsity_in", "_sparsity_out", "_n_in", "_n_out"):
-                s = f"{m}_{f}{suffix}"
-                lines.append(f'      {{"{s}", reinterpret_cast<void*>(&{s})}},')
-        s = f"{m}_manifest"
-        lines.append(f'      {{"{s}", reinterpret_cast<void*>(&{s})}},')
-    lines += ["  };", "  return table;", "}", ""]
-    lines += [f"const std::vector<std::string>& {table}_model_names() {{"]
-    quoted = ", ".join(f'"{m}"' for m in names)
-    lines += [f"  static const std::vector<std::string> names = {{{quoted}}};"]
-    lines += ["  return names;", "}", "", "}  // namespace shockheat", ""]
-    (out / f"{table}_models.cpp").write_text("\n".join(lines))
+def c_compiler() -> str:
+    """The system C compiler: ``$CC``, else ``cc``, ``gcc`` or ``clang``, whichever is found."""
+    for candidate in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if candidate and shutil.which(candidate):
+            return candidate
+    raise RuntimeError("no C compiler found (set CC, or install gcc) to compile the toy models")
+
+
+def build_library(out: pathlib.Path) -> pathlib.Path:
+    """Generate every toy model's C code into ``out`` and compile it into ``out/libtoy_models.so``
+    (``-O2 -fPIC -shared``, as for a run-time model); returns the library's path."""
+    out.mkdir(parents=True, exist_ok=True)
+    sources = [out / f"{write_model(out, *model())}.c" for model in MODELS]
+    library = out / "libtoy_models.so"
+    command = [c_compiler(), "-O2", "-fPIC", "-shared", "-o", str(library), *map(str, sources), "-lm"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"compiling the toy models failed ({' '.join(command)}):\n{done.stderr[-4000:]}")
+    return library
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument("--out", required=True, type=pathlib.Path)
-    parser.add_argument("--table", default="builtin", choices=("builtin", "toy"))
-    args = parser.parse_args()
-    out: pathlib.Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    names = [write_model(out, *model()) for model in MODELS]
-    write_table(out, names, args.table)
-    sources = " ".join(f"{m}.c" for m in names)
-    (out / "sources.cmake").write_text(f"set(SHOCKHEAT_BUILTIN_SOURCES {sources})\n")
+    print(build_library(parser.parse_args().out))
 
 
 if __name__ == "__main__":

@@ -1,13 +1,12 @@
 """The C++ core (shockheat._core) against the contract of cpp/README.md, on the toy models of
-cpp/tests/toy_model_generator.py only (no physics of the paper here)."""
+cpp/tests/toy_model_generator.py only (no physics of the paper here). The toy models are compiled
+at test time and loaded like a run-time model; the product extension holds none of them."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import pathlib
-import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -19,18 +18,27 @@ P_OSC = [250.0, 20000.0, 1500.0]  # m [kg], k [N/m], c [N s/m]
 P_STOP = [250.0, 20000.0, 500.0, 2.0e5, 3000.0, 0.004]  # m, k, c, k_s, c_s, gap
 
 
+def _toy_generator():
+    spec = importlib.util.spec_from_file_location("toy_model_generator", TOY_GENERATOR)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+toy = _toy_generator()
+TOY_MODEL_NAMES = [model()[1]["name"] for model in toy.MODELS]
+
+
 @pytest.fixture(scope="session")
 def toy_library(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
-    """The toy models generated and compiled at run time, as codegen.py will do for effects."""
-    out = tmp_path_factory.mktemp("toy_models")
-    subprocess.run([sys.executable, str(TOY_GENERATOR), "--out", str(out)], check=True)
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler")
-    lib = out / "libtoy_models.so"
-    sources = [str(out / "toy_oscillator.c"), str(out / "toy_stop.c")]
-    subprocess.run([cc, "-O2", "-fPIC", "-shared", *sources, "-o", str(lib)], check=True)
-    return lib
+    """The toy models generated and compiled once per session into a temporary directory."""
+    try:
+        return toy.build_library(tmp_path_factory.mktemp("toy_models"))
+    except RuntimeError as err:
+        if "no C compiler" in str(err):
+            pytest.skip(str(err))
+        raise
 
 
 @pytest.fixture(scope="session")
@@ -90,17 +98,11 @@ def test_evaluate_is_column_major_contract(osc: _core.Model) -> None:
     assert osc.evaluate("switches", 0.0, x, u, P_OSC).shape == (0, 1)
 
 
-def test_dlopen_and_builtin_paths_agree(osc: _core.Model) -> None:
-    if "toy_oscillator" not in _core.builtin_model_names():
-        pytest.skip("toy models not compiled in (SHOCKHEAT_WITH_TOY_MODELS=OFF)")
-    builtin = _core.builtin_model("toy_oscillator")
-    assert builtin.manifest == osc.manifest
-    for method in ("cvodes", "rk4"):
-        a = _core.simulate(builtin, osc_request(method=method, sens_params=[] if method == "rk4" else [2]))
-        b = _core.simulate(osc, osc_request(method=method, sens_params=[] if method == "rk4" else [2]))
-        # Same C code, compiled by CMake (-O3) and by the test (-O2): equal to rounding.
-        np.testing.assert_allclose(a["x"], b["x"], rtol=1e-12, atol=1e-15)
-        np.testing.assert_allclose(a["y"], b["y"], rtol=1e-12, atol=1e-12)
+def test_the_product_extension_holds_no_toy_model() -> None:
+    # The toy models are test fixtures: compiled at test time, never into shockheat._core.
+    assert set(_core.builtin_model_names()).isdisjoint(TOY_MODEL_NAMES)
+    with pytest.raises(_core.ModelError, match="no built-in model 'toy_oscillator'"):
+        _core.builtin_model("toy_oscillator")
 
 
 # ---- numerics ----------------------------------------------------------------------------------

@@ -19,11 +19,4 @@ struct BuiltinSymbol {
 const std::vector<BuiltinSymbol>& builtin_symbols();
 const std::vector<std::string>& builtin_model_names();
 
-#ifdef SHOCKHEAT_WITH_TOY_TABLE
-// The toy models of cpp/tests/toy_model_generator.py (--table toy), compiled in as test fixtures
-// beside the real models.
-const std::vector<BuiltinSymbol>& toy_symbols();
-const std::vector<std::string>& toy_model_names();
-#endif
-
 }  // namespace shockheat
