@@ -1,11 +1,13 @@
 // shockheat._core: the C++ core seen from Python. Requests are dicts (or keyword arguments) with
 // the keys of shockheat::Request; results are dicts of NumPy arrays. The GIL is released during
 // every integration.
+#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cstring>
+#include <cmath>
+#include <memory>
 #include <set>
 
 #include "shockheat/errors.hpp"
@@ -115,20 +117,24 @@ py::dict merged(const py::object& request, const py::kwargs& kwargs) {
   return d;
 }
 
-py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t> shape) {
-  py::array_t<double> a(shape);
-  if (!v.empty()) std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(double));
-  return a;
+// A NumPy array that takes over v's buffer: the outputs are not copied.
+py::array_t<double> array(std::vector<double>&& v, std::vector<py::ssize_t> shape) {
+  auto owner = std::make_unique<std::vector<double>>(std::move(v));
+  double* data = owner->data();
+  py::capsule free_when_done(owner.get(),
+                             [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  owner.release();  // the capsule owns it now
+  return py::array_t<double>(shape, data, free_when_done);
 }
 
-py::dict to_dict(const Result& r) {
+py::dict to_dict(Result&& r) {
   const auto nt = static_cast<py::ssize_t>(r.t.size());
   const auto nx = static_cast<py::ssize_t>(r.nx), ny = static_cast<py::ssize_t>(r.ny);
   py::dict d;
-  d["t"] = array(r.t, {nt});
-  d["x"] = array(r.x, {nt, nx});
-  d["y"] = array(r.y, {nt, ny});
-  if (r.ns > 0) d["sens"] = array(r.sens, {nt, ny, static_cast<py::ssize_t>(r.ns)});
+  d["t"] = array(std::move(r.t), {nt});
+  d["x"] = array(std::move(r.x), {nt, nx});
+  d["y"] = array(std::move(r.y), {nt, ny});
+  if (r.ns > 0) d["sens"] = array(std::move(r.sens), {nt, ny, static_cast<py::ssize_t>(r.ns)});
   py::dict stats;
   for (const auto& [key, value] : r.stats) {
     if (key == "wall_time_s")
@@ -142,13 +148,46 @@ py::dict to_dict(const Result& r) {
 
 ModelPtr mutable_model(std::shared_ptr<const Model> m) { return std::const_pointer_cast<Model>(m); }
 
+// shockheat._core.SolverError: a RuntimeError carrying the time reached and the failure's flag
+// (shockheat::SolverError); picklable with both.
+py::object define_solver_error(py::module_& m) {
+  py::exec(R"(
+class SolverError(RuntimeError):
+    """The integration failed.
+
+    ``t`` is the time reached [s] (NaN when no time applies); ``flag`` names the failure: a CVODES
+    return flag ("CV_TOO_MUCH_WORK", "CV_CONV_FAILURE", ...) or one of the core's own,
+    "nonfinite", "function_error", "out_of_memory", "too_many_roots", "sensitivity_at_root".
+    """
+
+    def __init__(self, message, t=float("nan"), flag=""):
+        super().__init__(message)
+        self.t = float(t)
+        self.flag = str(flag)
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.t, self.flag))
+)",
+           m.attr("__dict__"));
+  return m.attr("SolverError");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "shockheat C++ core: CVODES / RK4 integration of CasADi-generated models "
             "(contract: cpp/README.md)";
 
-  py::register_exception<shockheat::SolverError>(m, "SolverError", PyExc_RuntimeError);
+  PYBIND11_CONSTINIT static py::gil_safe_call_once_and_store<py::object> solver_error;
+  solver_error.call_once_and_store_result([&m] { return define_solver_error(m); });
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const shockheat::SolverError& e) {
+      const py::object& type = solver_error.get_stored();
+      py::set_error(type, type(e.what(), e.t(), e.flag()));
+    }
+  });
   py::register_exception<shockheat::ModelError>(m, "ModelError", PyExc_RuntimeError);
 
   py::class_<Model, ModelPtr>(m, "Model", "A compiled model behind the contract of cpp/README.md.")
@@ -182,7 +221,8 @@ PYBIND11_MODULE(_core, m) {
             std::vector<double> out(static_cast<std::size_t>(shape.rows * shape.cols));
             auto ws = model.make_workspace();
             if (model.eval(f, t, x.data(), u.data(), p.data(), out.data(), ws) != 0)
-              throw shockheat::SolverError("generated function '" + function + "' failed");
+              throw shockheat::SolverError("generated function '" + function + "' failed", t,
+                                           shockheat::solver_flag::function_error);
             // column-major (contract) -> a C-ordered (rows, cols) array
             py::array_t<double> a({static_cast<py::ssize_t>(shape.rows),
                                    static_cast<py::ssize_t>(shape.cols)});
@@ -223,7 +263,7 @@ PYBIND11_MODULE(_core, m) {
           auto ws = model->make_workspace();
           res = shockheat::simulate(*model, r, ws);
         }
-        return to_dict(res);
+        return to_dict(std::move(res));
       },
       py::arg("model"), py::arg("request") = py::none(),
       "Simulate one request (a dict and/or keyword arguments; keys as in _core.pyi).");
@@ -247,7 +287,7 @@ PYBIND11_MODULE(_core, m) {
           results = shockheat::simulate_batch(*model, rs, n_threads);
         }
         py::list out;
-        for (const auto& r : results) out.append(to_dict(r));
+        for (auto& r : results) out.append(to_dict(std::move(r)));
         return out;
       },
       py::arg("model"), py::arg("requests"), py::arg("n_threads") = 0,

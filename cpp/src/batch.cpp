@@ -19,7 +19,7 @@ namespace {
   try {
     std::rethrow_exception(error);
   } catch (const SolverError& e) {
-    throw SolverError(prefix + e.what());
+    throw SolverError(prefix + e.what(), e.t(), e.flag());
   } catch (const ModelError& e) {
     throw ModelError(prefix + e.what());
   } catch (const RequestError& e) {

@@ -57,8 +57,8 @@ class VectorArray {
     v_ = nullptr;
     n_ = 0;
     if (n > 0) {
-      v_ = N_VCloneVectorArray(n, like);
-      n_ = n;
+      v_ = N_VCloneVectorArray(n, like);  // null when out of memory: the caller checks get()
+      n_ = v_ != nullptr ? n : 0;
     }
   }
   N_Vector* get() const { return v_; }
@@ -105,7 +105,7 @@ int generated_failed(Callback& c, Fn f, double t) {
   std::ostringstream msg;
   msg << "generated function '" << c.model->fn(f).name() << "' returned an error at t = " << t
       << " s";
-  c.error = std::make_exception_ptr(SolverError(msg.str()));
+  c.error = std::make_exception_ptr(SolverError(msg.str(), t, solver_flag::function_error));
   return -1;
 }
 
@@ -202,20 +202,33 @@ class CvodesRun {
   Result run();
 
  private:
-  // The one place where SUNDIALS flags become exceptions.
+  // The one place where SUNDIALS results become exceptions: a negative return flag, or a null
+  // object from a constructor.
   void check(int flag, const char* call) {
     if (flag < 0) fail(flag, call);
   }
   template <class T>
-  T* check_ptr(T* ptr, const char* call) {
-    if (ptr == nullptr) throw SolverError(std::string(call) + " failed (out of memory?)");
-    return ptr;
+  T* check(T* object, const char* call) {
+    if (object == nullptr)
+      throw SolverError(std::string(call) + " failed (out of memory?)", req_.t0, solver_flag::out_of_memory);
+    return object;
   }
   [[noreturn]] void fail(int flag, const char* call);
 
   // The end of the integration: the last output time, or the end of the road table when the
   // last output lies beyond it by no more than the table's rounding tolerance.
   double t_stop() const { return std::min(req_.t_out.back(), req_.road.t_end()); }
+
+  // f(t, x, u(t), p) into out at an output time (cb_.u holds u(t)); throws on an error return.
+  void eval_at_output(Fn f, double t, const double* x, double* out) {
+    if (model_.eval(f, t, x, cb_.u, req_.p.data(), out, *cb_.ws) != 0) {
+      std::ostringstream msg;
+      msg.precision(8);
+      msg << "generated function '" << model_.fn(f).name() << "' returned an error at t = " << t
+          << " s";
+      throw SolverError(msg.str(), t, solver_flag::function_error);
+    }
+  }
 
   void setup();
   void restart(double t);  // CVodeReInit at a root: a true discontinuity
@@ -244,33 +257,34 @@ void CvodesRun::fail(int flag, const char* call) {
   std::ostringstream msg;
   msg.precision(8);
   msg << call << " failed";
-  sun::real t = 0;
+  sun::real t = req_.t0;
   if (mem_ && CVodeGetCurrentTime(mem_.get(), &t) == CV_SUCCESS) msg << " at t = " << t << " s";
-  msg << ": " << sun::flag_name(flag);
+  const std::string name = sun::flag_name(flag);
+  msg << ": " << name;
   if (flag == CV_TOO_MUCH_WORK) msg << " (max_steps = " << req_.max_steps << " for the whole run)";
   if (cb_.nonfinite > 0)
     msg << "; the " << cb_.nonfinite_fn << " was non-finite " << cb_.nonfinite
         << " time(s), first at t = " << cb_.nonfinite_t << " s";
   if (!last_message_.empty()) msg << " [" << last_message_ << "]";
-  throw SolverError(msg.str());
+  throw SolverError(msg.str(), t, name);
 }
 
 void CvodesRun::setup() {
   SUNContext ctx = nullptr;
-  if (sun::context_create(&ctx) != 0) throw SolverError("SUNContext_Create failed");
-  ctx_.reset(ctx);
-  y_.reset(check_ptr(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
+  check(sun::context_create(&ctx), "SUNContext_Create");
+  ctx_.reset(check(ctx, "SUNContext_Create"));
+  y_.reset(check(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
   std::copy(req_.x0.begin(), req_.x0.end(), N_VGetArrayPointer(y_.get()));
 
-  mem_.reset(check_ptr(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
+  mem_.reset(check(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
   void* mem = mem_.get();
   check(sun::capture_errors(ctx, mem, &last_message_), "CVodeSetErrHandlerFn");
   check(CVodeInit(mem, rhs_cb, req_.t0, y_.get()), "CVodeInit");
   check(CVodeSetUserData(mem, &cb_), "CVodeSetUserData");
   check(CVodeSStolerances(mem, req_.rtol, req_.atol), "CVodeSStolerances");
 
-  A_.reset(check_ptr(SUNDenseMatrix(nx_, nx_, ctx), "SUNDenseMatrix"));
-  LS_.reset(check_ptr(SUNLinSol_Dense(y_.get(), A_.get(), ctx), "SUNLinSol_Dense"));
+  A_.reset(check(SUNDenseMatrix(nx_, nx_, ctx), "SUNDenseMatrix"));
+  LS_.reset(check(SUNLinSol_Dense(y_.get(), A_.get(), ctx), "SUNLinSol_Dense"));
   check(CVodeSetLinearSolver(mem, LS_.get(), A_.get()), "CVodeSetLinearSolver");
   check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
 
@@ -282,7 +296,7 @@ void CvodesRun::setup() {
 
   if (ns_ > 0) {
     yS_.reset(ns_, y_.get());
-    check_ptr(yS_.get(), "N_VCloneVectorArray");
+    check(yS_.get(), "N_VCloneVectorArray");
     for (int k = 0; k < ns_; ++k) N_VConst(0.0, yS_[k]);  // x0 does not depend on p
     check(CVodeSensInit(mem, ns_, CV_STAGGERED, sens_cb, yS_.get()), "CVodeSensInit");
     // Tolerances of s_k scaled by the parameter's magnitude (atol / |p_k|).
@@ -400,21 +414,22 @@ Result CvodesRun::run() {
           msg << "CVode: switch " << names << " crossed zero at t = " << t_reached
               << " s; forward sensitivities across a discontinuity (jump conditions) are not "
                  "supported: drop sens_params or keep the run away from the switch";
-          throw SolverError(msg.str());
+          throw SolverError(msg.str(), t_reached, solver_flag::sensitivity_at_root);
         }
-        if (roots > max_roots)
-          throw SolverError("CVode: more than max_steps = " + std::to_string(max_roots) +
-                            " roots of the switches (chattering?) before t = " +
-                            std::to_string(t_reached) + " s");
+        if (roots > max_roots) {
+          std::ostringstream msg;
+          msg.precision(8);
+          msg << "CVode: more than max_steps = " << max_roots
+              << " roots of the switches (chattering?) before t = " << t_reached << " s";
+          throw SolverError(msg.str(), t_reached, solver_flag::too_many_roots);
+        }
         restart(t_reached);
       }
     }
     const double* x = N_VGetArrayPointer(y_.get());
     std::copy(x, x + nx_, res.x.begin() + k * nx_);
     req_.road.eval_checked(tout, cb_.u);
-    if (model_.eval(Fn::outputs, tout, x, cb_.u, req_.p.data(), res.y.data() + k * ny, *cb_.ws) != 0)
-      throw SolverError("generated function 'outputs' returned an error at t = " +
-                        std::to_string(tout) + " s");
+    eval_at_output(Fn::outputs, tout, x, res.y.data() + k * ny);
     if (ns_ > 0) {
       if (!advanced) {
         std::fill(sk.begin(), sk.end(), 0.0);
@@ -425,8 +440,8 @@ Result CvodesRun::run() {
           std::copy(N_VGetArrayPointer(yS_[s]), N_VGetArrayPointer(yS_[s]) + nx_,
                     sk.begin() + static_cast<std::size_t>(s) * nx_);
       }
-      model_.eval(Fn::out_jac_x, tout, x, cb_.u, req_.p.data(), ojx.data(), *cb_.ws);
-      model_.eval(Fn::out_jac_p, tout, x, cb_.u, req_.p.data(), ojp.data(), *cb_.ws);
+      eval_at_output(Fn::out_jac_x, tout, x, ojx.data());
+      eval_at_output(Fn::out_jac_p, tout, x, ojp.data());
       Eigen::Map<const Eigen::MatrixXd> Gx(ojx.data(), ny, nx_), Gp(ojp.data(), ny, np);
       Eigen::Map<const Eigen::MatrixXd> S(sk.data(), nx_, ns_);
       // dy/dp = out_jac_x S + out_jac_p[:, sens_params]; stored row-major as (ny, ns) per time.

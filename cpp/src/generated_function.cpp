@@ -70,7 +70,8 @@ GeneratedFunction::GeneratedFunction(const std::string& symbol, const SymbolLook
   n_in_ = inputs.size();
   n_out_ = outputs.size();
 
-  auto check = [&](CasadiSparsity sparsity, const std::vector<Shape>& want, const char* kind) {
+  auto require_dense_shapes = [&](CasadiSparsity sparsity, const std::vector<Shape>& want,
+                                  const char* kind) {
     for (std::size_t i = 0; i < want.size(); ++i) {
       const cs_int* sp = sparsity(static_cast<cs_int>(i));
       if (sp == nullptr) throw ModelError(who + ": no sparsity for " + kind + " " + std::to_string(i));
@@ -83,8 +84,8 @@ GeneratedFunction::GeneratedFunction(const std::string& symbol, const SymbolLook
                          " is sparse; the contract needs dense (densify in the generator)");
     }
   };
-  check(sp_in, inputs, "input");
-  check(sp_out, outputs, "output");
+  require_dense_shapes(sp_in, inputs, "input");
+  require_dense_shapes(sp_out, outputs, "output");
   out_shapes_ = outputs;
 
   cs_int a = 0, r = 0, iw = 0, w = 0;

@@ -37,21 +37,22 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
   double* fb = k4 + nx;
   std::copy(req.x0.begin(), req.x0.end(), xa);
 
-  double tt = t0;          // the time argument, read through ws.arg[0]
-  double ua[2], um[2];     // road at a stage time
-  ws.arg[0] = &tt;
-  ws.arg[3] = req.p.data();
+  double ua[2], um[2];  // road at a stage time
   long rhs_evals = 0;
+  auto failed = [](const GeneratedFunction& fn, double t) {
+    std::ostringstream msg;
+    msg.precision(8);
+    msg << "generated function '" << fn.name() << "' returned an error at t = " << t << " s";
+    return SolverError(msg.str(), t, solver_flag::function_error);
+  };
+  // Every argument is set on each call: the workspace is shared with the outputs' evaluation.
   auto f = [&](double t, const double* x, const double* u, double* out) {
-    tt = t;
+    ws.arg[0] = &t;
     ws.arg[1] = x;
     ws.arg[2] = u;
+    ws.arg[3] = req.p.data();
     ws.res[0] = out;
-    if (rhs.call(ws) != 0) {
-      std::ostringstream msg;
-      msg << "generated function '" << rhs.name() << "' returned an error at t = " << t << " s";
-      throw SolverError(msg.str());
-    }
+    if (rhs.call(ws) != 0) throw failed(rhs, t);
     ++rhs_evals;
   };
 
@@ -61,8 +62,7 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
     double u[2];
     road.eval(t, u);
     if (model.eval(Fn::outputs, t, x, u, req.p.data(), res.y.data() + k * ny, ws) != 0)
-      throw SolverError("generated function 'outputs' returned an error at t = " +
-                        std::to_string(t) + " s");
+      throw failed(model.fn(Fn::outputs), t);
   };
   while (k_out < nt && req.t_out[k_out] <= t0) emit(k_out++, t0, xa);
 
@@ -95,7 +95,7 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
       msg.precision(8);
       msg << "RK4 failed at t = " << tb << " s: the state became non-finite (step " << n + 1
           << ", h = " << hh << " s; the run is unstable at this step size or the model diverges)";
-      throw SolverError(msg.str());
+      throw SolverError(msg.str(), tb, solver_flag::nonfinite);
     }
     f(tb, xb, ua, fb);
 

@@ -10,7 +10,18 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray: TypeAlias = NDArray[np.float64]
 
 class SolverError(RuntimeError):
-    """The integration failed: a CVODES flag (name and time in the message) or a non-finite state."""
+    """The integration failed; the message states the time and the cause.
+
+    ``t`` is the time reached [s] (NaN when no time applies); ``flag`` names the failure: a CVODES
+    return flag ("CV_TOO_MUCH_WORK", "CV_CONV_FAILURE", "CV_REPTD_RHSFUNC_ERR", ...) or one of the
+    core's own: "nonfinite" (the RK4 state became non-finite), "function_error" (generated code
+    returned an error), "out_of_memory", "too_many_roots" (chattering switches),
+    "sensitivity_at_root" (forward sensitivities across a discontinuity).
+    """
+
+    t: float
+    flag: str
+    def __init__(self, message: str, t: float = ..., flag: str = "") -> None: ...
 
 class ModelError(RuntimeError):
     """A model library or symbol is missing, or the code does not fulfil the contract."""

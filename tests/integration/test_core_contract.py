@@ -6,7 +6,10 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import math
 import pathlib
+import pickle
+import re
 
 import numpy as np
 import pytest
@@ -289,17 +292,52 @@ def test_missing_key(osc: _core.Model) -> None:
         _core.simulate(osc, request)
 
 
+def _time_in_message(err: _core.SolverError) -> float:
+    match = re.search(r"failed at t = ([0-9.e+-]+) s", str(err))
+    assert match is not None, str(err)
+    return float(match.group(1))
+
+
 def test_diverging_model_raises_solver_error_with_flag_and_time(osc: _core.Model) -> None:
     diverging = osc_request(p=[1.0, 0.0, -1.0e4])  # negative damping: x grows like exp(1e4 t)
-    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_\w+"):
+    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_\w+") as cvodes:
         _core.simulate(osc, diverging)
-    with pytest.raises(_core.SolverError, match=r"RK4 failed at t = [0-9.e-]+ s: the state became non-finite"):
+    assert cvodes.value.flag.startswith("CV_") and cvodes.value.flag in str(cvodes.value)
+    with pytest.raises(_core.SolverError, match=r"RK4 failed at t = [0-9.e-]+ s: the state became non-finite") as rk4:
         _core.simulate(osc, {**diverging, "method": "rk4"})
+    assert rk4.value.flag == "nonfinite"
+    # The work W ~ |v - zr_dot|^2 grows like exp(2e4 t) from |v - zr_dot| >= 1e-6 m/s and overflows
+    # a double (1.8e308 = exp(709.8)) before t = (709.8 + ln 2e12) / 2e4 s = 0.038 s. RK4 at
+    # h = 1 ms grows by R(h lambda = 10)^2 = 644.3^2 per step instead: overflow within
+    # (709.8 + ln 2e12) / (2 ln 644.3) = 57.1 steps, t <= 0.058 s.
+    for err, bound in ((cvodes.value, 0.038), (rk4.value, 0.058)):
+        assert err.t == pytest.approx(_time_in_message(err), rel=1e-6)
+        assert 0.0 < err.t < bound
 
 
 def test_too_few_steps_raises_too_much_work(osc: _core.Model) -> None:
-    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_TOO_MUCH_WORK"):
+    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_TOO_MUCH_WORK") as err:
         _core.simulate(osc, osc_request(max_steps=20))
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert err.value.t == pytest.approx(_time_in_message(err.value), rel=1e-6)
+    # 20 steps from t0 = 0 cannot reach the last output at 2.9 s.
+    assert 0.0 < err.value.t < 2.9
+
+
+def test_solver_error_attributes_survive_batches_and_pickling(osc: _core.Model) -> None:
+    with pytest.raises(_core.SolverError, match="request 1: ") as err:
+        _core.simulate_batch(osc, [osc_request(), osc_request(max_steps=20)], n_threads=2)
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert err.value.t == pytest.approx(_time_in_message(err.value), rel=1e-6)
+    copy = pickle.loads(pickle.dumps(err.value))
+    assert (type(copy), str(copy), copy.t, copy.flag) == (
+        _core.SolverError,
+        str(err.value),
+        err.value.t,
+        err.value.flag,
+    )
+    plain = _core.SolverError("raised by a caller")
+    assert math.isnan(plain.t) and plain.flag == ""
 
 
 def test_rk4_refuses_switches(stop: _core.Model) -> None:

@@ -1,9 +1,10 @@
 """Bad input gets a clear error, never a crash, a hang or a silent NaN."""
 
+import re
+
 import numpy as np
 import pytest
-from shockheat import Scenario, simulate
-from shockheat.core import _core_module
+from shockheat import Scenario, _core, simulate
 from shockheat.road import polyharmonic_good_asphalt
 
 
@@ -41,12 +42,19 @@ def test_diverging_simulation_reports_time_and_cause(method):
     # A damper with a large negative coefficient in both branches pumps energy in: the motion
     # grows like exp(c t / m1) with c/m1 ~ 3600 1/s until it overflows.
     unstable = {"k_rebound": -1e5, "k_compression": -1e5, "sigma_dz": 0.01}
-    core = _core_module()
-    with pytest.raises(core.SolverError, match=r"t = [0-9.e+-]+ s") as err:
-        simulate(Scenario(vehicle="zastava1100-consistent", parameters=unstable, method=method,
-                          road=polyharmonic_good_asphalt(seed=0)))  # fmt: skip
+    scenario = Scenario(vehicle="zastava1100-consistent", parameters=unstable, method=method,
+                        road=polyharmonic_good_asphalt(seed=0))  # fmt: skip
+    with pytest.raises(_core.SolverError, match=r"t = [0-9.e+-]+ s") as err:
+        simulate(scenario)
+    # The attributes agree with the message, and the failure lies inside the run.
+    stated = re.search(r"failed at t = ([0-9.e+-]+) s: (\S+)", str(err.value))
+    assert stated is not None, str(err.value)
+    assert err.value.t == pytest.approx(float(stated.group(1)), rel=1e-6)
+    assert 0.0 < err.value.t < scenario.duration
     if method == "cvodes":
-        assert "CV_" in str(err.value)
+        assert err.value.flag.startswith("CV_") and err.value.flag == stated.group(2)
+    else:
+        assert err.value.flag == "nonfinite" and "non-finite" in str(err.value)
 
 
 def test_results_are_finite():
@@ -64,6 +72,7 @@ def test_a_step_that_would_run_for_hours_is_refused():
 def test_step_budget_is_enforced_and_reported():
     with pytest.raises(ValueError, match="max_steps must be an integer >= 1"):
         Scenario(max_steps=0)
-    core = _core_module()
-    with pytest.raises(core.SolverError, match="CV_TOO_MUCH_WORK"):
+    with pytest.raises(_core.SolverError, match="CV_TOO_MUCH_WORK") as err:
         simulate(Scenario(max_steps=50, parameters={"sigma_dz": 0.01}))
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert 0.0 < err.value.t < Scenario().duration  # 50 steps cannot reach the end
