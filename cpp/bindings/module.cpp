@@ -29,7 +29,7 @@ using ModelPtr = std::shared_ptr<Model>;
 const std::set<std::string> kRequestKeys = {
     "p",      "x0",         "t_out",    "t0",         "road_t0",      "road_dt",
     "road_zr", "road_zr_dot", "method",  "rtol",       "atol",         "max_step",
-    "max_steps", "initial_step", "fixed_step", "sens_params"};
+    "max_steps", "max_steps_per_second", "initial_step", "fixed_step", "sens_params"};
 
 std::vector<double> vector_arg(const py::dict& d, const char* key) {
   if (!d.contains(key)) throw RequestError(std::string("missing request key '") + key + "'");
@@ -92,10 +92,14 @@ Request parse_request(const Model& model, const py::dict& d) {
   r.max_step = scalar_arg(d, "max_step", r.max_step);
   r.initial_step = scalar_arg(d, "initial_step", r.initial_step);
   r.fixed_step = scalar_arg(d, "fixed_step", r.fixed_step);
-  const double max_steps = scalar_arg(d, "max_steps", static_cast<double>(r.max_steps));
-  if (!(max_steps >= 1 && max_steps <= 1e15) || max_steps != std::floor(max_steps))
-    throw RequestError("max_steps must be a positive integer");
-  r.max_steps = static_cast<long>(max_steps);
+  // max_steps absent or None: the step budget comes from max_steps_per_second (max_steps = 0).
+  if (d.contains("max_steps") && !d["max_steps"].is_none()) {
+    const double max_steps = scalar_arg(d, "max_steps", 0.0);
+    if (!(max_steps >= 1 && max_steps <= 1e15) || max_steps != std::floor(max_steps))
+      throw RequestError("max_steps must be a positive integer (or None: max_steps_per_second)");
+    r.max_steps = static_cast<long>(max_steps);
+  }
+  r.max_steps_per_second = scalar_arg(d, "max_steps_per_second", r.max_steps_per_second);
   if (d.contains("sens_params") && !d["sens_params"].is_none()) {
     try {
       r.sens_params = d["sens_params"].cast<std::vector<int>>();

@@ -261,7 +261,14 @@ void CvodesRun::fail(int flag, const char* call) {
   if (mem_ && CVodeGetCurrentTime(mem_.get(), &t) == CV_SUCCESS) msg << " at t = " << t << " s";
   const std::string name = sun::flag_name(flag);
   msg << ": " << name;
-  if (flag == CV_TOO_MUCH_WORK) msg << " (max_steps = " << req_.max_steps << " for the whole run)";
+  if (flag == CV_TOO_MUCH_WORK) {
+    msg << " (" << step_budget(req_) << " steps for the whole run: ";
+    if (req_.max_steps > 0)
+      msg << "max_steps";
+    else
+      msg << "max_steps_per_second = " << req_.max_steps_per_second << " 1/s";
+    msg << ")";
+  }
   if (cb_.nonfinite > 0)
     msg << "; the " << cb_.nonfinite_fn << " was non-finite " << cb_.nonfinite
         << " time(s), first at t = " << cb_.nonfinite_t << " s";
@@ -385,15 +392,22 @@ Result CvodesRun::run() {
   long roots = 0;
   sun::real t_reached = req_.t0;
   bool advanced = false;  // CVode called at least once (sensitivities exist beyond t0)
-  const long max_roots = req_.max_steps;
+  const long budget = step_budget(req_);
+  const long max_roots = budget;
 
   for (std::size_t k = 0; k < nt; ++k) {
     const double tout = req_.t_out[k];
     const double t_target = std::min(tout, t_stop());
     while (t_reached < t_target) {
-      const long remaining = req_.max_steps - steps_so_far();
-      if (remaining <= 0) fail(CV_TOO_MUCH_WORK, "CVode");
-      check(CVodeSetMaxNumSteps(mem, remaining), "CVodeSetMaxNumSteps");
+      const long remaining = budget - steps_so_far();
+      if (remaining <= 0) {
+        // The budget is spent: still fine when the last step went past t_target (CVode then
+        // interpolates and takes no step), else the run stops here.
+        sun::real tn = 0;
+        check(CVodeGetCurrentTime(mem, &tn), "CVodeGetCurrentTime");
+        if (tn < t_target) fail(CV_TOO_MUCH_WORK, "CVode");
+      }
+      check(CVodeSetMaxNumSteps(mem, std::max(remaining, 1L)), "CVodeSetMaxNumSteps");
       const int flag = CVode(mem, t_target, y_.get(), &t_reached, CV_NORMAL);
       check(flag, "CVode");
       advanced = true;
@@ -419,7 +433,7 @@ Result CvodesRun::run() {
         if (roots > max_roots) {
           std::ostringstream msg;
           msg.precision(8);
-          msg << "CVode: more than max_steps = " << max_roots
+          msg << "CVode: more than " << max_roots
               << " roots of the switches (chattering?) before t = " << t_reached << " s";
           throw SolverError(msg.str(), t_reached, solver_flag::too_many_roots);
         }

@@ -1,5 +1,6 @@
 #include "shockheat/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -69,7 +70,8 @@ void validate(const Model& model, const Request& r) {
       throw RequestError("max_step must be >= 0 (0 = unlimited)");
     if (r.initial_step < 0 || !std::isfinite(r.initial_step))
       throw RequestError("initial_step must be >= 0 (0 = CVODES's estimate)");
-    if (r.max_steps <= 0) throw RequestError("max_steps must be > 0");
+    if (r.max_steps < 0) throw RequestError("max_steps must be > 0 (0 = from max_steps_per_second)");
+    require_positive(r.max_steps_per_second, "max_steps_per_second");
     for (std::size_t k = 0; k < r.sens_params.size(); ++k) {
       const int i = r.sens_params[k];
       if (i < 0 || i >= model.np())
@@ -88,6 +90,13 @@ void validate(const Model& model, const Request& r) {
     if (!r.sens_params.empty())
       throw RequestError("sens_params needs method='cvodes' (forward sensitivities are CVODES's)");
   }
+}
+
+long step_budget(const Request& r) {
+  if (r.max_steps > 0) return r.max_steps;
+  const double duration = std::min(r.t_out.back(), r.road.t_end()) - r.t0;
+  const double steps = std::ceil(r.max_steps_per_second * std::max(duration, 0.0));
+  return steps >= 1e15 ? static_cast<long>(1e15) : std::max(kMinStepBudget, static_cast<long>(steps));
 }
 
 Result simulate(const Model& model, const Request& request, Workspace& ws) {

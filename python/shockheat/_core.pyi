@@ -76,7 +76,8 @@ class Request(TypedDict, total=False):
     atol: float  # CVODES, scalar, default 1e-8
     max_step: float  # CVODES [s], default 0 = unlimited
     initial_step: float  # CVODES [s], default 0 = CVODES's estimate
-    max_steps: int  # CVODES, steps of the whole run, default 500000
+    max_steps: int | None  # CVODES, cap on the steps of the whole run; default None: per second
+    max_steps_per_second: float  # CVODES steps per simulated second [1/s] when max_steps is None, default 20000
     fixed_step: float  # RK4 step [s], default 1e-3
     sens_params: Sequence[int]  # parameter indices for forward sensitivities (CVODES)
 

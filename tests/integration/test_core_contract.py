@@ -278,6 +278,9 @@ def test_batch_error_names_the_request(osc: _core.Model) -> None:
         ({"p": [[1.0, 2.0, 3.0]]}, r"p must be 1-D"),
         ({"p": "abc"}, r"p must be a 1-D array of numbers"),
         ({"method": "rk4", "fixed_step": 0.0}, r"fixed_step must be finite and > 0"),
+        ({"max_steps_per_second": 0.0}, r"max_steps_per_second must be finite and > 0"),
+        ({"max_steps": 0}, r"max_steps must be a positive integer"),
+        ({"max_steps": 2.5}, r"max_steps must be a positive integer"),
     ],
 )
 def test_bad_requests_raise_value_error_naming_the_argument(osc: _core.Model, overrides: dict, pattern: str) -> None:
@@ -322,6 +325,33 @@ def test_too_few_steps_raises_too_much_work(osc: _core.Model) -> None:
     assert err.value.t == pytest.approx(_time_in_message(err.value), rel=1e-6)
     # 20 steps from t0 = 0 cannot reach the last output at 2.9 s.
     assert 0.0 < err.value.t < 2.9
+
+
+def drive(t_end: float, **overrides: object) -> dict:
+    """An osc_request over [0, t_end] s with outputs every 10 ms."""
+    return osc_request(t_out=np.linspace(0.0, t_end, int(round(100 * t_end)) + 1), **multisine_road(t_end), **overrides)
+
+
+def test_step_budget_scales_with_the_simulated_time(osc: _core.Model) -> None:
+    short = _core.simulate(osc, drive(3.0))
+    budget = int(1.5 * short["stats"]["steps"])  # the 3 s run's steps with a 50 % margin
+    # As a cap of the whole run, a short run's budget stops a ten times longer run early ...
+    with pytest.raises(_core.SolverError, match=rf"\({budget} steps for the whole run: max_steps\)") as err:
+        _core.simulate(osc, drive(30.0, max_steps=budget))
+    assert err.value.flag == "CV_TOO_MUCH_WORK" and err.value.t < 30.0
+    # ... the same budget per simulated second carries it to the end, and the budget does not
+    # change the steps CVODES takes.
+    long = _core.simulate(osc, drive(30.0, max_steps_per_second=budget / 3.0))
+    default = _core.simulate(osc, drive(30.0))  # default: 20000 steps per simulated second
+    np.testing.assert_array_equal(long["x"], default["x"])
+    assert long["stats"]["steps"] <= 10 * budget
+    # The budget is ceil(max_steps_per_second * duration): one step short of the steps taken fails,
+    # exactly the steps taken suffice.
+    needed = default["stats"]["steps"]
+    with pytest.raises(_core.SolverError, match=r"max_steps_per_second = [0-9.e+-]+ 1/s") as err:
+        _core.simulate(osc, drive(30.0, max_steps_per_second=(needed - 1.5) / 30.0))
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert _core.simulate(osc, drive(30.0, max_steps_per_second=needed / 30.0))["stats"]["steps"] == needed
 
 
 def test_solver_error_attributes_survive_batches_and_pickling(osc: _core.Model) -> None:

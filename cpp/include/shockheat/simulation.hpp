@@ -26,7 +26,10 @@ struct Request {
   double atol = 1e-8;           // CVODES absolute tolerance (scalar, units of the states)
   double max_step = 0.0;        // CVODES max step [s]; 0 = unlimited
   double initial_step = 0.0;    // CVODES first step [s]; 0 = CVODES's estimate
-  long max_steps = 500000;      // CVODES: steps over the whole run (across restarts)
+  // CVODES step budget of the whole run (across restarts), see step_budget(): max_steps when
+  // given (> 0), else max_steps_per_second per simulated second.
+  long max_steps = 0;                     // explicit cap; 0 = from max_steps_per_second
+  double max_steps_per_second = 20000.0;  // steps per simulated second [1/s]
   double fixed_step = 1e-3;     // RK4 step [s]
   std::vector<int> sens_params; // parameter indices for forward sensitivities (CVODES only)
 };
@@ -39,6 +42,14 @@ struct Result {
   std::size_t nx = 0, ny = 0, ns = 0;
   std::map<std::string, double> stats;  // counts (as double) and times
 };
+
+// The fewest CVODES steps any run may take (a short run's start-up: CVODES's own per-call default).
+inline constexpr long kMinStepBudget = 500;
+
+// The CVODES steps a run may take in all: max_steps when given (> 0), else
+// max(kMinStepBudget, ceil(max_steps_per_second * (t_end - t0))), t_end = the last output time
+// (within the road table). The roots of the switches are capped by the same number.
+long step_budget(const Request& request);
 
 // Throws RequestError (ValueError) naming the offending key: sizes, finiteness, ordering, range,
 // method restrictions.
