@@ -17,6 +17,9 @@ Models (SI units):
     damping ``c_s`` engage, a true discontinuity of the force (c_s dv jumps), ``ng = 1``,
     g = dz - gap. x = [z, v], p = [m, k, c, k_s, c_s, gap], y = [F_stop (N), dz (m)].
 
+``toy_clock``  the explicit time argument alone: ds/dt = a t, no road, ``ng = 0``.
+    x = [s (m)], p = [a (m/s^2)], y = [s_dot = a t (m/s)]; s(t) = s(t0) + a (t^2 - t0^2) / 2.
+
 Usage: ``python toy_model_generator.py --out DIR`` writes ``DIR/{m}.c``, ``DIR/{m}.h`` per model and
 ``DIR/libtoy_models.so``, and prints the library's path.
 """
@@ -117,7 +120,20 @@ def toy_stop() -> tuple[list[ca.Function], Manifest]:
     return _functions(m, t, x, u, p, xdot, [f_stop, dz], [g]), manifest
 
 
-MODELS = (toy_oscillator, toy_stop)
+def toy_clock() -> tuple[list[ca.Function], Manifest]:
+    m = "toy_clock"
+    t, x, u, p = ca.SX.sym("t"), ca.SX.sym("x", 1), ca.SX.sym("u", 2), ca.SX.sym("p", 1)
+    manifest = {
+        "name": m,
+        "states": [{"name": "s", "unit": "m", "description": "position under the uniform acceleration"}],
+        "parameters": [{"name": "a", "unit": "m/s^2", "default": 1.0}],
+        "outputs": [{"name": "s_dot", "unit": "m/s"}],
+        "switches": [],
+    }
+    return _functions(m, t, x, u, p, [p[0] * t], [p[0] * t], []), manifest
+
+
+MODELS = (toy_oscillator, toy_stop, toy_clock)
 
 
 def _c_string(text: str) -> str:

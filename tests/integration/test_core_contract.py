@@ -121,6 +121,21 @@ def test_rk4_agrees_with_cvodes(osc: _core.Model) -> None:
     assert np.all(np.abs(rk4["y"] - ref["y"]).max(axis=0) < 1e-5 * scale_y)
 
 
+def test_both_integrators_pass_the_time_to_the_model(toy_library: pathlib.Path) -> None:
+    # ds/dt = a t: s(t) = s0 + a (t^2 - t0^2) / 2. RK4 (Simpson's rule for an integrand linear in
+    # t) and its cubic Hermite output are exact for it; CVODES is held to its tolerance.
+    clock = _core.load_model(str(toy_library), "toy_clock")
+    a, s0, t0 = 0.8, 0.1, 0.5
+    t_out = np.linspace(t0, 2.9, 37)  # off the RK4 step grid
+    exact = s0 + a * (t_out**2 - t0**2) / 2
+    for method, tol in (("rk4", 1e-12), ("cvodes", 1e-6)):
+        res = _core.simulate(
+            clock, p=[a], x0=[s0], t0=t0, t_out=t_out, method=method, fixed_step=0.01, **multisine_road()
+        )
+        np.testing.assert_allclose(res["x"][:, 0], exact, rtol=tol, atol=tol * exact.max())
+        np.testing.assert_allclose(res["y"][:, 0], a * t_out, rtol=1e-14)
+
+
 def test_rk4_dense_output_between_steps(osc: _core.Model) -> None:
     # Output times off the step grid (h = 1 ms, outputs every 0.7 ms): Hermite dense output.
     t_out = np.arange(0.0, 2.5, 7e-4)
