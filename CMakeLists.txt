@@ -36,6 +36,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SHOCKHEAT_MODE
 python_add_library(_core MODULE WITH_SOABI
   cpp/bindings/module.cpp
   cpp/src/batch.cpp
+  cpp/src/cvodes_callbacks.cpp
   cpp/src/cvodes_integrator.cpp
   cpp/src/generated_function.cpp
   cpp/src/json_lite.cpp

@@ -10,177 +10,20 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <limits>
-#include <memory>
+#include <map>
 #include <sstream>
-#include <type_traits>
+#include <string>
+#include <vector>
 
+#include "cvodes_callbacks.hpp"
 #include "shockheat/errors.hpp"
 #include "shockheat/simulation.hpp"
 #include "shockheat/sundials_compat.hpp"
+#include "sundials_raii.hpp"
 
 namespace shockheat {
 
 namespace {
-
-// ---- RAII around every SUNDIALS object --------------------------------------------------------
-
-struct ContextFree {
-  void operator()(SUNContext c) const { SUNContext_Free(&c); }
-};
-struct VectorFree {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-struct MatrixFree {
-  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
-};
-struct SolverFree {
-  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
-};
-struct CvodeFree {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextFree>;
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorFree>;
-using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixFree>;
-using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverFree>;
-using CvodePtr = std::unique_ptr<void, CvodeFree>;
-
-class VectorArray {
- public:
-  VectorArray() = default;
-  VectorArray(const VectorArray&) = delete;
-  VectorArray& operator=(const VectorArray&) = delete;
-  ~VectorArray() { reset(); }
-  void reset(int n = 0, N_Vector like = nullptr) {
-    if (v_ != nullptr) N_VDestroyVectorArray(v_, n_);
-    v_ = nullptr;
-    n_ = 0;
-    if (n > 0) {
-      v_ = N_VCloneVectorArray(n, like);  // null when out of memory: the caller checks get()
-      n_ = v_ != nullptr ? n : 0;
-    }
-  }
-  N_Vector* get() const { return v_; }
-  N_Vector operator[](int i) const { return v_[i]; }
-
- private:
-  int n_ = 0;
-  N_Vector* v_ = nullptr;
-};
-
-// ---- callbacks: C code calls these, so no exception may leave them ----------------------------
-
-struct Callback {
-  const Model* model = nullptr;
-  const RoadTable* road = nullptr;
-  const double* p = nullptr;
-  Workspace* ws = nullptr;
-  int nx = 0, np = 0;
-  std::vector<int> plist;
-  std::vector<double> jx, jp;  // jac_x (nx x nx), jac_p (nx x np) scratch, column-major
-  double u[2] = {0.0, 0.0};
-  std::exception_ptr error;    // an exception caught inside a callback, rethrown by the driver
-  long nonfinite = 0;          // RHS / Jacobian evaluations that returned non-finite values
-  double nonfinite_t = std::numeric_limits<double>::quiet_NaN();
-  const char* nonfinite_fn = "";
-};
-
-bool all_finite(const double* v, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) return false;
-  return true;
-}
-
-// Non-finite values: a recoverable failure (1), CVODES retries with a smaller step.
-int report_nonfinite(Callback& c, double t, const char* fn) {
-  if (c.nonfinite++ == 0) {
-    c.nonfinite_t = t;
-    c.nonfinite_fn = fn;
-  }
-  return 1;
-}
-
-int generated_failed(Callback& c, Fn f, double t) {
-  std::ostringstream msg;
-  msg << "generated function '" << c.model->fn(f).name() << "' returned an error at t = " << t
-      << " s";
-  c.error = std::make_exception_ptr(SolverError(msg.str(), t, solver_flag::function_error));
-  return -1;
-}
-
-int rhs_cb(sun::real t, N_Vector y, N_Vector ydot, void* data) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    double* out = N_VGetArrayPointer(ydot);
-    if (c.model->eval(Fn::rhs, t, N_VGetArrayPointer(y), c.u, c.p, out, *c.ws) != 0)
-      return generated_failed(c, Fn::rhs, t);
-    if (!all_finite(out, c.nx)) return report_nonfinite(c, t, "rhs");
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
-
-int jac_cb(sun::real t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, N_Vector, N_Vector,
-           N_Vector) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    // Dense SUNMatrix storage is column-major with leading dimension nx: the contract's layout.
-    double* out = SUNDenseMatrix_Data(J);
-    if (c.model->eval(Fn::jac_x, t, N_VGetArrayPointer(y), c.u, c.p, out, *c.ws) != 0)
-      return generated_failed(c, Fn::jac_x, t);
-    if (!all_finite(out, static_cast<std::size_t>(c.nx) * c.nx))
-      return report_nonfinite(c, t, "jac_x");
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
-
-// s_k' = J s_k + df/dp_{plist[k]}, one jac_x and one jac_p evaluation for all k.
-int sens_cb(int ns, sun::real t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS, N_Vector* ySdot,
-            void* data, N_Vector, N_Vector) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    const double* x = N_VGetArrayPointer(y);
-    if (c.model->eval(Fn::jac_x, t, x, c.u, c.p, c.jx.data(), *c.ws) != 0)
-      return generated_failed(c, Fn::jac_x, t);
-    if (c.model->eval(Fn::jac_p, t, x, c.u, c.p, c.jp.data(), *c.ws) != 0)
-      return generated_failed(c, Fn::jac_p, t);
-    Eigen::Map<const Eigen::MatrixXd> J(c.jx.data(), c.nx, c.nx);
-    for (int k = 0; k < ns; ++k) {
-      Eigen::Map<const Eigen::VectorXd> s(N_VGetArrayPointer(yS[k]), c.nx);
-      Eigen::Map<const Eigen::VectorXd> dfdp(c.jp.data() + static_cast<std::size_t>(c.plist[k]) * c.nx,
-                                             c.nx);
-      Eigen::Map<Eigen::VectorXd> out(N_VGetArrayPointer(ySdot[k]), c.nx);
-      out.noalias() = J * s + dfdp;
-      if (!out.allFinite()) return report_nonfinite(c, t, "sensitivity rhs");
-    }
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
-
-int roots_cb(sun::real t, N_Vector y, sun::real* g, void* data) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    if (c.model->eval(Fn::switches, t, N_VGetArrayPointer(y), c.u, c.p, g, *c.ws) != 0)
-      return generated_failed(c, Fn::switches, t);
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
 
 // ---- the driver -------------------------------------------------------------------------------
 
