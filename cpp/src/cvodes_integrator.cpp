@@ -10,177 +10,20 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <limits>
-#include <memory>
+#include <map>
 #include <sstream>
-#include <type_traits>
+#include <string>
+#include <vector>
 
+#include "cvodes_callbacks.hpp"
 #include "shockheat/errors.hpp"
 #include "shockheat/simulation.hpp"
 #include "shockheat/sundials_compat.hpp"
+#include "sundials_raii.hpp"
 
 namespace shockheat {
 
 namespace {
-
-// ---- RAII around every SUNDIALS object --------------------------------------------------------
-
-struct ContextFree {
-  void operator()(SUNContext c) const { SUNContext_Free(&c); }
-};
-struct VectorFree {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-struct MatrixFree {
-  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
-};
-struct SolverFree {
-  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
-};
-struct CvodeFree {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextFree>;
-using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorFree>;
-using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixFree>;
-using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverFree>;
-using CvodePtr = std::unique_ptr<void, CvodeFree>;
-
-class VectorArray {
- public:
-  VectorArray() = default;
-  VectorArray(const VectorArray&) = delete;
-  VectorArray& operator=(const VectorArray&) = delete;
-  ~VectorArray() { reset(); }
-  void reset(int n = 0, N_Vector like = nullptr) {
-    if (v_ != nullptr) N_VDestroyVectorArray(v_, n_);
-    v_ = nullptr;
-    n_ = 0;
-    if (n > 0) {
-      v_ = N_VCloneVectorArray(n, like);
-      n_ = n;
-    }
-  }
-  N_Vector* get() const { return v_; }
-  N_Vector operator[](int i) const { return v_[i]; }
-
- private:
-  int n_ = 0;
-  N_Vector* v_ = nullptr;
-};
-
-// ---- callbacks: C code calls these, so no exception may leave them ----------------------------
-
-struct Callback {
-  const Model* model = nullptr;
-  const RoadTable* road = nullptr;
-  const double* p = nullptr;
-  Workspace* ws = nullptr;
-  int nx = 0, np = 0;
-  std::vector<int> plist;
-  std::vector<double> jx, jp;  // jac_x (nx x nx), jac_p (nx x np) scratch, column-major
-  double u[2] = {0.0, 0.0};
-  std::exception_ptr error;    // an exception caught inside a callback, rethrown by the driver
-  long nonfinite = 0;          // RHS / Jacobian evaluations that returned non-finite values
-  double nonfinite_t = std::numeric_limits<double>::quiet_NaN();
-  const char* nonfinite_fn = "";
-};
-
-bool all_finite(const double* v, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) return false;
-  return true;
-}
-
-// Non-finite values: a recoverable failure (1), CVODES retries with a smaller step.
-int report_nonfinite(Callback& c, double t, const char* fn) {
-  if (c.nonfinite++ == 0) {
-    c.nonfinite_t = t;
-    c.nonfinite_fn = fn;
-  }
-  return 1;
-}
-
-int generated_failed(Callback& c, Fn f, double t) {
-  std::ostringstream msg;
-  msg << "generated function '" << c.model->fn(f).name() << "' returned an error at t = " << t
-      << " s";
-  c.error = std::make_exception_ptr(SolverError(msg.str()));
-  return -1;
-}
-
-int rhs_cb(sun::real t, N_Vector y, N_Vector ydot, void* data) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    double* out = N_VGetArrayPointer(ydot);
-    if (c.model->eval(Fn::rhs, t, N_VGetArrayPointer(y), c.u, c.p, out, *c.ws) != 0)
-      return generated_failed(c, Fn::rhs, t);
-    if (!all_finite(out, c.nx)) return report_nonfinite(c, t, "rhs");
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
-
-int jac_cb(sun::real t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, N_Vector, N_Vector,
-           N_Vector) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    // Dense SUNMatrix storage is column-major with leading dimension nx: the contract's layout.
-    double* out = SUNDenseMatrix_Data(J);
-    if (c.model->eval(Fn::jac_x, t, N_VGetArrayPointer(y), c.u, c.p, out, *c.ws) != 0)
-      return generated_failed(c, Fn::jac_x, t);
-    if (!all_finite(out, static_cast<std::size_t>(c.nx) * c.nx))
-      return report_nonfinite(c, t, "jac_x");
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
-
-// s_k' = J s_k + df/dp_{plist[k]}, one jac_x and one jac_p evaluation for all k.
-int sens_cb(int ns, sun::real t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS, N_Vector* ySdot,
-            void* data, N_Vector, N_Vector) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    const double* x = N_VGetArrayPointer(y);
-    if (c.model->eval(Fn::jac_x, t, x, c.u, c.p, c.jx.data(), *c.ws) != 0)
-      return generated_failed(c, Fn::jac_x, t);
-    if (c.model->eval(Fn::jac_p, t, x, c.u, c.p, c.jp.data(), *c.ws) != 0)
-      return generated_failed(c, Fn::jac_p, t);
-    Eigen::Map<const Eigen::MatrixXd> J(c.jx.data(), c.nx, c.nx);
-    for (int k = 0; k < ns; ++k) {
-      Eigen::Map<const Eigen::VectorXd> s(N_VGetArrayPointer(yS[k]), c.nx);
-      Eigen::Map<const Eigen::VectorXd> dfdp(c.jp.data() + static_cast<std::size_t>(c.plist[k]) * c.nx,
-                                             c.nx);
-      Eigen::Map<Eigen::VectorXd> out(N_VGetArrayPointer(ySdot[k]), c.nx);
-      out.noalias() = J * s + dfdp;
-      if (!out.allFinite()) return report_nonfinite(c, t, "sensitivity rhs");
-    }
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
-
-int roots_cb(sun::real t, N_Vector y, sun::real* g, void* data) {
-  auto& c = *static_cast<Callback*>(data);
-  try {
-    c.road->eval_checked(t, c.u);
-    if (c.model->eval(Fn::switches, t, N_VGetArrayPointer(y), c.u, c.p, g, *c.ws) != 0)
-      return generated_failed(c, Fn::switches, t);
-    return 0;
-  } catch (...) {
-    c.error = std::current_exception();
-    return -1;
-  }
-}
 
 // ---- the driver -------------------------------------------------------------------------------
 
@@ -202,20 +45,33 @@ class CvodesRun {
   Result run();
 
  private:
-  // The one place where SUNDIALS flags become exceptions.
+  // The one place where SUNDIALS results become exceptions: a negative return flag, or a null
+  // object from a constructor.
   void check(int flag, const char* call) {
     if (flag < 0) fail(flag, call);
   }
   template <class T>
-  T* check_ptr(T* ptr, const char* call) {
-    if (ptr == nullptr) throw SolverError(std::string(call) + " failed (out of memory?)");
-    return ptr;
+  T* check(T* object, const char* call) {
+    if (object == nullptr)
+      throw SolverError(std::string(call) + " failed (out of memory?)", req_.t0, solver_flag::out_of_memory);
+    return object;
   }
   [[noreturn]] void fail(int flag, const char* call);
 
   // The end of the integration: the last output time, or the end of the road table when the
   // last output lies beyond it by no more than the table's rounding tolerance.
   double t_stop() const { return std::min(req_.t_out.back(), req_.road.t_end()); }
+
+  // f(t, x, u(t), p) into out at an output time (cb_.u holds u(t)); throws on an error return.
+  void eval_at_output(Fn f, double t, const double* x, double* out) {
+    if (model_.eval(f, t, x, cb_.u, req_.p.data(), out, *cb_.ws) != 0) {
+      std::ostringstream msg;
+      msg.precision(8);
+      msg << "generated function '" << model_.fn(f).name() << "' returned an error at t = " << t
+          << " s";
+      throw SolverError(msg.str(), t, solver_flag::function_error);
+    }
+  }
 
   void setup();
   void restart(double t);  // CVodeReInit at a root: a true discontinuity
@@ -244,33 +100,41 @@ void CvodesRun::fail(int flag, const char* call) {
   std::ostringstream msg;
   msg.precision(8);
   msg << call << " failed";
-  sun::real t = 0;
+  sun::real t = req_.t0;
   if (mem_ && CVodeGetCurrentTime(mem_.get(), &t) == CV_SUCCESS) msg << " at t = " << t << " s";
-  msg << ": " << sun::flag_name(flag);
-  if (flag == CV_TOO_MUCH_WORK) msg << " (max_steps = " << req_.max_steps << " for the whole run)";
+  const std::string name = sun::flag_name(flag);
+  msg << ": " << name;
+  if (flag == CV_TOO_MUCH_WORK) {
+    msg << " (" << step_budget(req_) << " steps for the whole run: ";
+    if (req_.max_steps > 0)
+      msg << "max_steps";
+    else
+      msg << "max_steps_per_second = " << req_.max_steps_per_second << " 1/s";
+    msg << ")";
+  }
   if (cb_.nonfinite > 0)
     msg << "; the " << cb_.nonfinite_fn << " was non-finite " << cb_.nonfinite
         << " time(s), first at t = " << cb_.nonfinite_t << " s";
   if (!last_message_.empty()) msg << " [" << last_message_ << "]";
-  throw SolverError(msg.str());
+  throw SolverError(msg.str(), t, name);
 }
 
 void CvodesRun::setup() {
   SUNContext ctx = nullptr;
-  if (sun::context_create(&ctx) != 0) throw SolverError("SUNContext_Create failed");
-  ctx_.reset(ctx);
-  y_.reset(check_ptr(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
+  check(sun::context_create(&ctx), "SUNContext_Create");
+  ctx_.reset(check(ctx, "SUNContext_Create"));
+  y_.reset(check(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
   std::copy(req_.x0.begin(), req_.x0.end(), N_VGetArrayPointer(y_.get()));
 
-  mem_.reset(check_ptr(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
+  mem_.reset(check(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
   void* mem = mem_.get();
   check(sun::capture_errors(ctx, mem, &last_message_), "CVodeSetErrHandlerFn");
   check(CVodeInit(mem, rhs_cb, req_.t0, y_.get()), "CVodeInit");
   check(CVodeSetUserData(mem, &cb_), "CVodeSetUserData");
   check(CVodeSStolerances(mem, req_.rtol, req_.atol), "CVodeSStolerances");
 
-  A_.reset(check_ptr(SUNDenseMatrix(nx_, nx_, ctx), "SUNDenseMatrix"));
-  LS_.reset(check_ptr(SUNLinSol_Dense(y_.get(), A_.get(), ctx), "SUNLinSol_Dense"));
+  A_.reset(check(SUNDenseMatrix(nx_, nx_, ctx), "SUNDenseMatrix"));
+  LS_.reset(check(SUNLinSol_Dense(y_.get(), A_.get(), ctx), "SUNLinSol_Dense"));
   check(CVodeSetLinearSolver(mem, LS_.get(), A_.get()), "CVodeSetLinearSolver");
   check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
 
@@ -282,7 +146,7 @@ void CvodesRun::setup() {
 
   if (ns_ > 0) {
     yS_.reset(ns_, y_.get());
-    check_ptr(yS_.get(), "N_VCloneVectorArray");
+    check(yS_.get(), "N_VCloneVectorArray");
     // s_k(t0) = d x0 / d p_k: the initial state may depend on the parameters (a rest point).
     for (int k = 0; k < ns_; ++k) {
       double* s = N_VGetArrayPointer(yS_[k]);
@@ -375,15 +239,22 @@ Result CvodesRun::run() {
   long roots = 0;
   sun::real t_reached = req_.t0;
   bool advanced = false;  // CVode called at least once (sensitivities exist beyond t0)
-  const long max_roots = req_.max_steps;
+  const long budget = step_budget(req_);
+  const long max_roots = budget;
 
   for (std::size_t k = 0; k < nt; ++k) {
     const double tout = req_.t_out[k];
     const double t_target = std::min(tout, t_stop());
     while (t_reached < t_target) {
-      const long remaining = req_.max_steps - steps_so_far();
-      if (remaining <= 0) fail(CV_TOO_MUCH_WORK, "CVode");
-      check(CVodeSetMaxNumSteps(mem, remaining), "CVodeSetMaxNumSteps");
+      const long remaining = budget - steps_so_far();
+      if (remaining <= 0) {
+        // The budget is spent: still fine when the last step went past t_target (CVode then
+        // interpolates and takes no step), else the run stops here.
+        sun::real tn = 0;
+        check(CVodeGetCurrentTime(mem, &tn), "CVodeGetCurrentTime");
+        if (tn < t_target) fail(CV_TOO_MUCH_WORK, "CVode");
+      }
+      check(CVodeSetMaxNumSteps(mem, std::max(remaining, 1L)), "CVodeSetMaxNumSteps");
       const int flag = CVode(mem, t_target, y_.get(), &t_reached, CV_NORMAL);
       check(flag, "CVode");
       advanced = true;
@@ -404,21 +275,22 @@ Result CvodesRun::run() {
           msg << "CVode: switch " << names << " crossed zero at t = " << t_reached
               << " s; forward sensitivities across a discontinuity (jump conditions) are not "
                  "supported: drop sens_params or keep the run away from the switch";
-          throw SolverError(msg.str());
+          throw SolverError(msg.str(), t_reached, solver_flag::sensitivity_at_root);
         }
-        if (roots > max_roots)
-          throw SolverError("CVode: more than max_steps = " + std::to_string(max_roots) +
-                            " roots of the switches (chattering?) before t = " +
-                            std::to_string(t_reached) + " s");
+        if (roots > max_roots) {
+          std::ostringstream msg;
+          msg.precision(8);
+          msg << "CVode: more than " << max_roots
+              << " roots of the switches (chattering?) before t = " << t_reached << " s";
+          throw SolverError(msg.str(), t_reached, solver_flag::too_many_roots);
+        }
         restart(t_reached);
       }
     }
     const double* x = N_VGetArrayPointer(y_.get());
     std::copy(x, x + nx_, res.x.begin() + k * nx_);
     req_.road.eval_checked(tout, cb_.u);
-    if (model_.eval(Fn::outputs, tout, x, cb_.u, req_.p.data(), res.y.data() + k * ny, *cb_.ws) != 0)
-      throw SolverError("generated function 'outputs' returned an error at t = " +
-                        std::to_string(tout) + " s");
+    eval_at_output(Fn::outputs, tout, x, res.y.data() + k * ny);
     if (ns_ > 0) {
       if (advanced) {  // else yS_ still holds the initial sensitivities sx0
         sun::real ts = 0;
@@ -427,8 +299,8 @@ Result CvodesRun::run() {
       for (int s = 0; s < ns_; ++s)
         std::copy(N_VGetArrayPointer(yS_[s]), N_VGetArrayPointer(yS_[s]) + nx_,
                   sk.begin() + static_cast<std::size_t>(s) * nx_);
-      model_.eval(Fn::out_jac_x, tout, x, cb_.u, req_.p.data(), ojx.data(), *cb_.ws);
-      model_.eval(Fn::out_jac_p, tout, x, cb_.u, req_.p.data(), ojp.data(), *cb_.ws);
+      eval_at_output(Fn::out_jac_x, tout, x, ojx.data());
+      eval_at_output(Fn::out_jac_p, tout, x, ojp.data());
       Eigen::Map<const Eigen::MatrixXd> Gx(ojx.data(), ny, nx_), Gp(ojp.data(), ny, np);
       Eigen::Map<const Eigen::MatrixXd> S(sk.data(), nx_, ns_);
       // dy/dp = out_jac_x S + out_jac_p[:, sens_params]; stored row-major as (ny, ns) per time.

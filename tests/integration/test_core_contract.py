@@ -1,13 +1,15 @@
 """The C++ core (shockheat._core) against the contract of cpp/README.md, on the toy models of
-cpp/tests/toy_model_generator.py only (no physics of the paper here)."""
+cpp/tests/toy_model_generator.py only (no physics of the paper here). The toy models are compiled
+at test time and loaded like a run-time model; the product extension holds none of them."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import math
 import pathlib
-import shutil
-import subprocess
-import sys
+import pickle
+import re
 
 import numpy as np
 import pytest
@@ -19,18 +21,27 @@ P_OSC = [250.0, 20000.0, 1500.0]  # m [kg], k [N/m], c [N s/m]
 P_STOP = [250.0, 20000.0, 500.0, 2.0e5, 3000.0, 0.004]  # m, k, c, k_s, c_s, gap
 
 
+def _toy_generator():
+    spec = importlib.util.spec_from_file_location("toy_model_generator", TOY_GENERATOR)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+toy = _toy_generator()
+TOY_MODEL_NAMES = [model()[1]["name"] for model in toy.MODELS]
+
+
 @pytest.fixture(scope="session")
 def toy_library(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
-    """The toy models generated and compiled at run time, as codegen.py will do for effects."""
-    out = tmp_path_factory.mktemp("toy_models")
-    subprocess.run([sys.executable, str(TOY_GENERATOR), "--out", str(out)], check=True)
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler")
-    lib = out / "libtoy_models.so"
-    sources = [str(out / "toy_oscillator.c"), str(out / "toy_stop.c")]
-    subprocess.run([cc, "-O2", "-fPIC", "-shared", *sources, "-o", str(lib)], check=True)
-    return lib
+    """The toy models generated and compiled once per session into a temporary directory."""
+    try:
+        return toy.build_library(tmp_path_factory.mktemp("toy_models"))
+    except RuntimeError as err:
+        if "no C compiler" in str(err):
+            pytest.skip(str(err))
+        raise
 
 
 @pytest.fixture(scope="session")
@@ -90,17 +101,11 @@ def test_evaluate_is_column_major_contract(osc: _core.Model) -> None:
     assert osc.evaluate("switches", 0.0, x, u, P_OSC).shape == (0, 1)
 
 
-def test_dlopen_and_builtin_paths_agree(osc: _core.Model) -> None:
-    if "toy_oscillator" not in _core.builtin_model_names():
-        pytest.skip("toy models not compiled in (SHOCKHEAT_WITH_TOY_MODELS=OFF)")
-    builtin = _core.builtin_model("toy_oscillator")
-    assert builtin.manifest == osc.manifest
-    for method in ("cvodes", "rk4"):
-        a = _core.simulate(builtin, osc_request(method=method, sens_params=[] if method == "rk4" else [2]))
-        b = _core.simulate(osc, osc_request(method=method, sens_params=[] if method == "rk4" else [2]))
-        # Same C code, compiled by CMake (-O3) and by the test (-O2): equal to rounding.
-        np.testing.assert_allclose(a["x"], b["x"], rtol=1e-12, atol=1e-15)
-        np.testing.assert_allclose(a["y"], b["y"], rtol=1e-12, atol=1e-12)
+def test_the_product_extension_holds_no_toy_model() -> None:
+    # The toy models are test fixtures: compiled at test time, never into shockheat._core.
+    assert set(_core.builtin_model_names()).isdisjoint(TOY_MODEL_NAMES)
+    with pytest.raises(_core.ModelError, match="no built-in model 'toy_oscillator'"):
+        _core.builtin_model("toy_oscillator")
 
 
 # ---- numerics ----------------------------------------------------------------------------------
@@ -114,6 +119,21 @@ def test_rk4_agrees_with_cvodes(osc: _core.Model) -> None:
     scale_y = np.abs(ref["y"]).max(axis=0)
     assert np.all(np.abs(rk4["x"] - ref["x"]).max(axis=0) < 1e-6 * scale_x)
     assert np.all(np.abs(rk4["y"] - ref["y"]).max(axis=0) < 1e-5 * scale_y)
+
+
+def test_both_integrators_pass_the_time_to_the_model(toy_library: pathlib.Path) -> None:
+    # ds/dt = a t: s(t) = s0 + a (t^2 - t0^2) / 2. RK4 (Simpson's rule for an integrand linear in
+    # t) and its cubic Hermite output are exact for it; CVODES is held to its tolerance.
+    clock = _core.load_model(str(toy_library), "toy_clock")
+    a, s0, t0 = 0.8, 0.1, 0.5
+    t_out = np.linspace(t0, 2.9, 37)  # off the RK4 step grid
+    exact = s0 + a * (t_out**2 - t0**2) / 2
+    for method, tol in (("rk4", 1e-12), ("cvodes", 1e-6)):
+        res = _core.simulate(
+            clock, p=[a], x0=[s0], t0=t0, t_out=t_out, method=method, fixed_step=0.01, **multisine_road()
+        )
+        np.testing.assert_allclose(res["x"][:, 0], exact, rtol=tol, atol=tol * exact.max())
+        np.testing.assert_allclose(res["y"][:, 0], a * t_out, rtol=1e-14)
 
 
 def test_rk4_dense_output_between_steps(osc: _core.Model) -> None:
@@ -273,6 +293,9 @@ def test_batch_error_names_the_request(osc: _core.Model) -> None:
         ({"p": [[1.0, 2.0, 3.0]]}, r"p must be 1-D"),
         ({"p": "abc"}, r"p must be a 1-D array of numbers"),
         ({"method": "rk4", "fixed_step": 0.0}, r"fixed_step must be finite and > 0"),
+        ({"max_steps_per_second": 0.0}, r"max_steps_per_second must be finite and > 0"),
+        ({"max_steps": 0}, r"max_steps must be a positive integer"),
+        ({"max_steps": 2.5}, r"max_steps must be a positive integer"),
     ],
 )
 def test_bad_requests_raise_value_error_naming_the_argument(osc: _core.Model, overrides: dict, pattern: str) -> None:
@@ -287,17 +310,79 @@ def test_missing_key(osc: _core.Model) -> None:
         _core.simulate(osc, request)
 
 
+def _time_in_message(err: _core.SolverError) -> float:
+    match = re.search(r"failed at t = ([0-9.e+-]+) s", str(err))
+    assert match is not None, str(err)
+    return float(match.group(1))
+
+
 def test_diverging_model_raises_solver_error_with_flag_and_time(osc: _core.Model) -> None:
     diverging = osc_request(p=[1.0, 0.0, -1.0e4])  # negative damping: x grows like exp(1e4 t)
-    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_\w+"):
+    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_\w+") as cvodes:
         _core.simulate(osc, diverging)
-    with pytest.raises(_core.SolverError, match=r"RK4 failed at t = [0-9.e-]+ s: the state became non-finite"):
+    assert cvodes.value.flag.startswith("CV_") and cvodes.value.flag in str(cvodes.value)
+    with pytest.raises(_core.SolverError, match=r"RK4 failed at t = [0-9.e-]+ s: the state became non-finite") as rk4:
         _core.simulate(osc, {**diverging, "method": "rk4"})
+    assert rk4.value.flag == "nonfinite"
+    # The work W ~ |v - zr_dot|^2 grows like exp(2e4 t) from |v - zr_dot| >= 1e-6 m/s and overflows
+    # a double (1.8e308 = exp(709.8)) before t = (709.8 + ln 2e12) / 2e4 s = 0.038 s. RK4 at
+    # h = 1 ms grows by R(h lambda = 10)^2 = 644.3^2 per step instead: overflow within
+    # (709.8 + ln 2e12) / (2 ln 644.3) = 57.1 steps, t <= 0.058 s.
+    for err, bound in ((cvodes.value, 0.038), (rk4.value, 0.058)):
+        assert err.t == pytest.approx(_time_in_message(err), rel=1e-6)
+        assert 0.0 < err.t < bound
 
 
 def test_too_few_steps_raises_too_much_work(osc: _core.Model) -> None:
-    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_TOO_MUCH_WORK"):
+    with pytest.raises(_core.SolverError, match=r"CVode failed at t = [0-9.e-]+ s: CV_TOO_MUCH_WORK") as err:
         _core.simulate(osc, osc_request(max_steps=20))
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert err.value.t == pytest.approx(_time_in_message(err.value), rel=1e-6)
+    # 20 steps from t0 = 0 cannot reach the last output at 2.9 s.
+    assert 0.0 < err.value.t < 2.9
+
+
+def drive(t_end: float, **overrides: object) -> dict:
+    """An osc_request over [0, t_end] s with outputs every 10 ms."""
+    return osc_request(t_out=np.linspace(0.0, t_end, int(round(100 * t_end)) + 1), **multisine_road(t_end), **overrides)
+
+
+def test_step_budget_scales_with_the_simulated_time(osc: _core.Model) -> None:
+    short = _core.simulate(osc, drive(3.0))
+    budget = int(1.5 * short["stats"]["steps"])  # the 3 s run's steps with a 50 % margin
+    # As a cap of the whole run, a short run's budget stops a ten times longer run early ...
+    with pytest.raises(_core.SolverError, match=rf"\({budget} steps for the whole run: max_steps\)") as err:
+        _core.simulate(osc, drive(30.0, max_steps=budget))
+    assert err.value.flag == "CV_TOO_MUCH_WORK" and err.value.t < 30.0
+    # ... the same budget per simulated second carries it to the end, and the budget does not
+    # change the steps CVODES takes.
+    long = _core.simulate(osc, drive(30.0, max_steps_per_second=budget / 3.0))
+    default = _core.simulate(osc, drive(30.0))  # default: 20000 steps per simulated second
+    np.testing.assert_array_equal(long["x"], default["x"])
+    assert long["stats"]["steps"] <= 10 * budget
+    # The budget is ceil(max_steps_per_second * duration): one step short of the steps taken fails,
+    # exactly the steps taken suffice.
+    needed = default["stats"]["steps"]
+    with pytest.raises(_core.SolverError, match=r"max_steps_per_second = [0-9.e+-]+ 1/s") as err:
+        _core.simulate(osc, drive(30.0, max_steps_per_second=(needed - 1.5) / 30.0))
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert _core.simulate(osc, drive(30.0, max_steps_per_second=needed / 30.0))["stats"]["steps"] == needed
+
+
+def test_solver_error_attributes_survive_batches_and_pickling(osc: _core.Model) -> None:
+    with pytest.raises(_core.SolverError, match="request 1: ") as err:
+        _core.simulate_batch(osc, [osc_request(), osc_request(max_steps=20)], n_threads=2)
+    assert err.value.flag == "CV_TOO_MUCH_WORK"
+    assert err.value.t == pytest.approx(_time_in_message(err.value), rel=1e-6)
+    copy = pickle.loads(pickle.dumps(err.value))
+    assert (type(copy), str(copy), copy.t, copy.flag) == (
+        _core.SolverError,
+        str(err.value),
+        err.value.t,
+        err.value.flag,
+    )
+    plain = _core.SolverError("raised by a caller")
+    assert math.isnan(plain.t) and plain.flag == ""
 
 
 def test_rk4_refuses_switches(stop: _core.Model) -> None:
