@@ -1,7 +1,7 @@
 """An independent NumPy transcription of the paper's equations, for tests and benchmarks only.
 
 This is deliberately *not* derived from the CasADi model: it is the test oracle, written from the
-paper (eqs. 2-6, Table 1) and DESIGN.md §3, so that an error in the symbolic model or its
+paper (eqs. 2-6, Table 1) and its readings (free-radius tyre), so that an error in the symbolic model or its
 generated code shows as a disagreement. The product never uses it.
 """
 

@@ -41,7 +41,7 @@ def test_maclaurin_shape_error_near_nine_percent_at_one():
 
 
 def test_free_radius_tyre_static_compression_and_stiffness():
-    # DESIGN §3: static compression ~67 mm, tangent stiffness ~79 kN/m for 277.5 kg on Table 1's cubic.
+    # Table 1's cubic under 277.5 kg: static compression ~67 mm, tangent stiffness ~79 kN/m (solved by hand).
     load = 277.5 * 9.80665
     delta0 = float(elements.static_tyre_compression(load, 5000.0, 5e5, 5e5))
     assert 5000 * delta0 + 5e5 * delta0**2 + 5e5 * delta0**3 == pytest.approx(load, rel=1e-12)
@@ -54,7 +54,7 @@ def test_free_radius_tyre_static_compression_and_stiffness():
 
 
 def test_literal_tyre_has_second_rest_point_near_minus_10mm():
-    # DESIGN §3: F_t(D) = 0 at D^2 + D + 0.01 = 0 -> D = -10.1 mm with Table 1.
+    # Table 1: F_t(D) = 0 at D^2 + D + 0.01 = 0 (c4/c5 = 1, c3/c5 = 0.01) -> D = -10.1 mm.
     D = (-1 + np.sqrt(1 - 0.04)) / 2
     assert float(elements.tyre_force(D, 5000.0, 5e5, 5e5, "equilibrium", 0.0)) == pytest.approx(0, abs=1e-9)
     assert D == pytest.approx(-0.0101, abs=1e-4)
