@@ -18,7 +18,9 @@ sign and a central difference straddles the jump at the samples next to it.
 import numpy as np
 import pytest
 from shockheat import Scenario, simulate, simulate_many
+from shockheat.engine import core_module, load_core_model
 from shockheat.road import HarmonicRoad
+from shockheat.simulation import core_request
 
 RTOL = 1e-4
 #: Relative perturbation of the differences for a parameter of full influence. The central
@@ -99,3 +101,24 @@ def test_sensitivities_through_the_damper_temperature_and_its_initial_value():
     result = _check("zastava1100-consistent", names, {"beta": 0.002, "T_ref": 283.15},
                     effects=("damper_temperature",), road=ROUGH_ROAD)  # fmt: skip
     assert result.sensitivities["T_sh"][0, names.index("T_amb")] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_the_core_checks_the_initial_sensitivities():
+    # sx0 must be (nx, ns) and finite, and needs the CVODES sensitivities it initialises.
+    model, request = core_request(_scenario("zastava1100-paper"))
+    handle = load_core_model(model)
+    kwargs = {**request.as_kwargs(), "sens_params": [0, 2]}
+    nx = len(model.states)
+    with pytest.raises(ValueError, match=r"sx0 must have shape \(nx, ns\) = \(7, 2\)"):
+        handle_run(handle, {**kwargs, "sx0": np.zeros((nx, 3))})
+    with pytest.raises(ValueError, match="sx0"):
+        handle_run(handle, {**kwargs, "sx0": np.full((nx, 2), np.nan)})
+    column = np.arange(nx, dtype=float)
+    out = handle_run(handle, {**kwargs, "sx0": np.c_[column, 2 * column]})
+    # At t0 the output sensitivities are out_jac_x sx0 + out_jac_p, here for the states z1 ... A.
+    z1, z2 = model.output_names.index("z1"), model.output_names.index("z2")
+    np.testing.assert_array_equal(out["sens"][0, [z1, z2], :], [[0.0, 0.0], [1.0, 2.0]])
+
+
+def handle_run(handle, kwargs):
+    return core_module().simulate(handle, **kwargs)
