@@ -16,7 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # ---- built-in models: generated C code compiled into the extension -----------------------------
 # The generator runs by file path with the build's Python at configure time (CMake must know the
 # generated file names) and again when the model package changes. Output layout: cpp/README.md.
-set(SHOCKHEAT_MODEL_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/model/_generate_builtin.py"
+set(SHOCKHEAT_MODEL_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/codegen/generate_builtin.py"
     CACHE FILEPATH "Python script writing the built-in models (run as: python SCRIPT --out DIR)")
 set(_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
 file(REMOVE_RECURSE "${_gen_dir}")

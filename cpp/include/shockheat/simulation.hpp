@@ -32,6 +32,8 @@ struct Request {
   double max_steps_per_second = 20000.0;  // steps per simulated second [1/s]
   double fixed_step = 1e-3;     // RK4 step [s]
   std::vector<int> sens_params; // parameter indices for forward sensitivities (CVODES only)
+  std::vector<double> sx0;      // nx x ns, row-major: sx0[i*ns + k] = d x0_i / d p[sens_params[k]];
+                                // empty = zeros (x0 independent of p)
 };
 
 struct Result {
