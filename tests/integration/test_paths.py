@@ -90,18 +90,18 @@ def test_core_cvodes_agrees_with_scipy_radau_on_numpy_oracle(case):
 def test_core_cvodes_agrees_with_casadi_integrator(case):
     _, scenario, r = case
     model = scenario.model()
-    s = model._symbolic
+    s = model.symbolic()
     omegas = 2 * np.pi * N * SPEED
-    t = s["t"]
+    t = s.t
     zr = ca.sum1(ca.DM(AMPLITUDES) * ca.sin(ca.DM(omegas) * t + ca.DM(PHASES)))
     zr_dot = ca.sum1(ca.DM(AMPLITUDES * omegas) * ca.cos(ca.DM(omegas) * t + ca.DM(PHASES)))
-    ode = ca.substitute(s["xdot"], s["u"], ca.vertcat(zr, zr_dot))
+    ode = ca.substitute(s.rhs, s.u, ca.vertcat(zr, zr_dot))
     integrator = ca.integrator(
-        "I", "cvodes", {"t": t, "x": s["x"], "p": s["p"], "ode": ode}, 0.0, r.t[1:],
+        "I", "cvodes", {"t": t, "x": s.x, "p": s.p, "ode": ode}, 0.0, r.t[1:],
         {"abstol": 1e-12, "reltol": 1e-10, "max_num_steps": 100000},
     )  # fmt: skip
     p = scenario.parameter_vector(model)
-    x0 = model.equilibrium(p)
+    x0 = model.rest_point(p)
     x0[:2] += r["zr"][0]
     X = np.asarray(integrator(x0=x0, p=p)["xf"])
     for k, name in enumerate(["z1", "z2", "v1", "v2", "A"]):

@@ -5,6 +5,7 @@ on the damper force, with the damping law holding at ``T_ref`` = 293.15 K (20 °
 CoulombFriction: ``F_c tanh(dv / v_eps)`` added to F_sh; TyreDamping: ``c_t D_dot`` added to F_t.
 """
 
+import casadi as ca
 import numpy as np
 import pytest
 from shockheat.model import CoulombFriction, DamperTemperature, QuarterCar, TyreDamping
@@ -19,9 +20,10 @@ def evaluate(model, overrides, state, u=(0.001, 0.05)):
     values.update(load_parameter_set("zastava1100-consistent").model_values(), **overrides)
     p = np.array([values[n] for n in model.parameter_names])
     x = np.array([state.get(n, 0.0) for n in model.state_names])
-    f = model.functions()
-    y = np.asarray(f["outputs"](0.0, x, np.asarray(u), p)).ravel()
-    xdot = np.asarray(f["rhs"](0.0, x, np.asarray(u), p)).ravel()
+    s = model.symbolic()
+    args = [0.0, x, np.asarray(u), p]
+    y = np.asarray(ca.Function("y", [s.t, s.x, s.u, s.p], [s.y])(*args)).ravel()
+    xdot = np.asarray(ca.Function("rhs", [s.t, s.x, s.u, s.p], [s.rhs])(*args)).ravel()
     return dict(zip(model.output_names, y)), dict(zip(model.state_names, xdot)), values
 
 

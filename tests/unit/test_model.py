@@ -3,10 +3,17 @@
 import casadi as ca
 import numpy as np
 import pytest
-from shockheat.model import CoulombFriction, DamperTemperature, QuarterCar, TyreDamping, elements
+from shockheat.codegen import content_hash, identifier
+from shockheat.model import CoulombFriction, DamperTemperature, Element, Quantity, QuarterCar, TyreDamping, elements
 from shockheat.parameters import load_parameter_set
 
 RNG = np.random.default_rng(1)
+
+
+def rhs_function(model):
+    """dx/dt = rhs(t, x, u, p) of the model, straight from its symbolic description."""
+    s = model.symbolic()
+    return ca.Function("rhs", [s.t, s.x, s.u, s.p], [s.rhs])
 
 
 def _values(model, pset_name):
@@ -34,7 +41,7 @@ def test_maclaurin_shape_error_near_nine_percent_at_one():
 
 
 def test_free_radius_tyre_static_compression_and_stiffness():
-    # DESIGN §3: static compression ~67 mm, tangent stiffness ~79 kN/m for 277.5 kg on Table 1's cubic.
+    # Table 1's cubic under 277.5 kg: static compression ~67 mm, tangent stiffness ~79 kN/m (solved by hand).
     load = 277.5 * 9.80665
     delta0 = float(elements.static_tyre_compression(load, 5000.0, 5e5, 5e5))
     assert 5000 * delta0 + 5e5 * delta0**2 + 5e5 * delta0**3 == pytest.approx(load, rel=1e-12)
@@ -47,7 +54,7 @@ def test_free_radius_tyre_static_compression_and_stiffness():
 
 
 def test_literal_tyre_has_second_rest_point_near_minus_10mm():
-    # DESIGN §3: F_t(D) = 0 at D^2 + D + 0.01 = 0 -> D = -10.1 mm with Table 1.
+    # Table 1: F_t(D) = 0 at D^2 + D + 0.01 = 0 (c4/c5 = 1, c3/c5 = 0.01) -> D = -10.1 mm.
     D = (-1 + np.sqrt(1 - 0.04)) / 2
     assert float(elements.tyre_force(D, 5000.0, 5e5, 5e5, "equilibrium", 0.0)) == pytest.approx(0, abs=1e-9)
     assert D == pytest.approx(-0.0101, abs=1e-4)
@@ -61,12 +68,12 @@ def test_energy_balance_holds_pointwise(tyre, effects):
     """d/dt W_road = d/dt (A + A_other + E) at random states and inputs: the rates of eq. 7 and of
     the road work close on the stored energy, exactly (symbolic chain rule)."""
     model = QuarterCar(tyre, "tanh", effects)
-    s = model._symbolic
-    E = s["y"][model.output_names.index("E")]
-    dE = ca.jtimes(E, s["x"], s["xdot"]) + ca.jtimes(E, s["u"][0], s["u"][1])
+    s = model.symbolic()
+    E = s.output("E")
+    dE = ca.jtimes(E, s.x, s.rhs) + ca.jtimes(E, s.u[0], s.u[1])
     i = {n: k for k, n in enumerate(model.state_names)}
-    residual = s["xdot"][i["W_road"]] - s["xdot"][i["A"]] - s["xdot"][i["A_other"]] - dE
-    f = ca.Function("r", [s["x"], s["u"], s["p"]], [residual, s["xdot"][i["A"]]])
+    residual = s.rhs[i["W_road"]] - s.rhs[i["A"]] - s.rhs[i["A_other"]] - dE
+    f = ca.Function("r", [s.x, s.u, s.p], [residual, s.rhs[i["A"]]])
     p = _values(model, "zastava1100-paper")
     for _ in range(20):
         x = (
@@ -83,8 +90,8 @@ def test_equilibrium_is_a_rest_point(pset):
     params = load_parameter_set(pset)
     model = QuarterCar(params.tyre_reference, params.damper_shape)
     p = _values(model, pset)
-    x = model.equilibrium(p)
-    xdot = np.asarray(model.functions()["rhs"](0.0, x, [0.0, 0.0], p)).ravel()
+    x = model.rest_point(p)
+    xdot = np.asarray(rhs_function(model)(0.0, x, [0.0, 0.0], p)).ravel()
     assert np.max(np.abs(xdot[:4])) < 1e-10
     if pset == "zastava1100-paper":
         # k1*k5 = -42.3 N at rest is carried by the spring: dz = 42.3 N / 50 kN/m = 0.85 mm.
@@ -103,7 +110,7 @@ def test_effects_off_values_recover_the_base_model():
         if q.off is not None:
             values[q.name] = q.off
     p_full = np.array([values[n] for n in full.parameter_names])
-    fb, ff = base.functions()["rhs"], full.functions()["rhs"]
+    fb, ff = rhs_function(base), rhs_function(full)
     for _ in range(10):
         xb = np.r_[RNG.normal(0, 0.01, 2), RNG.normal(0, 0.3, 2), np.zeros(3)]
         xf = np.r_[xb, 330.0]
@@ -126,7 +133,41 @@ def test_structural_options_are_validated():
 
 
 def test_content_hash_distinguishes_equations():
-    assert QuarterCar().content_hash == QuarterCar().content_hash
-    hashes = {QuarterCar(t, s).content_hash for t in ("equilibrium", "free_radius") for s in ("tanh", "maclaurin3")}
+    assert content_hash(QuarterCar()) == content_hash(QuarterCar())
+    hashes = {content_hash(QuarterCar(t, s)) for t in ("equilibrium", "free_radius") for s in ("tanh", "maclaurin3")}
     assert len(hashes) == 4
-    assert QuarterCar(effects=(TyreDamping(),)).identifier.startswith("qc_")
+    assert (
+        identifier(QuarterCar(effects=(TyreDamping(),)))
+        == f"qc_{content_hash(QuarterCar(effects=(TyreDamping(),)))[:16]}"
+    )
+
+
+class ViscousDamper(Element):
+    """A linear damper ``F = c_d * dv`` [N], c_d [N s/m]: a swapped element for the tests."""
+
+    parameters = (Quantity("c_d", "N*s/m", "linear damping", 1500.0, 0.0, 1e5),)
+
+    def force(self, ctx):
+        return ctx.p["c_d"] * ctx.kinematics["dv"]
+
+
+def test_a_swapped_damper_changes_the_law_and_the_parameters_only():
+    model = QuarterCar("free_radius", damper=ViscousDamper())
+    assert model.parameter_names == ["m1", "m2", "c1", "c2", "c_d", "c3", "c4", "c5", "g"]
+    s = model.symbolic()
+    F_sh = ca.Function("F", [s.x, s.u, s.p], [s.output("F_sh")])
+    x = np.r_[0.001, 0.003, -0.2, 0.1, 0, 0, 0]
+    p = model.default_parameters()
+    assert float(F_sh(x, [0, 0], p)) == pytest.approx(1500.0 * (0.1 - -0.2), rel=1e-14)  # c_d * dv
+    assert identifier(model) != identifier(QuarterCar("free_radius"))
+    np.testing.assert_allclose(model.rest_point(p)[:2], 0.0, atol=1e-15)  # no force at rest: rest at 0
+
+
+def test_observables_are_outputs_with_a_sensor_noise():
+    # The channel list and noise levels are the documented sensor choices (observables.py).
+    base, thermal = QuarterCar(), QuarterCar(effects=(DamperTemperature(),))
+    names = [o.name for o in base.observables]
+    assert set(names) <= set(base.output_names) and "T_sh" not in names
+    sigma = {o.name: o.sigma for o in thermal.observables}
+    assert sigma["a1"] == 0.15 and sigma["a2"] == 0.03 and sigma["dz"] == 1e-4
+    assert sigma["F_sh"] == 4.0 and sigma["T_sh"] == 0.2

@@ -3,7 +3,7 @@
 import math
 
 import pytest
-from shockheat.model import EFFECTS, Quantity, QuarterCar
+from shockheat.model import Quantity, QuarterCar, registered_effects
 
 
 def test_an_unbounded_quantity_has_infinite_bounds_and_no_bounds_in_its_dict():
@@ -19,9 +19,9 @@ def test_bounded_quantity_states_its_bounds_and_off_value():
                            "upper": 500.0, "off": 0.0}  # fmt: skip
 
 
-@pytest.mark.parametrize("effects", [(), tuple(EFFECTS)])
+@pytest.mark.parametrize("effects", [(), tuple(registered_effects())])
 def test_every_default_lies_within_its_bounds(effects):
-    model = QuarterCar(effects=[EFFECTS[name]() for name in effects])
+    model = QuarterCar(effects=[registered_effects()[name]() for name in effects])
     for q in model.parameters:
         assert q.lower <= q.default <= q.upper, q.name
         if q.off is not None:
