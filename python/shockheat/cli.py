@@ -7,28 +7,16 @@ import sys
 import time
 from pathlib import Path
 
-from . import road as roads
-
-
-def road_from_spec(spec: str, seed: int) -> roads.Road:
-    """A road from its command-line name: ``good-asphalt``, ``flat``, ``iso-A`` .. ``iso-H``, or
-    the path of a measured profile CSV (``x [m], z [m]``)."""
-    if spec == "good-asphalt":
-        return roads.polyharmonic_good_asphalt(seed=seed)
-    if spec == "flat":
-        return roads.FlatRoad()
-    if spec.lower().startswith("iso-"):
-        return roads.HarmonicRoad.iso8608(spec[4:].upper(), seed=seed)
-    if Path(spec).exists():
-        return roads.MeasuredProfile.from_file(spec)
-    raise ValueError(f"unknown road {spec!r}: use good-asphalt, flat, iso-A .. iso-H or a profile CSV path")
+from .road.names import ROAD_NAMES_HELP, road_from_name
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .simulate import Scenario, simulate
 
+    road_step = Scenario.road_step  # the core's road-table step [s] (the Scenario default)
+    road = road_from_name(args.road, speed=args.speed, duration=args.duration, road_step=road_step, seed=args.seed)
     scenario = Scenario(
-        vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road_from_spec(args.road, args.seed),
+        vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
     )  # fmt: skip
     start = time.perf_counter()
@@ -113,7 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--vehicle", default="zastava1100-paper", help="parameter-set name or TOML path")
     sim.add_argument("--speed", type=float, default=10.0, help="vehicle speed [m/s]")
     sim.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
-    sim.add_argument("--road", default="good-asphalt", help="good-asphalt, flat, iso-A..iso-H, or a profile CSV")
+    sim.add_argument("--road", default="good-asphalt", help=f"road name: {ROAD_NAMES_HELP}")
     sim.add_argument("--seed", type=int, default=0, help="seed of the road's random phases")
     sim.add_argument("--duration", type=float, default=10.24, help="simulated time [s]")
     sim.add_argument("--dt", type=float, default=0.01, help="output step [s]")
@@ -149,7 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--averages", type=int, help="segments the main spectral analysis must have (default 256)")
     rep.add_argument("--overlap", type=float, help="segment overlap fraction (default 0)")
     rep.add_argument(
-        "--road", help="road of the main cases: iso-A..iso-H, iso-A-w0, time-iso-A, or a profile CSV (default iso-A)"
+        "--road", help=f"road of the main cases: {ROAD_NAMES_HELP} (default iso-A)"
     )
     rep.add_argument(
         "--speeds", type=float, nargs=2, metavar=("HIGH", "LOW"), help="speeds of B/C and D/E [m/s] (default 35 10)"

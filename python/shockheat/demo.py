@@ -1,4 +1,4 @@
-"""The main job of ``make demo``: the paper reproduction study (issue 3) through the C++ core."""
+"""The main job of ``make demo``: the paper reproduction study through the C++ core."""
 
 from __future__ import annotations
 

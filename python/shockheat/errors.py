@@ -57,15 +57,30 @@ class RoadProfileError(InputError):
     """A road profile or a sampled road signal cannot be used as it is."""
 
 
+class InputFileNotFoundError(InputError, FileNotFoundError):
+    """An input file does not exist (``source`` is its path). Also a :class:`FileNotFoundError`."""
+
+
+class MeasurementFileNotFoundError(MeasurementFileError, InputFileNotFoundError):
+    """A measurement file does not exist."""
+
+
+class RoadProfileNotFoundError(RoadProfileError, InputFileNotFoundError):
+    """A road profile file does not exist."""
+
+
 class OutputPathError(ShockheatError, OSError):
     """An output path cannot be written (checked before the work that would fill it starts)."""
 
 
 __all__ = [
     "InputError",
+    "InputFileNotFoundError",
     "MeasurementFileError",
+    "MeasurementFileNotFoundError",
     "OutputPathError",
     "ParameterError",
     "RoadProfileError",
+    "RoadProfileNotFoundError",
     "ShockheatError",
 ]

@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Reproduce the paper (issue 3): writes figures/, tables/ and REPORT.md beside this script.
+"""Reproduce the paper: writes figures/, tables/ and REPORT.md beside this script.
+
+The paper: M. Demić, Đ. Diligenski, M. Milovanović, Journal of Applied Engineering Science,
+Vol. 11, No. 1, article 246.
 
     python studies/paper_reproduction/run.py            # the full study (a few minutes, 2 cores)
     python studies/paper_reproduction/run.py --quick    # a smoke run (seconds)

@@ -2,7 +2,7 @@
 
 import numpy as np
 from shockheat.cli import main
-from shockheat.measure import read_measurement
+from shockheat.io import read_measurement
 
 
 def test_simulate_writes_a_measurement_csv_and_prints_mean_heat_flux(tmp_path, capsys):

@@ -1,4 +1,4 @@
-"""The paper reproduction study (issue 3) on a short configuration: files, table arithmetic,
+"""The paper reproduction study on a short configuration: files, table arithmetic,
 progress, failure isolation, and clear errors for bad input through the study and the CLI."""
 
 import csv
@@ -12,7 +12,6 @@ from shockheat.paper import PAPER_CASES
 from shockheat.reproduction import (
     PAPER_RATIOS,
     Progress,
-    RoadSpec,
     StudyConfig,
     run_isolated,
     run_study,
@@ -20,6 +19,7 @@ from shockheat.reproduction import (
     tyre_second_zero,
 )
 from shockheat.road import polyharmonic_good_asphalt
+from shockheat.road.names import parse_road_name
 
 FIGURES = [
     "fig3_excitation_wheel_body.png", "fig4_work.png", "fig5_heat_flux.png", "fig6_cross_correlation.png",
@@ -193,12 +193,12 @@ def test_bad_input_through_the_cli_is_a_message_and_exit_code_2(tmp_path, capsys
         assert message in capsys.readouterr().err, argv
 
 
-def test_road_specs():
-    assert RoadSpec.parse("iso-b").road_class == "B"
-    assert RoadSpec.parse("iso-A-w0").waviness == 0.0
-    spec = RoadSpec.parse("time@35-iso-C")
+def test_road_names_of_the_study():
+    assert parse_road_name("iso-b").road_class == "B"
+    assert parse_road_name("iso-A-w0").waviness == 0.0
+    spec = parse_road_name("time@35-iso-C")
     assert spec.kind == "time" and spec.reference_speed == 35.0 and spec.road_class == "C"
     # The time-defined road gives the same table at any speed (its reference speed's).
-    road = RoadSpec.parse("time-iso-A").build(35.0, 2.0, 1e-3, seed=0)
+    road = parse_road_name("time-iso-A").build(35.0, 2.0, 1e-3, seed=0)
     a, b = road.time_table(35.0, 2.0), road.time_table(10.0, 2.0)
     np.testing.assert_array_equal(a.zr, b.zr)

@@ -1,4 +1,4 @@
-"""Bendat-Piersol spectral analysis (DESIGN §3 "signal analysis"): spectra, coherence, H1,
+"""Bendat-Piersol spectral analysis: spectra, coherence, H1,
 correlation coefficient, statistical errors, and the paper's error figures."""
 
 import math

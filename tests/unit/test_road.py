@@ -1,4 +1,4 @@
-"""Road excitation (DESIGN §3 "road"): ISO 8608 PSDs, harmonic synthesis, time tables,
+"""Road excitation: ISO 8608 PSDs, harmonic synthesis, time tables,
 measured profiles, tyre enveloping, and clear errors."""
 
 import math
@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 from shockheat import analysis, road
+from shockheat.errors import RoadProfileError
 from shockheat.road import (
     EnvelopedRoad,
     FlatRoad,
@@ -145,7 +146,7 @@ def test_time_table_covers_interval_inclusive():
 
 
 def test_seed_reproducibility_same_bits():
-    # DESIGN §6: same inputs, same bits; a different seed gives different phases.
+    # Reproducibility: same inputs, same bits; a different seed gives different phases.
     a = HarmonicRoad.iso8608("C", seed=42).time_table(20.0, 1.0)
     b = HarmonicRoad.iso8608("C", seed=42).time_table(20.0, 1.0)
     c = HarmonicRoad.iso8608("C", seed=43).time_table(20.0, 1.0)
@@ -231,23 +232,28 @@ def test_measured_profile_resampling_and_arrays():
 
 
 @pytest.mark.parametrize(
-    "body, message",
+    ("body", "line", "column", "message"),
     [
-        ("x [m], z [m]\n0, 0\n1, 1e-3\n0.5, 0\n2, 0\n3, 0\n", r"profile\.csv:4: distance decreases"),
-        ("x [m], z [m]\n0, 0\n1, 1e-3\n1, 0\n2, 0\n3, 0\n", r"profile\.csv:4: duplicate distance"),
-        ("x [m], z [m]\n0, 0\n1, nan\n2, 0\n3, 0\n", r"profile\.csv:3: column 'z \[m\]'.*not finite"),
-        ("x [m], z [m]\n0, 0\n1, abc\n2, 0\n3, 0\n", r"profile\.csv:3: column 'z \[m\]'.*'abc'"),
-        ("x [m], z [m]\n0, 0\n1, 0\n2, 0\n", r"3 points; a profile needs at least 4"),
-        ("x [m], z [inch]\n0, 0\n1, 0\n2, 0\n3, 0\n", r"profile\.csv:1: unknown unit \[inch\]"),
-        ("dist [m], z [m]\n0, 0\n", r"profile\.csv:1: header column 'dist \[m\]'"),
-        ("x [m], z [m]\n0, 0, 1\n", r"profile\.csv:2: expected 2 columns"),
-        ("", r"empty profile file"),
+        ("x [m], z [m]\n0, 0\n1, 1e-3\n0.5, 0\n2, 0\n3, 0\n", 4, None, "distance decreases"),
+        ("x [m], z [m]\n0, 0\n1, 1e-3\n1, 0\n2, 0\n3, 0\n", 4, None, "duplicate distance"),
+        ("x [m], z [m]\n0, 0\n1, nan\n2, 0\n3, 0\n", 3, 2, r"'nan' is not finite .*column 'z \[m\]'"),
+        ("x [m], z [m]\n0, 0\n1, abc\n2, 0\n3, 0\n", 3, 2, r"'abc' is not a number .*column 'z \[m\]'"),
+        ("x [m], z [m]\n0, 0\n1, 0\n2, 0\n", None, None, r"3 points; a profile needs at least 4"),
+        ("x [m], z [inch]\n0, 0\n1, 0\n2, 0\n3, 0\n", 1, 2, r"unknown unit \[inch\]"),
+        ("dist [m], z [m]\n0, 0\n", 1, 1, r"header column 'dist \[m\]'"),
+        ("x [m], z [m]\n0, 0, 1\n", 2, None, r"3 cells, the header has 2"),
+        ("", None, None, r"the file is empty"),
+        ("# a comment\n\nx [m], z [m]\n0, 0\n# gap\n\n1, 1\n1, 2\n2, 0\n3, 0\n\n", 8, None, "duplicate distance"),
     ],
 )
-def test_bad_profile_files_name_file_and_line(tmp_path, body, message):
-    # DESIGN §5 style: one clear error naming the file and line.
-    with pytest.raises(ValueError, match=message):
+def test_bad_profile_files_name_file_and_line(tmp_path, body, line, column, message):
+    # One clear error naming the file and line; line numbers count comment and blank lines too.
+    with pytest.raises(RoadProfileError, match=message) as err:
         MeasuredProfile.from_file(_write(tmp_path, body))
+    assert err.value.source.endswith("profile.csv")
+    assert (err.value.line, err.value.column) == (line, column)
+    if line is not None:
+        assert f"profile.csv, line {line}" in str(err.value)
 
 
 def test_profile_array_errors():

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from shockheat import thermal
+from shockheat.analysis import thermal
 
 
 def test_mean_heat_flux_of_a_sine_squared_is_half_its_peak():
@@ -33,6 +33,6 @@ def test_churchill_bernstein_agrees_with_hilpert_within_ten_percent(reynolds, C,
 
 def test_convection_coefficient_grows_with_air_speed_and_refuses_nonsense():
     slow, fast = thermal.convection_coefficient(1.0, 0.05), thermal.convection_coefficient(10.0, 0.05)
-    assert 5.0 < slow < fast < 200.0  # the W/(m^2 K) range of forced convection in air (DESIGN §4)
+    assert 5.0 < slow < fast < 200.0  # forced convection in air: 10-200 W/(m^2 K) (Incropera & DeWitt, Table 1.1: gases 25-250)
     with pytest.raises(ValueError, match="air_speed and diameter"):
         thermal.convection_coefficient(-1.0, 0.05)

@@ -1,5 +1,6 @@
-"""Measurements: the interchange file format (DESIGN §5), shared by model output and test data."""
+"""Former home of the measurement files, now :mod:`shockheat.io`; kept so that existing
+``from shockheat.measure import read_measurement`` keeps working."""
 
-from .files import CHANNELS, Measurement, read_measurement, write_measurement
+from ..io.measurement import CHANNELS, Measurement, read_measurement, write_measurement
 
 __all__ = ["CHANNELS", "Measurement", "read_measurement", "write_measurement"]

@@ -1,4 +1,7 @@
-"""What the reproduction study runs: its progress lines, roads, readings and configuration."""
+"""What the reproduction study runs: its progress lines, readings and configuration.
+
+Roads are named in the grammar of :mod:`shockheat.road.names` (the same as the command line).
+"""
 
 from __future__ import annotations
 
@@ -6,22 +9,14 @@ import math
 import sys
 import time
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import TextIO
 
-import scipy.fft
-
 from .. import analysis
+from ..errors import InputError
 from ..paper import PAPER_CASES, PaperCase
 from ..parameters import ParameterSet, load_parameter_set
-from ..road import (
-    ISO8608_CLASSES,
-    MeasuredProfile,
-    PeriodicHarmonicRoad,
-    Road,
-    TimeDefinedRoad,
-    iso8608_gd0,
-)
+from ..road import MeasuredExcitation, MeasuredProfile
+from ..road.names import parse_road_name
 
 LITERAL = "zastava1100-paper"
 CONSISTENT = "zastava1100-consistent"
@@ -49,90 +44,6 @@ class Progress:
             self.sink.append(line)
         if self.stream is not None:
             print(line, file=sys.stdout if self.stream == "stdout" else self.stream, flush=True)
-
-
-# ============================================================================================
-# Roads
-# ============================================================================================
-@dataclass(frozen=True)
-class RoadSpec:
-    """A road of the study, by name.
-
-    ``kind``: ``"iso"`` (ISO 8608 class ``road_class`` with waviness ``waviness``, a
-    :class:`~shockheat.road.PeriodicHarmonicRoad` in space), ``"time"`` (the same class defined in
-    time: the record seen at ``reference_speed`` [m/s], reused at every speed), ``"profile"``
-    (a measured profile CSV at ``path``).
-    """
-
-    spec: str
-    kind: str
-    road_class: str = "A"
-    waviness: float = 2.0
-    reference_speed: float = 10.0
-    path: str = ""
-
-    @classmethod
-    def parse(cls, spec: str) -> RoadSpec:
-        """``iso-A`` .. ``iso-H``, ``iso-A-w0`` (waviness 0; any number), ``time-iso-A``
-        (defined in time at 10 m/s), ``time@35-iso-A`` (at 35 m/s), or a profile CSV path."""
-        if not isinstance(spec, str) or not spec.strip():
-            raise ValueError(f"road must be a name or a profile path, got {spec!r}")
-        text = spec.strip()
-        low = text.lower()
-        if low.startswith("time"):
-            head, _, rest = text.partition("-")
-            reference = 10.0
-            if "@" in head:
-                try:
-                    reference = float(head.split("@", 1)[1])
-                except ValueError:
-                    raise ValueError(f"road {spec!r}: cannot read the reference speed in {head!r}") from None
-            if not (math.isfinite(reference) and reference > 0):
-                raise ValueError(f"road {spec!r}: reference speed must be > 0 m/s, got {reference!r}")
-            inner = cls.parse(rest)
-            if inner.kind != "iso":
-                raise ValueError(f"road {spec!r}: a time-defined road wraps an ISO road, e.g. time-iso-A")
-            return replace(inner, spec=text, kind="time", reference_speed=reference)
-        if low.startswith("iso-"):
-            parts = text[4:].split("-")
-            iso8608_gd0(parts[0])  # ValueError listing A..H for an unknown class
-            waviness = 2.0
-            for part in parts[1:]:
-                if part.lower().startswith("w"):
-                    try:
-                        waviness = float(part[1:])
-                    except ValueError:
-                        raise ValueError(f"road {spec!r}: cannot read the waviness in {part!r}") from None
-                else:
-                    raise ValueError(f"road {spec!r}: unknown suffix {part!r} (use e.g. iso-A-w0)")
-            return cls(text, "iso", parts[0].upper(), waviness)
-        if Path(text).suffix.lower() == ".csv" or Path(text).exists():
-            return cls(text, "profile", path=text)
-        raise ValueError(
-            f"unknown road {spec!r}: use iso-A .. iso-H (ISO 8608 classes {', '.join(ISO8608_CLASSES)}), "
-            "iso-A-w0, time-iso-A, or the path of a profile CSV"
-        )
-
-    @property
-    def label(self) -> str:
-        if self.kind == "profile":
-            return f"measured profile {Path(self.path).name}"
-        base = f"ISO 8608 class {self.road_class}" + (
-            "" if self.waviness == 2.0 else f", waviness w = {self.waviness:g}"
-        )
-        if self.kind == "time":
-            return f"{base}, defined in time (the {self.reference_speed:g} m/s record at every speed)"
-        return base
-
-    def build(self, speed: float, total_duration: float, road_step: float, seed: int) -> Road:
-        """The road for one speed and record length (the same object for every reading)."""
-        if self.kind == "profile":
-            return MeasuredProfile.from_file(self.path)
-        v = self.reference_speed if self.kind == "time" else speed
-        points = scipy.fft.next_fast_len(int(math.ceil(total_duration / road_step)) + 2)
-        road = PeriodicHarmonicRoad.iso8608(self.road_class, length=points * v * road_step, seed=seed,
-                                            waviness=self.waviness)  # fmt: skip
-        return TimeDefinedRoad(road, self.reference_speed) if self.kind == "time" else road
 
 
 # ============================================================================================
@@ -246,33 +157,33 @@ class StudyConfig:
         for name in ("duration", "settle", "sweep_duration", "dt", "max_lag", "air_speed_fraction", "damper_diameter"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+                raise InputError(f"{name} must be a finite number >= 0, got {value!r}")
         for name in ("duration", "sweep_duration", "dt", "damper_diameter", "air_speed_fraction"):
             if getattr(self, name) <= 0:
-                raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
+                raise InputError(f"{name} must be > 0, got {getattr(self, name)!r}")
         if len(self.speeds) != 2:
-            raise ValueError(f"speeds must be two values (speed of B/C, speed of D/E) in m/s, got {self.speeds!r}")
+            raise InputError(f"speeds must be two values (speed of B/C, speed of D/E) in m/s, got {self.speeds!r}")
         for v in self.speeds:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise ValueError(f"speed [m/s] must be a finite number > 0, got {v!r}")
+                raise InputError(f"speed [m/s] must be a finite number > 0, got {v!r}")
         for km in self.mileages:
             load_parameter_set(LITERAL).degradation.at(km)  # ValueError for negative or too large
         if not self.mileages:
-            raise ValueError("mileages must list at least one mileage [km]")
+            raise InputError("mileages must list at least one mileage [km]")
         if int(self.threads) != self.threads or self.threads < 1:
-            raise ValueError(f"threads must be an integer >= 1, got {self.threads!r}")
+            raise InputError(f"threads must be an integer >= 1, got {self.threads!r}")
         for name, values in (("alphas", self.alphas), ("areas", self.areas)):
             if not values or any(not (math.isfinite(x) and x > 0) for x in values):
-                raise ValueError(f"{name} must be finite numbers > 0, got {values!r}")
+                raise InputError(f"{name} must be finite numbers > 0, got {values!r}")
         known = {r.key for r in default_readings()}
         unknown = sorted(set(self.readings or ()) - known)
         if unknown:
-            raise ValueError(f"unknown readings {unknown}; known: {sorted(known)}")
+            raise InputError(f"unknown readings {unknown}; known: {sorted(known)}")
         # Spectral analysis: the records must give the requested averaging (B&P segments).
         if int(self.nperseg) != self.nperseg or self.nperseg < 2:
-            raise ValueError(f"nperseg must be an integer >= 2, got {self.nperseg!r}")
+            raise InputError(f"nperseg must be an integer >= 2, got {self.nperseg!r}")
         if int(self.averages) != self.averages or self.averages < 1:
-            raise ValueError(f"averages must be an integer >= 1, got {self.averages!r}")
+            raise InputError(f"averages must be an integer >= 1, got {self.averages!r}")
         for what, length, wanted in (
             ("duration", self.duration, self.averages),
             ("sweep_duration", self.sweep_duration, 1),
@@ -282,21 +193,27 @@ class StudyConfig:
             if have < wanted:
                 step = self.nperseg - round(self.overlap * self.nperseg)
                 need = self.nperseg + (wanted - 1) * step
-                raise ValueError(
+                raise InputError(
                     f"record too short for the requested averaging: {what} = {length:g} s at dt = {self.dt:g} s is {n_points} "
                     f"points, {have} segment(s) of {self.nperseg} (overlap {self.overlap:g}); {wanted} average(s) need at least "
                     f"{need} points = {need * self.dt:g} s"
                 )
-        spec = RoadSpec.parse(self.road)
+        name = parse_road_name(self.road)
         for r in self.selected_readings():
-            RoadSpec.parse(r.road)
-        if spec.kind == "profile":
-            profile = MeasuredProfile.from_file(spec.path)
-            needed = max(self.speeds) * (self.settle + self.duration)
-            if needed > profile.length:
-                raise ValueError(
-                    f"road {spec.path}: the main cases drive {needed:.6g} m at {max(self.speeds):g} m/s for "
-                    f"{self.settle + self.duration:g} s, the profile covers {profile.length:.6g} m"
+            parse_road_name(r.road)
+        if name.kind == "file":
+            total = self.settle + self.duration
+            road = name.build(max(self.speeds), total)
+            if isinstance(road, MeasuredProfile) and max(self.speeds) * total > road.length:
+                raise InputError(
+                    f"the main cases drive {max(self.speeds) * total:.6g} m at {max(self.speeds):g} m/s for "
+                    f"{total:g} s, the profile covers {road.length:.6g} m",
+                    source=name.path,
+                )
+            if isinstance(road, MeasuredExcitation) and total > road.duration:
+                raise InputError(
+                    f"the main cases need {total:g} s of excitation, the record lasts {road.duration:.6g} s",
+                    source=name.path,
                 )
 
     def selected_readings(self) -> tuple[Reading, ...]:

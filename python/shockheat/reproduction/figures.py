@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from .. import thermal
+from ..analysis import thermal
 from ..parameters import load_parameter_set
+from ..road.names import parse_road_name
+from ..plots import new_figure
 from .cases import PAPER_RATIOS, PAPER_RESONANCE_HZ, RATIOS, CaseOutcome
-from .config import CONSISTENT, LITERAL, RoadSpec
-from .study import StudyResults, middle_area
+from .config import CONSISTENT, LITERAL
+from .results import StudyResults, middle_area
 
 VEHICLE_LABELS = {
     LITERAL: "Table 1 literally (zastava1100-paper)",
@@ -19,13 +23,18 @@ VEHICLE_LABELS = {
 CASE_COLOURS = {"B": "tab:blue", "C": "tab:cyan", "D": "tab:red", "E": "tab:orange"}
 
 
-def _plt():
-    import matplotlib
+class _AggFigures:
+    """``subplots`` as pyplot has it, on figures with an Agg canvas of their own: the study never
+    touches pyplot or the user's matplotlib backend."""
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    @staticmethod
+    def subplots(*shape: int, figsize: tuple[float, float], **kwargs: Any) -> tuple[Figure, Any]:
+        figure = new_figure(*figsize)
+        return figure, figure.subplots(*shape, **kwargs)
 
-    return plt
+
+def _plt() -> _AggFigures:
+    return _AggFigures()
 
 
 def _case_label(c: CaseOutcome, psr: bool = False) -> str:
@@ -66,10 +75,9 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
     def save(fig, name: str) -> None:
         path = folder / name
         fig.savefig(path, dpi=config.dpi)
-        plt.close(fig)
         files.append(path)
 
-    road = RoadSpec.parse(config.road).label
+    road = parse_road_name(config.road).label
     low = config.speeds[1]
     # Fig. 3: excitation, wheel and body bounce at the low speed, new
     fig, axes = plt.subplots(3, 2, figsize=(12, 7), sharex=True)

@@ -1,565 +1,86 @@
 """REPORT.md of the paper reproduction study, rendered from :class:`~shockheat.reproduction.StudyResults`.
 
 The prose is fixed; every number, every yes/no and every list of readings is computed. Sentences
-whose truth depends on the numbers are chosen by the numbers (never hand-typed results).
+whose truth depends on the numbers are chosen by the numbers (never hand-typed results). One
+function per section, in :mod:`~shockheat.reproduction.report_findings` and
+:mod:`~shockheat.reproduction.report_discussion`; the numbers they share are a
+:class:`~shockheat.reproduction.report_common.ReportContext`.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-
-from .. import analysis, thermal
-from ..parameters import load_parameter_set
-from .cases import (
-    BODY_BAND_HZ,
-    PAPER_PSR,
-    PAPER_RATIOS,
-    PAPER_RESONANCE_HZ,
-    PEAK_SEARCH_HZ,
-    RATIOS,
-    RESONANCE_BAND_HZ,
-    ReadingOutcome,
+from .report_common import ReportContext
+from .report_discussion import (
+    section_absolute_level,
+    section_integrator_check,
+    section_limits,
+    section_literal_damper,
+    section_mileage,
+    section_road_and_speed,
+    section_statistical_errors,
+    section_temperature_rise,
 )
-from .config import CONSISTENT, LITERAL, RoadSpec
-from .study import StudyResults, middle_area
-from .tables import _fmt, _psr_cell, _yes, psr_table_markdown, sweep_markdown
+from .report_findings import (
+    section_answer_in_brief,
+    section_conclusions,
+    section_figures,
+    section_psr_table,
+    section_readings,
+    section_what_was_run,
+)
+from .results import StudyResults
 
-#: A ratio "reproduces" the paper's when within this relative tolerance.
-RATIO_TOLERANCE = 0.10
+__all__ = ["SECTIONS", "render_report", "write_report"]
 
-
-def speed_exponent(psr_high: float, psr_low: float, v_high: float, v_low: float) -> float:
-    """n in Psr ∝ V^n from two speeds [-] (the paper: B, D give -0.870)."""
-    if not (psr_high > 0 and psr_low > 0):
-        return math.nan
-    return math.log(psr_high / psr_low) / math.log(v_high / v_low)
-
-
-def _exponents(o: ReadingOutcome, vh: float, vl: float) -> tuple[float, float]:
-    return (speed_exponent(o.psr("B"), o.psr("D"), vh, vl), speed_exponent(o.psr("C"), o.psr("E"), vh, vl))
-
-
-def _damper_numbers(vehicle: str, unit: str | None = None) -> dict[str, float]:
-    """Products of Table 1's damper coefficients in SI for a velocity unit (dz = 0, tanh = 0)."""
-    pset = load_parameter_set(vehicle)
-    if unit:
-        pset = pset.replace(velocity_unit=unit)
-    p = pset.model_values()
-    s = p["v_scale"]
-    return {
-        "rebound": p["k_rebound"] * p["k5"] * s,  # N s/m
-        "compression": p["k_compression"] * p["k5"] * s,  # N s/m
-        "quadratic": p["k4"] * p["k5"] * s * s,  # N s^2/m^2
-        "offset": p["k1"] * p["k5"],  # N
-        "v_cross": (p["k_rebound"] / p["k4"]) / s
-        if p["k4"]
-        else math.inf,  # m/s where k23 w + k4 w|w| changes sign (rebound)
-    }
+#: The sections of REPORT.md, in order.
+SECTIONS: tuple[Callable[[ReportContext], list[str]], ...] = (
+    section_answer_in_brief,
+    section_what_was_run,
+    section_psr_table,
+    section_figures,
+    section_readings,
+    section_conclusions,
+    section_road_and_speed,
+    section_literal_damper,
+    section_absolute_level,
+    section_mileage,
+    section_temperature_rise,
+    section_statistical_errors,
+    section_integrator_check,
+    section_limits,
+)
 
 
-def _zeta(vehicle: str, unit: str | None = None) -> float:
-    """Body-mode damping ratio of the mean linear damper slope (rebound + compression)/2 [-]."""
-    d = _damper_numbers(vehicle, unit)
-    p = load_parameter_set(vehicle).model_values()
-    return 0.5 * (d["rebound"] + d["compression"]) / (2 * math.sqrt(p["c1"] * p["m2"]))
-
-
-def _iso_class_for(multiplier: float) -> str:
-    """ISO 8608 class whose geometric mean Gd(n0) is nearest to multiplier x class A's [-]."""
-    if not (multiplier > 0 and math.isfinite(multiplier)):
-        return "—"
-    k = math.log(multiplier) / math.log(4.0)
-    letters = "ABCDEFGH"
-    if k > 7.5:
-        return f"beyond H ({multiplier:.3g} x A)"
-    return letters[max(0, int(round(k)))] if k > -0.5 else f"below A ({multiplier:.3g} x A)"
-
-
-def _list(keys: list[str]) -> str:
-    return ", ".join(f"`{k}`" for k in keys) if keys else "none"
-
-
-def _sweep(results: StudyResults, key: str) -> ReadingOutcome | None:
-    return next((x for x in results.sweep if x.reading.key == key), None)
-
-
-def _cases_str(o: ReadingOutcome, fmt: str = ".4g") -> str:
-    return " / ".join((format(o.psr(k), fmt) if o.cases[k].ok else "failed") for k in "BCDE")
-
-
-def _ratios_str(o: ReadingOutcome) -> str:
-    return ", ".join(f"{n} = {_fmt(o.ratio(n), 3)}" for n, _, _ in RATIOS)
-
-
-def render_report(results: StudyResults) -> str:
-    cfg = results.config
-    lit, con = results.main[LITERAL], results.main[CONSISTENT]
-    vh, vl = cfg.speeds
-    road = RoadSpec.parse(cfg.road)
+def section_title(ctx: ReportContext) -> list[str]:
+    """Title, provenance and run time."""
     out: list[str] = []
     w = out.append
-    T = results.timings
-
-    nd = next((c.pair.n_d for o in results.main.values() for c in o.cases.values() if c.ok and c.pair), 0)
-    neff = next((c.pair.n_eff for o in results.main.values() for c in o.cases.values() if c.ok and c.pair), math.nan)
-    sweep_nd = analysis.number_of_segments(int(round(cfg.sweep_duration / cfg.dt)), cfg.nperseg, cfg.overlap)
-    err = analysis.spectral_errors(cfg.nperseg, cfg.dt, max(nd, 1))
-    paper_exp = (
-        speed_exponent(PAPER_PSR["B"], PAPER_PSR["D"], 35, 10),
-        speed_exponent(PAPER_PSR["C"], PAPER_PSR["E"], 35, 10),
-    )
-    complete = [s for s in results.sweep if s.complete]
-    nearest = sorted(complete, key=lambda s: s.distance())
-    fb = math.sqrt(load_parameter_set(CONSISTENT).model_values()["c1"] / 250.0) / (2 * math.pi)
-
-    w("# Reproducing Demić et al.: thermal load of shock absorbers (issue 3)\n")
+    cfg, T = ctx.cfg, ctx.T
+    w("# Reproducing Demić et al.: thermal load of shock absorbers\n")
+    w("The paper: M. Demić, Đ. Diligenski, M. Milovanović, \"A contribution to research of the influence of degradation of "
+      "vehicle vibration parameters on thermal load of shock absorbers\", Journal of Applied Engineering Science, Vol. 11, "
+      "No. 1, article 246. Its damper law: G. Belingardi, M. Demić (2009), Journal of Applied Engineering Science VII/4, "
+      "pp. 45–53. The model is the paper's nonlinear quarter car (cubic spring, Demić–Belingardi damper, cubic tyre) and the "
+      "damper's heat flux P = F_sh·dv (eqs. 7–9).\n")  # fmt: skip
     w("*Generated by `shockheat.reproduction` (`make study`, `shockheat reproduce-paper`); every number below is computed "
       "by the run that wrote this file. Do not edit by hand.*\n")  # fmt: skip
     w(f"Run time: **{T.get('total', math.nan):.0f} s** on {cfg.threads} threads (readings sweep {T.get('sweep', math.nan):.0f} s, "
       f"main cases {T.get('main', math.nan):.0f} s, mileage {T.get('mileage', math.nan):.0f} s, integrator check "
       f"{T.get('method_check', math.nan):.0f} s, figures and tables {T.get('outputs', math.nan):.0f} s).\n")  # fmt: skip
-
-    # ================================================================ answer first
-    w("## Answer in brief\n")
-    w(f"- **The paper**: Psr B/C/D/E = {PAPER_PSR['B']:.3f} / {PAPER_PSR['C']:.3f} / {PAPER_PSR['D']:.3f} / {PAPER_PSR['E']:.3f} W; "
-      f"D/B = {PAPER_RATIOS['D/B']:.3f}, B/C = {PAPER_RATIOS['B/C']:.3f}, D/E = {PAPER_RATIOS['D/E']:.3f}; as a speed exponent "
-      f"(Psr ∝ V^n between {vl:g} and {vh:g} m/s) n = {paper_exp[0]:.3f} new, {paper_exp[1]:.3f} worn.")  # fmt: skip
-    eq_tyre = [s for s in results.sweep if s.reading.parameter_set().tyre_reference == "equilibrium"]
-    eq_cases = [c for s in eq_tyre for c in s.cases.values()]
-    eq_fell = sum(c.fell for c in eq_cases)
-    eq_failed = sum(not c.ok for c in eq_cases)
-    if lit.fallen:
-        d = lit.cases["D"]
-        share = d.stored_release / d.psr if d.ok and d.psr else math.nan
-        w(f"- **Table 1 read literally** does not stay on its tyre: in the long records (case{'s' if len(lit.fallen) > 1 else ''} "
-          f"{', '.join(lit.fallen)}) the wheel falls, within " + ", ".join(f"{lit.cases[k].fell_at:.2f}" for k in lit.fallen)
-          + " s, past the tyre cubic's second zero of force (D* = −10.1 mm) into its far rest point at D ≈ −0.99 m; over the "
-          f"{len(eq_tyre)} sweep readings that keep the tyre from equilibrium, "
-          + (f"every one of the {len(eq_cases)} cases either falls ({eq_fell}) or diverges ({eq_failed})"
-             if eq_fell + eq_failed == len(eq_cases) else f"{eq_fell} of {len(eq_cases)} cases fall and {eq_failed} diverge")
-          + ". The car sinks "
-          "a metre into a tyre that has no such state. The model keeps running there (tyre tangent stiffness ≈ 485 kN/m, damping "
-          f"ratio {_zeta(LITERAL, 'm/s'):.4f}). Its Psr B/C/D/E = {_cases_str(lit)} W over {cfg.duration:g} s ({_ratios_str(lit)}) "
-          + ("is mostly" if share > 0.5 else "includes") + " the slow dissipation of the energy released by the fall: in D the stored "
-          f"energy given up over the record is {_fmt(d.stored_release, 3)} W of its {_fmt(d.psr, 4)} W ({_fmt(100 * share, 3)} %), the "
-          f"rest is road work on a car sitting in a state no tyre has, and Psr is not stationary (first half {_fmt(d.psr_halves[0], 4)} W, "
-          f"second half {_fmt(d.psr_halves[1], 4)} W). "
-          f"Lower speed → higher load: **{_yes(lit.lower_speed_higher())}**; new → higher: **{_yes(lit.new_higher())}**.")  # fmt: skip
-    else:
-        w(f"- **Table 1 read literally** on {road.label}: Psr B/C/D/E = {_cases_str(lit)} W ({_ratios_str(lit)}); lower speed → "
-          f"higher load: **{_yes(lit.lower_speed_higher())}**; new → higher: **{_yes(lit.new_higher())}**.")  # fmt: skip
-    for unit in ("cm/s", "mm/s"):
-        s = _sweep(results, f"literal/{unit.replace('/', '-')}")
-        if s is not None and not s.complete:
-            conf = [c.confirmation for c in s.cases.values() if c.confirmation]
-            times = [
-                c.failure.split("t = ")[1].split(" s")[0] for c in s.cases.values() if not c.ok and "t = " in c.failure
-            ]
-            w(f"- With dv read in **{unit}** the literal damper diverges in {len(s.failures)} of 4 cases (state non-finite at t = "
-              f"{', '.join(times)} s){'; CVODES diverges too, so it is the model, not the step' if conf and all('also fails' in c for c in conf) else ''}.")  # fmt: skip
-    if con.complete:
-        ex = _exponents(con, vh, vl)
-        w(f"- **The consistent set** (dissipative damper, tyre from the free radius) on {road.label}: Psr B/C/D/E = {_cases_str(con)} W "
-          f"({_ratios_str(con)}); speed exponent {ex[0]:+.3f} new, {ex[1]:+.3f} worn. Lower speed → higher load: "
-          f"**{_yes(con.lower_speed_higher())}**; new → higher load: **{_yes(con.new_higher())}** (by {100 * (con.ratio('B/C') - 1):.0f} % "
-          f"and {100 * (con.ratio('D/E') - 1):.0f} %, not by a factor 3); the |H| maximum in {PEAK_SEARCH_HZ[0]:g}–{PEAK_SEARCH_HZ[1]:g} Hz "
-          "lies at " + "/".join(f"{con.cases[k].f_peak:.1f}" for k in "BCDE") + " Hz, the body-band peak at "
-          + "/".join(f"{con.cases[k].f_body:.2f}" for k in "BCDE") + " Hz (paper: 2.5 Hz).")  # fmt: skip
-    w0, t0, iso_b = (
-        _sweep(results, "consistent/w0"),
-        _sweep(results, "consistent/time"),
-        _sweep(results, "consistent/iso-B"),
-    )
-    if w0 is not None and w0.complete:
-        ex = _exponents(w0, vh, vl)
-        w(f"- **Speed**: on every ISO 8608 road (w = 2) the load *rises* with speed (consistent set: exponent "
-          f"{_exponents(con, vh, vl)[0]:+.3f}" + (f", class B {_exponents(iso_b, vh, vl)[0]:+.3f}" if iso_b and iso_b.complete else "")
-          + "; theory for a linear car: +1). A road defined in time gives exactly no speed effect"
-          + (f" (D/B = {t0.ratio('D/B'):.3f})" if t0 and t0.complete else "") + ". The paper's \"lower speed → higher load\" is what a "
-          f"road **white in space** gives (waviness w = 0, equal harmonic amplitudes at every spatial frequency): D/B = {w0.ratio('D/B'):.3f} "
-          f"(paper {PAPER_RATIOS['D/B']:.3f}), exponent {ex[0]:+.3f} new (paper {paper_exp[0]:+.3f}), {ex[1]:+.3f} worn (paper {paper_exp[1]:+.3f}).")  # fmt: skip
-    if nearest:
-        best = nearest[0]
-        w(f"- **Nearest reading** to the paper's three ratios (rms of ln(ratio/paper)): `{best.reading.key}` (distance "
-          f"{best.distance():.3f}; {_ratios_str(best)}); next " + ", ".join(f"`{s.reading.key}` ({s.distance():.3f})" for s in nearest[1:4])
-          + ". No reading reproduces B/C ≈ 3 or D/E ≈ 3.7: degradation (ξ2 = 0.83 on the damper, 0.70 on the tyre) changes Psr by "
-          "tens of per cent, not by a factor 3.")  # fmt: skip
-    xi = _sweep(results, "consistent/xi-all")
-    if xi is not None and xi.complete and con.complete:
-        base = _sweep(results, "consistent")
-        w(f"- **How ξ applies** hardly matters: Psr C = {base.psr('C'):.4g} W with ξ2 on the force, {xi.psr('C'):.4g} W with ξ2 on every "
-          "coefficient (force × ξ2²): a damper driven by a broadband road velocity dissipates roughly what the road puts in, whatever "
-          "its own coefficient (the motion grows as the damping falls).")  # fmt: skip
-    if con.cases["D"].ok:
-        mult = PAPER_PSR["D"] / con.psr("D")
-        w(f"- **Absolute level**: the paper's {PAPER_PSR['D']:.1f} W in D is {mult:.0f}× the consistent set's {con.psr('D'):.4g} W on "
-          f"ISO class A; Psr ∝ road PSD in a linear model, so it would need a road {mult:.0f}× class A's PSD (ISO class "
-          f"{_iso_class_for(mult)}), not a good asphalt. For eq. 10 the paper's values mean Δt ≥ "
-          f"{PAPER_PSR['C'] / (max(cfg.alphas) * max(cfg.areas)):.0f} K even with the best cooling assumed here.")  # fmt: skip
-    e256 = analysis.spectral_errors(1024, 0.01, 256)
-    w(f"- **Statistical errors**: 256 averages give a random error 1/√256 = {e256.auto:.4f} (Bendat & Piersol), not the paper's 0.10; "
-      "0.10 matches 100 averages or a 90 % confidence half-width. The bias 0.003 is consistent with a body mode of ζ ≈ "
-      f"{e256.resolution_bandwidth / math.sqrt(0.009) / (2 * fb):.2f}, which the literal damper (ζ = {_zeta(LITERAL, 'm/s'):.4f}) "
-      "does not have.\n")  # fmt: skip
-
-    # ================================================================ setup
-    w("## What was run\n")
-    w(f"- Cases: B ({vh:g} m/s, new), C ({vh:g} m/s, 200 000 km), D ({vl:g} m/s, new), E ({vl:g} m/s, 200 000 km); degradation "
-      "ξ1 = 0.95 (springs), ξ2 = 0.83 (damper), ξ3 = 0.70 (tyre) at 200 000 km, linear in mileage (Table 2, eq. 11).")  # fmt: skip
-    zr = [c.zr_rms for c in con.cases.values() if c.ok]
-    if road.kind != "profile":
-        w(f"- Road of the main cases: {road.label}, Gd(n) = {iso8608_gd0_str(road.road_class)}·(n/{ISO8608_N0_STR})^−{road.waviness:g}, "
-          f"a random-phase harmonic sum with harmonics 1/L apart over 0.011–2.83 cycles/m (wavelengths 0.35–91 m; "
-          f"`PeriodicHarmonicRoad`, seed {cfg.seed}, one realisation per speed shared by every reading); rms elevation "
-          f"{1e3 * np.mean(zr):.2f} mm. The paper's \"polyharmonic good asphalt\" is not given; this is our stated reading.")  # fmt: skip
-    else:
-        w(f"- Road of the main cases: {road.label}.")
-    w(f"- Main records: {cfg.settle:g} s settling (simulated, discarded; the car starts at rest at its computed rest point) + "
-      f"{cfg.duration:g} s analysed, output every {cfg.dt:g} s; {cfg.method.upper()} with a {1e3 * cfg.fixed_step:g} ms step "
-      "(checked against CVODES below). σdz for the literal set (\"iterate\": the standard deviation of dz) iterated on the "
-      "sweep-length record of each case, then held fixed for the long record: "
-      + ", ".join(f"{k} {1e3 * c.sigma_dz:.3f} mm" for k, c in lit.cases.items() if math.isfinite(c.sigma_dz)) + ".")  # fmt: skip
-    w(f"- Spectral analysis (Bendat & Piersol): excitation zr → heat flux P, {cfg.nperseg}-point Hann segments, Δt = {cfg.dt:g} s, "
-      f"overlap {cfg.overlap:g}, **n_d = {nd} averages**{' as in the paper' if nd == 256 else ' (the paper: 256)'} (n_eff = {neff:.1f}); resolution 1/T = "
-      f"{err.resolution_bandwidth:.4f} Hz; normalised random error of an auto-spectrum 1/√n_d = {err.auto:.4f}. Sweep and mileage "
-      f"records: {cfg.settle:g} s + {cfg.sweep_duration:g} s (n_d = {sweep_nd}, random error {1 / math.sqrt(max(sweep_nd, 1)):.3f}). "
-      f"Psr ± values are batch-means standard errors of the {cfg.nperseg}-sample segment means.\n")  # fmt: skip
-
-    # ================================================================ Psr table
-    w("## Mean heat flux Psr (eq. 9) against the paper\n")
-    w(psr_table_markdown(results) + "\n")
-    w("Psr = A(T)/T from the exact quadrature of eq. 7 over the analysed record. CSV: [`tables/psr_table.csv`](tables/psr_table.csv); "
-      "per case with every column: [`tables/main_cases.csv`](tables/main_cases.csv).\n")  # fmt: skip
-    w("Where the heat comes from (energy balance W_road = A + ΔE, exact for the model): mean power the road puts in through the tyre, "
-      "and stored mechanical energy given up over the record.\n")  # fmt: skip
-    rows = ["| set | case | Psr [W] | road power [W] | stored energy given up [W] | Psr first half / second half [W] | status |",
-            "|---|---|---:|---:|---:|---|---|"]  # fmt: skip
-    for vehicle, o in results.main.items():
-        for k, c in o.cases.items():
-            if not c.ok:
-                rows.append(f"| {vehicle} | {k} | failed | | | | {c.note} |")
-                continue
-            rows.append(f"| {vehicle} | {k} | {c.psr:.4g} | {c.road_power:.4g} | {c.stored_release:.3g} | "
-                        f"{c.psr_halves[0]:.4g} / {c.psr_halves[1]:.4g} | {c.note or 'valid'} |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-
-    # ================================================================ figures
-    w("## Figures 3–9\n")
-    w("Left panels: Table 1 read literally; right: the consistent set. Fig. 3 shows the first "
-      f"{cfg.nperseg * cfg.dt:g} s from the start at rest; Figs. 4–5 the first {cfg.nperseg * cfg.dt:g} s of the analysed record; "
-      f"Figs. 6–9 the whole analysed record ({nd} segments).\n")  # fmt: skip
-    figs = [
-        ("fig3_excitation_wheel_body.png", "Fig. 3: excitation, wheel and body bounce, case D"),
-        ("fig4_work.png", "Fig. 4: mechanical work A(t)"),
-        ("fig5_heat_flux.png", "Fig. 5: heat flux P(t)"),
-        ("fig6_cross_correlation.png", "Fig. 6: cross-correlation coefficient excitation → heat flux"),
-        ("fig7_coherence.png", "Fig. 7: ordinary coherence"),
-        ("fig8_H_magnitude.png", "Fig. 8: |H| excitation → heat flux"),
-        ("fig9_H_phase.png", "Fig. 9: phase of H"),
-    ]
-    for name, caption in figs:
-        w(f"![{caption}](figures/{name})\n")
-    rows = [f"| set | case | abs(H) max in {PEAK_SEARCH_HZ[0]:g}–{PEAK_SEARCH_HZ[1]:g} Hz [Hz] | body-band ({BODY_BAND_HZ[0]:g}–"
-            f"{BODY_BAND_HZ[1]:g} Hz) peak [Hz] | abs(H) there [W/m] | max γ² [-] at [Hz] | max γ² without the offset term's power | "
-            "max abs(ρ) | dv rms [m/s] |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
-    for vehicle, o in results.main.items():
-        for k, c in o.cases.items():
-            if not c.ok:
-                rows.append(f"| {vehicle} | {k} | failed | | | | | | |")
-                continue
-            heat = "—"
-            if c.pair_heat is not None:
-                band = (c.pair_heat.f >= PEAK_SEARCH_HZ[0]) & (c.pair_heat.f <= PEAK_SEARCH_HZ[1])
-                heat = f"{np.max(c.pair_heat.coherence[band]):.3f}"
-            rows.append(f"| {vehicle} | {k} | {c.f_peak:.2f} | {c.f_body:.2f} | {c.h_body:.4g} | {c.coherence_peak:.3f} at "
-                        f"{c.f_coherence:.2f} | {heat} | {c.rho_max:.3f} | {c.dv_rms:.4g} |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-    w(f"The body mode of the linear spring alone, √(c1/m2)/2π, is at {fb:.2f} Hz (with the tyre in series lower); the paper reads its "
-      f"Fig. 8 resonance at {PAPER_RESONANCE_HZ:g} Hz. Heat flux is quadratic in the motion (P = F·dv): H1 and the coherence between "
-      "a Gaussian road and P capture only the part of P linear in the road. For a symmetric linear damper that part vanishes "
-      "(E[zr·dv²] = 0 for jointly Gaussian signals); what coherence there is comes from the damper's rebound/compression asymmetry "
-      "and, in the literal law, from the offset force k1·k5, whose power −42.3 N·dv is linear in the motion (compare the two "
-      "coherence columns).\n")  # fmt: skip
-
-    # ================================================================ sweep
-    w("## The readings of the paper's ambiguities\n")
-    w(f"Each reading changes one choice (DESIGN §3) from the literal Table 1 set or from the consistent set; {cfg.settle:g} s + "
-      f"{cfg.sweep_duration:g} s records, the same road realisation for every reading of a road and speed. 'distance' = rms of "
-      "ln(ratio / paper ratio) over D/B, B/C, D/E (0 would reproduce all three). CSV with the full messages: "
-      "[`tables/sweep.csv`](tables/sweep.csv).\n")  # fmt: skip
-    w(sweep_markdown(results) + "\n")
-    w("![Readings sweep ratios](figures/fig_sweep_ratios.png)\n")
-    w("### Which reading reproduces which result\n")
-    for name, _, _ in RATIOS:
-        keys = [s.reading.key for s in complete if abs(s.ratio(name) / PAPER_RATIOS[name] - 1) <= RATIO_TOLERANCE]
-        w(f"- {name} = {PAPER_RATIOS[name]:.3f} within ±{100 * RATIO_TOLERANCE:.0f} %: {_list(keys)}.")
-    all3 = [
-        s.reading.key
-        for s in complete
-        if all(abs(s.ratio(n) / PAPER_RATIOS[n] - 1) <= RATIO_TOLERANCE for n, _, _ in RATIOS)
-    ]
-    w(f"- All three ratios within ±{100 * RATIO_TOLERANCE:.0f} %: {_list(all3)}.")
-    for label, fn in (("Lower speed → higher load (D > B and E > C)", "lower_speed_higher"),
-                      ("New elements → higher load (B > C and D > E)", "new_higher"),
-                      (f"|H| maximum within {RESONANCE_BAND_HZ[0]:g}–{RESONANCE_BAND_HZ[1]:g} Hz in all four cases", "resonance_near"),
-                      ("At the body resonance, higher speed → higher |H| (B > D and C > E)", "higher_speed_higher_at_resonance")):  # fmt: skip
-        keys = [s.reading.key for s in results.sweep if getattr(s, fn)()]
-        valid = [k for k in keys if _sweep(results, k).valid]
-        w(
-            f"- {label}: {_list(keys)}"
-            + (f"; of these on the physical branch in every case: {_list(valid)}" if keys != valid else "")
-            + "."
-        )
-    abs_near = sorted(complete, key=lambda s: abs(math.log(s.psr("D") / PAPER_PSR["D"])))
-    if abs_near:
-        s = abs_near[0]
-        w(
-            f"- Absolute level: the nearest Psr of D is `{s.reading.key}`'s {s.psr('D'):.4g} W against {PAPER_PSR['D']:.1f} W."
-        )
-    failed = [s for s in results.sweep if not s.complete]
-    w(f"- Readings with failed cases: {_list([s.reading.key for s in failed])}; readings whose wheel fell into the tyre cubic's far "
-      f"rest point: {_list([s.reading.key for s in results.sweep if s.fallen])}.\n")  # fmt: skip
-
-    # ================================================================ conclusions
-    w("## Do the paper's conclusions hold?\n")
-    w("| reading | physical branch in all cases | lower speed → higher load | new → higher load | abs(H) max near 2.5 Hz | "
-      "higher speed → higher abs(H) at resonance | speed exponent new / worn |")  # fmt: skip
-    w("|---|:-:|:-:|:-:|:-:|:-:|---|")
-    w(f"| paper | — | yes | yes | yes | yes | {paper_exp[0]:.3f} / {paper_exp[1]:.3f} |")
-    rows_for = [(f"`{k}` ({_sweep(results, k).reading.road})", _sweep(results, k)) for k in
-                ("literal", "literal/iso-B", "literal/iso-C", "consistent", "consistent/iso-B", "consistent/iso-C") if _sweep(results, k)]  # fmt: skip
-    rows_for += [(f"literal, long record ({cfg.road})", lit), (f"consistent, long record ({cfg.road})", con)]
-    for name, s in rows_for:
-        ex = _exponents(s, vh, vl) if s.complete else (math.nan, math.nan)
-        w(f"| {name} | {_yes(s.valid)} | {_yes(s.lower_speed_higher())} | {_yes(s.new_higher())} | {_yes(s.resonance_near())} | "
-          f"{_yes(s.higher_speed_higher_at_resonance())} | {_fmt(ex[0], 3)} / {_fmt(ex[1], 3)} |")  # fmt: skip
-    w("")
-
-    # ================================================================ road and speed
-    w("## Speed, and the road the paper must have used\n")
-    w("A road defined in space with displacement PSD Gd(n) = Gd(n0)(n/n0)^−w, driven at speed V, has a road *velocity* PSD in time "
-      "G_żr(f) = (2πf)² Gd(f/V)/V = 4π² Gd(n0) n0^w f^(2−w) V^(w−1). For ISO 8608 roads (w = 2) it is white with a level "
-      "proportional to V, so a linear quarter car dissipates Psr ∝ V (speed exponent +1, once the road band covers the suspension "
-      "modes). Lower speed → higher load needs w < 1, or an excitation that does not scale with speed at all. A road defined in "
-      "*time* (the same zr(t) at both speeds) removes speed from the model (eqs. 5–6 contain no V): exponent 0, B = D and C = E.\n")  # fmt: skip
-    rows = [
-        "| reading | road | speed exponent new | worn | D/B | lower speed → higher |",
-        "|---|---|---:|---:|---:|:-:|",
-    ]
-    for s in results.sweep:
-        if s.reading.group not in ("road", "base"):
-            continue
-        ex = _exponents(s, vh, vl) if s.complete else (math.nan, math.nan)
-        rows.append(f"| `{s.reading.key}` | {RoadSpec.parse(s.reading.road).label} | {_fmt(ex[0], 3)} | {_fmt(ex[1], 3)} | "
-                    f"{_fmt(s.ratio('D/B'), 3)} | {_yes(s.lower_speed_higher())} |")  # fmt: skip
-    rows.append(
-        f'| paper | "polyharmonic", good asphalt | {paper_exp[0]:.3f} | {paper_exp[1]:.3f} | {PAPER_RATIOS["D/B"]:.3f} | yes |'
-    )
-    w("\n".join(rows) + "\n")
-    road_yes = [
-        s.reading.key
-        for s in results.sweep
-        if s.reading.group in ("road", "base") and s.lower_speed_higher() and s.valid
-    ]
-    w(f"Road readings on the physical branch that give lower speed → higher load: {_list(road_yes)}. " + (
-        "The paper's finding is what a road *white in space* gives (equal harmonic amplitudes at every spatial frequency, w ≈ 0; a "
-        "naive \"polyharmonic\" sum with equal amplitudes is one) — a profile whose slope, and so the road velocity V·dz/dx, is "
-        "dominated by short wavelengths; real roads (w ≈ 2) give the opposite trend, and a time-defined road gives none."
-        if any(k.endswith("/w0") for k in road_yes) else
-        "None of the tested road assumptions on the physical branch reproduces it.") + "\n")  # fmt: skip
-
-    # ================================================================ literal damper physics
-    w("## What is physically wrong with the literal Table 1 damper\n")
-    rows = ["| dv read in | rebound slope k2·k5 [N·s/m] | compression slope k3·k5 [N·s/m] | quadratic k4·k5 [N·s²/m²] | "
-            "force at rest k1·k5 [N] | body damping ratio ζ of the mean slope |", "|---|---:|---:|---:|---:|---:|"]  # fmt: skip
-    for unit in ("m/s", "cm/s", "mm/s"):
-        d = _damper_numbers(LITERAL, unit)
-        rows.append(f"| {unit} | {d['rebound']:.4g} | {d['compression']:.4g} | {d['quadratic']:.4g} | {d['offset']:.4g} | "
-                    f"{_zeta(LITERAL, unit):.4f} |")  # fmt: skip
-    d = _damper_numbers(CONSISTENT)
-    rows.append(f"| consistent set | {d['rebound']:.4g} | {d['compression']:.4g} | {d['quadratic']:.4g} | {d['offset']:.4g} | "
-                f"{_zeta(CONSISTENT):.4f} |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-    dm = _damper_numbers(LITERAL, "m/s")
-    w(f"With k5 = −2.091 < 0 every coefficient's sign flips in the force. The compression slope k3·k5 is negative and the quadratic "
-      f"term k4·k5·dv·|dv| opposes dissipation in *both* directions, so F·dv < 0 (energy injected) throughout compression and, in "
-      f"rebound, beyond |w| = k2/k4 = {abs(dm['v_cross']):.0f} velocity units, where the quadratic term overtakes the linear one: "
-      f"{abs(dm['v_cross']):.0f} m/s if dv is in m/s, {abs(dm['v_cross']) / 100:.2f} m/s in cm/s, {abs(dm['v_cross']) / 1000:.3f} m/s "
-      "in mm/s. In m/s the rebound slope is a token 20 N·s/m (the car is almost undamped); in cm/s and mm/s it is a car damper's "
-      "2–20 kN·s/m but the injecting terms grow with it and the runs diverge. The force at rest k1·k5 = "
-      f"{dm['offset']:.1f} N is a preload, not damping: its power −42.3 N·dv integrates to −42.3 N·(dz(T) − dz(0)), bounded, with zero "
-      "mean over a long record, yet it dominates the *instantaneous* P. It moves the rest point: "
-      + (f"the body rests {1e3 * lit.cases['D'].rest_offset:.3f} mm from the spring's static equilibrium (consistent set: "
-         f"{1e3 * con.cases['D'].rest_offset:.3f} mm).\n" if con.cases["D"].ok and lit.cases["D"].ok
-         else "(rest point not available: case D failed).\n"))  # fmt: skip
-    w("![Damper laws](figures/fig_damper_law.png)\n")
-    w("Split of the damper power over the record by the terms of eq. 3 (mean of each term; the k3 and k4 columns are energy the law "
-      "*injects* when negative; ∫P⁻/∫P⁺ is the share of the damper's positive work it gives back, 0 for a passive damper):\n")  # fmt: skip
-    rows = ["| set | case | Psr [W] | k1 offset [W] | rebound k2 [W] | compression k3 [W] | quadratic k4 [W] | "
-            "rms of the offset power [W] | rms of P [W] | ∫P⁻/∫P⁺ | time with P < 0 |",
-            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
-    for vehicle, o in results.main.items():
-        for k, c in o.cases.items():
-            if not c.ok:
-                rows.append(f"| {vehicle} | {k} | failed | | | | | | | | |")
-                continue
-            rows.append(f"| {vehicle} | {k} | {c.psr:.4g} | {c.terms['offset']:.3g} | {c.terms['rebound']:.4g} | "
-                        f"{c.terms['compression']:.3g} | {c.terms['quadratic']:.3g} | {c.terms_rms['offset']:.4g} | "
-                        f"{c.p_rms:.4g} | {c.negative_share:.3f} | {100 * c.negative_time:.1f} % |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-    w("Term means from the 0.01 s samples; their sum differs from the exact Psr only by that sampling.\n")
-    if lit.complete and con.complete:
-        w(f"What it does to the numbers: ζ = {_zeta(LITERAL, 'm/s'):.4f} against the consistent set's {_zeta(CONSISTENT):.3f}; dv rms in D "
-          f"{lit.cases['D'].dv_rms:.3g} m/s against {con.cases['D'].dv_rms:.3g} m/s; Psr in D {lit.psr('D'):.4g} W against "
-          f"{con.psr('D'):.4g} W; and an |H| with sharp undamped peaks at the fallen state's body and wheel modes "
-          + "/".join(f"{lit.cases[k].f_body:.2f}" for k in "BCDE") + " Hz and " + "/".join(f"{lit.cases[k].f_peak:.1f}" for k in "BCDE")
-          + " Hz.\n")  # fmt: skip
-
-    # ================================================================ absolute level
-    w("## The absolute level of the paper's Psr\n")
-    rows = ["| reading | Psr D [W] | dv rms in D [m/s] | effective damping Psr/dv² [N·s/m] | dv rms the paper's 2024.8 W needs [m/s] | "
-            "road PSD multiplier for 2024.8 W (linear scaling) | ISO class of that road |", "|---|---:|---:|---:|---:|---:|---|"]  # fmt: skip
-    for key in ("literal", "literal/free-radius", "literal/cm-s+free-radius", "consistent", "consistent/iso-C"):
-        s = _sweep(results, key)
-        if s is None or not s.cases["D"].ok:
-            continue
-        c = s.cases["D"]
-        ceff = c.psr / c.dv_rms**2
-        mult = PAPER_PSR["D"] / c.psr
-        rows.append(f"| `{key}`{' (fell)' if c.fell else ''} | {c.psr:.4g} | {c.dv_rms:.3g} | {ceff:.4g} | "
-                    f"{math.sqrt(PAPER_PSR['D'] / ceff):.3g} | {mult:.3g} | {_iso_class_for(mult * (4.0 ** 'ABCDEFGH'.index(RoadSpec.parse(s.reading.road).road_class)))} |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-    w("The multiplier scales the road PSD (class A has Gd(n0) = 16·10⁻⁶ m³, each class 4× the previous); it assumes Psr ∝ PSD, true for "
-      "a linear model only, so for the nonlinear literal law it is an order of magnitude, not a fit.\n")  # fmt: skip
-
-    # ================================================================ mileage
-    w("## Heat flux against mileage (0–300 000 km)\n")
-    w(f"ξ falls linearly from 1 at 0 km to Table 2's values at 200 000 km and continues on the same line beyond (at 300 000 km: "
-      f"ξ1 = {1 - 0.05 * 1.5:.3f}, ξ2 = {1 - 0.17 * 1.5:.3f}, ξ3 = {1 - 0.30 * 1.5:.3f}); {cfg.settle:g} s + {cfg.sweep_duration:g} s "
-      f"records, {road.label}. CSV: [`tables/mileage.csv`](tables/mileage.csv).\n")  # fmt: skip
-    header = "| set | speed [m/s] | " + " | ".join(f"{km / 1000:g}k km" for km in cfg.mileages) + " | change 0 → 200k |"
-    rows = [header, "|---|---:|" + "---:|" * len(cfg.mileages) + "---:|"]
-    for vehicle, by_speed in results.mileage.items():
-        for speed, by_km in by_speed.items():
-            cells = [_psr_cell(by_km[km]) for km in cfg.mileages]
-            change = "—"
-            if 0.0 in by_km and 200_000.0 in by_km and by_km[0.0].ok and by_km[200_000.0].ok:
-                change = f"{100 * (by_km[200_000.0].psr / by_km[0.0].psr - 1):+.1f} %"
-            rows.append(f"| {vehicle} | {speed:g} | " + " | ".join(cells) + f" | {change} |")
-    w("\n".join(rows) + "\n")
-    w("![Psr against mileage](figures/fig_mileage.png)\n")
-
-    # ================================================================ temperature
-    w("## Steady temperature rise, eq. 10\n")
-    w(f"Δt = P̄/(α·S) with α = {min(cfg.alphas):g}–{max(cfg.alphas):g} W/(m²K) and S = {min(cfg.areas):g}–{max(cfg.areas):g} m² "
-      f"(stated ranges; the paper gives neither), and α from Churchill–Bernstein (cylinder in cross flow, d = "
-      f"{1000 * cfg.damper_diameter:g} mm, air at 300 K) at an air speed of {cfg.air_speed_fraction:g} × vehicle speed: "
-      f"α = {thermal.convection_coefficient(cfg.air_speed_fraction * vh, cfg.damper_diameter):.1f} W/(m²K) at {vh:g} m/s, "
-      f"{thermal.convection_coefficient(cfg.air_speed_fraction * vl, cfg.damper_diameter):.1f} W/(m²K) at {vl:g} m/s. Steady state "
-      "only (no heat capacity, radiation or conduction into the body). CSV: [`tables/temperature_rise.csv`](tables/temperature_rise.csv).\n")  # fmt: skip
-    s_mid = middle_area(cfg)
-    rows = ["| set | case | Psr [W] | Δt over the α, S ranges [K] | Δt at Churchill–Bernstein α, S = " f"{s_mid:g} m² [K] |",
-            "|---|---|---:|---|---:|"]  # fmt: skip
-    for vehicle, o in results.main.items():
-        for k, c in o.cases.items():
-            sel = [
-                r
-                for r in results.thermal_rows
-                if r["vehicle"] == vehicle and r["case"] == k and r["alpha_source"] == "stated"
-            ]
-            cb = [r for r in results.thermal_rows if r["vehicle"] == vehicle and r["case"] == k
-                  and r["alpha_source"] != "stated" and r["S_m2"] == s_mid]  # fmt: skip
-            if not c.ok or not sel:
-                rows.append(f"| {vehicle} | {k} | failed | | |")
-                continue
-            lo, hi = min(r["dT_K"] for r in sel), max(r["dT_K"] for r in sel)
-            rows.append(
-                f"| {vehicle} | {k} | {_psr_cell(c)} | {lo:.3g} – {hi:.3g} | {(cb[0]['dT_K'] if cb else math.nan):.3g} |"
-            )
-    paper_lo = [PAPER_PSR[k] / (max(cfg.alphas) * max(cfg.areas)) for k in "BCDE"]
-    paper_hi = [PAPER_PSR[k] / (min(cfg.alphas) * min(cfg.areas)) for k in "BCDE"]
-    rows.append("| paper's Psr | B/C/D/E | " + " / ".join(f"{PAPER_PSR[k]:.0f}" for k in "BCDE") + " | "
-                + " / ".join(f"{a:.0f}–{b:.0f}" for a, b in zip(paper_lo, paper_hi)) + " | |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-    con_dt = [r["dT_K"] for r in results.thermal_rows if r["vehicle"] == CONSISTENT and r["alpha_source"] == "stated"]
-    w(f"Over the stated α and S ranges the paper's own Psr would mean a steady rise of {min(paper_lo):.0f}–{max(paper_hi):.0f} K; "
-      f"the consistent set's on {road.label} {_fmt(min(con_dt), 2)}–{_fmt(max(con_dt), 2)} K.\n" if con_dt else "")  # fmt: skip
-    w("![Temperature rise](figures/fig_temperature_rise.png)\n")
-
-    # ================================================================ errors
-    w("## The paper's statistical error figures against Bendat & Piersol\n")
-    w("The paper: 1024 points, Δt = 0.01, 256 averages → bias 0.003, random error 0.10 (one signal) and 0.118 (two signals). Readings "
-      "tried (`analysis.paper_error_readings()`; 'reproduces' = rounds to the paper's figure at its printed precision; rows that "
-      "solve for an unstated parameter give that parameter as the value):\n")  # fmt: skip
-    rows = ["| quantity | reading | value | paper | reproduces |", "|---|---|---:|---:|:-:|"]
-    for r in analysis.paper_error_readings():
-        rows.append(f"| {r.quantity} | {r.reading} | {r.value:.4g} | {r.paper:g} | {'yes' if r.reproduces else 'no'} |")
-    w("\n".join(rows) + "\n")
-    w(f"With the stated parameters the normalised random error of an auto-spectrum is 1/√256 = {e256.auto:.4f}, not 0.10; 0.10 matches "
-      "n_d = 100 or a 90 % two-sided normal half-width 1.645/√256 = 0.103. The bias 0.003 = (1/3)(B_e/B_r)² needs a resonance "
-      f"half-power bandwidth B_r = {e256.resolution_bandwidth / math.sqrt(0.009):.2f} Hz, ζ ≈ "
-      f"{e256.resolution_bandwidth / math.sqrt(0.009) / (2 * fb):.2f} at {fb:.2f} Hz — a damped car, which the literal damper "
-      f"(ζ = {_zeta(LITERAL, 'm/s'):.4f}, B_r = {2 * _zeta(LITERAL, 'm/s') * fb:.4f} Hz < B_e = {e256.resolution_bandwidth:.4f} Hz) is "
-      "not: its resonance is narrower than one analysis bin and the bias formula no longer applies. Our analysis at the |H| "
-      "maximum of case D:\n")  # fmt: skip
-    rows = ["| set | n_d | n_eff | B_e [Hz] | ε_r auto | γ² at the abs(H) maximum | ε_r of abs(H) there | σ of the phase there [rad] |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
-    for vehicle, o in results.main.items():
-        c = o.cases["D"]
-        if not c.ok or c.pair is None:
-            continue
-        i = int(np.argmin(np.abs(c.pair.f - c.f_peak)))
-        g2 = float(c.pair.coherence[i])
-        e = analysis.spectral_errors(cfg.nperseg, cfg.dt, c.pair.n_d, coherence=g2 if g2 > 0 else None)
-        rows.append(f"| {vehicle} | {c.pair.n_d} | {c.pair.n_eff:.1f} | {e.resolution_bandwidth:.4f} | {1 / math.sqrt(c.pair.n_eff):.4f} | "
-                    f"{g2:.3f} | {_fmt(e.gain, 3)} | {_fmt(e.phase, 3)} |")  # fmt: skip
-    w("\n".join(rows) + "\n")
-
-    # ================================================================ integrator
-    if results.method_check:
-        w("## Integrator check\n")
-        w(f"Psr of B and D for both base readings on a {5.12:g} s + 20.48 s record, the study's integrator ({cfg.method}, "
-          f"{1e3 * cfg.fixed_step:g} ms) against CVODES (rtol 1e-8, atol 1e-11), σdz = 10 mm:\n")  # fmt: skip
-        rows = [
-            "| reading | case | Psr, study's integrator [W] | Psr, CVODES [W] | relative difference |",
-            "|---|---|---:|---:|---:|",
-        ]
-        for r in results.method_check:
-            rows.append(
-                f"| {r['reading']} | {r['case']} | {r['psr_method']:.6g} | {r['psr_cvodes']:.6g} | {r['rel_diff']:.1e} |"
-            )
-        w("\n".join(rows) + "\n")
-
-    # ================================================================ limits
-    w("## What this study cannot settle\n")
-    w(
-        '- The paper\'s road is not given ("polyharmonic", good asphalt, Fig. 2 in time). Absolute Psr scales with its PSD; only '
-        "ratios and trends are compared, and the road that reproduces the speed trend (w = 0) is inferred, not known."
-    )
-    w("- The sweep varies one choice at a time (plus the listed combination); interactions are not explored further.")
-    w(
-        f"- Sweep and mileage records are {cfg.sweep_duration:g} s (n_d = {sweep_nd}); their Psr carry larger standard errors than the "
-        "main table's (CSV columns)."
-    )
-    w(
-        "- The literal readings that fall into the tyre cubic's far rest point are not stationary: their Psr depends on the record "
-        "length (the energy of the fall is still being dissipated), so their ratios are not properties of the car."
-    )
-    w("- Degradation past 200 000 km extrapolates the paper's straight line; the paper's Fig. 2 data end there.")
-    w("- Eq. 10 is a steady balance; α and S are stated ranges, not measurements.")
-    return "\n".join(out) + "\n"
+    return out
 
 
-ISO8608_N0_STR = "0.1 cycles/m"
-
-
-def iso8608_gd0_str(road_class: str) -> str:
-    from ..road import iso8608_gd0
-
-    return f"{iso8608_gd0(road_class) * 1e6:g}·10⁻⁶ m³"
+def render_report(results: StudyResults) -> str:
+    """The text of REPORT.md."""
+    ctx = ReportContext.of(results)
+    lines = section_title(ctx)
+    for section in SECTIONS:
+        lines.extend(section(ctx))
+    return "\n".join(lines) + "\n"
 
 
 def write_report(results: StudyResults, out: Path) -> Path:

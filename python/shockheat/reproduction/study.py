@@ -1,19 +1,24 @@
-"""Running the study: its stages (sweep, main cases, mileage, integrator check), results and eq. 10."""
+"""Running the study: its stages (sweep, main cases, mileage, integrator check) and eq. 10."""
 
 from __future__ import annotations
 
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 
-from .. import thermal
+from ..analysis import thermal
 from ..paper import PaperCase
 from ..road import Road
+from ..road.names import parse_road_name
 from ..simulate import Scenario
 from .cases import CaseOutcome, ReadingOutcome, run_isolated, summarise
-from .config import CONSISTENT, LITERAL, Progress, Reading, RoadSpec, StudyConfig, default_readings
+from .config import CONSISTENT, LITERAL, Progress, Reading, StudyConfig, default_readings
+from .figures import write_figures
+from .report import write_report
+from .results import StudyResults
+from .tables import write_tables
 
 
 # ============================================================================================
@@ -29,7 +34,7 @@ class _Roads:
         key = (spec, speed, duration)
         if key not in self.cache:
             total = self.config.settle + duration
-            self.cache[key] = RoadSpec.parse(spec).build(speed, total, 1e-3, self.config.seed)
+            self.cache[key] = parse_road_name(spec).build(speed, total, 1e-3, self.config.seed)
         return self.cache[key]
 
 
@@ -55,18 +60,6 @@ def run_reading(reading: Reading, cases: Sequence[PaperCase], duration: float, c
     )
 
 
-@dataclass
-class StudyResults:
-    config: StudyConfig
-    main: dict[str, ReadingOutcome]  # by vehicle name: the long records
-    sweep: list[ReadingOutcome]
-    mileage: dict[str, dict[float, dict[float, CaseOutcome]]]  # vehicle -> speed -> km -> outcome
-    thermal_rows: list[dict]
-    timings: dict[str, float]
-    method_check: list[dict] = field(default_factory=list)
-    files: list[Path] = field(default_factory=list)
-
-
 def plan(config: StudyConfig) -> str:
     """The study's cost in simulated seconds, stated before running."""
     main = 2 * 4 * (config.settle + config.duration)
@@ -80,11 +73,6 @@ def plan(config: StudyConfig) -> str:
 def run_study(config: StudyConfig | None = None, out: str | Path = "out/paper_reproduction",
               progress: Callable[[str], None] | None = None) -> StudyResults:  # fmt: skip
     """Run the whole study and write figures, tables and REPORT.md into ``out``."""
-    # The output modules import from this one, so they are imported when the study runs.
-    from .figures import write_figures
-    from .report import write_report
-    from .tables import write_tables
-
     config = config or StudyConfig()
     progress = progress or Progress()
     config.validate()
@@ -202,12 +190,6 @@ def method_check(config: StudyConfig, roads: _Roads, duration: float = 20.48) ->
 # ============================================================================================
 # Thermal (eq. 10)
 # ============================================================================================
-def middle_area(config: StudyConfig) -> float:
-    """The middle one of the stated areas S [m^2] (a member of the list)."""
-    areas = sorted(config.areas)
-    return areas[(len(areas) - 1) // 2] if len(areas) % 2 else areas[len(areas) // 2]
-
-
 def temperature_rise_rows(main: dict[str, ReadingOutcome], config: StudyConfig) -> list[dict]:
     """Δt = P̄/(α S) [K] for every main case, α in ``config.alphas`` and at the Churchill-Bernstein
     α for an air speed ``air_speed_fraction`` x vehicle speed, S in ``config.areas``."""

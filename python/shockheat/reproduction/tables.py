@@ -9,7 +9,7 @@ from pathlib import Path
 
 from .cases import PAPER_PSR, PAPER_RATIOS, RATIOS, RUNAWAY_TRAVEL, CaseOutcome
 from .config import CONSISTENT, LITERAL
-from .study import StudyResults
+from .results import StudyResults
 
 
 def _write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence]) -> Path:

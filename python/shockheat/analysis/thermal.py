@@ -11,6 +11,18 @@ import math
 
 import numpy as np
 
+from ..errors import InputError
+
+__all__ = [
+    "AIR_CONDUCTIVITY",
+    "AIR_KINEMATIC_VISCOSITY",
+    "AIR_PRANDTL",
+    "churchill_bernstein_nusselt",
+    "convection_coefficient",
+    "mean_heat_flux",
+    "steady_temperature_rise",
+]
+
 
 def mean_heat_flux(t: np.ndarray, P: np.ndarray) -> float:
     """``Psr = (1/T) ∫ P dt`` [W] (eq. 9) by the trapezoidal rule; t [s], P [W].
@@ -20,7 +32,7 @@ def mean_heat_flux(t: np.ndarray, P: np.ndarray) -> float:
     """
     t, P = np.asarray(t, dtype=float), np.asarray(P, dtype=float)
     if t.shape != P.shape or t.ndim != 1 or t.size < 2:
-        raise ValueError("t and P must be 1-D arrays of the same length >= 2")
+        raise InputError("t and P must be 1-D arrays of the same length >= 2")
     return float(np.trapezoid(P, t) / (t[-1] - t[0]))
 
 
@@ -28,7 +40,7 @@ def steady_temperature_rise(mean_power: float, alpha: float, area: float) -> flo
     """Temperature difference Δt [K] between the damper surface and the air in steady state,
     from eq. 10: ``P̄ = α S Δt``; mean_power [W], alpha [W/(m^2 K)], area [m^2]."""
     if not (alpha > 0 and area > 0):
-        raise ValueError(f"alpha and area must be > 0, got alpha={alpha!r} W/(m^2 K), area={area!r} m^2")
+        raise InputError(f"alpha and area must be > 0, got alpha={alpha!r} W/(m^2 K), area={area!r} m^2")
     return mean_power / (alpha * area)
 
 
@@ -43,7 +55,7 @@ def churchill_bernstein_nusselt(reynolds: float, prandtl: float = AIR_PRANDTL) -
     ``Re * Pr > 0.2``: ``Nu = 0.3 + 0.62 Re^0.5 Pr^(1/3) / (1 + (0.4/Pr)^(2/3))^0.25
     * (1 + (Re/282000)^(5/8))^(4/5)``."""
     if reynolds * prandtl <= 0.2:
-        raise ValueError(f"Churchill-Bernstein needs Re*Pr > 0.2, got {reynolds * prandtl:.3g}")
+        raise InputError(f"Churchill-Bernstein needs Re*Pr > 0.2, got {reynolds * prandtl:.3g}")
     return 0.3 + (0.62 * math.sqrt(reynolds) * prandtl ** (1 / 3)) / (1 + (0.4 / prandtl) ** (2 / 3)) ** 0.25 * (
         1 + (reynolds / 282000) ** (5 / 8)
     ) ** (4 / 5)
@@ -53,6 +65,6 @@ def convection_coefficient(air_speed: float, diameter: float) -> float:
     """Heat-transfer coefficient α [W/(m^2 K)] of a damper body (cylinder of ``diameter`` [m])
     in air flowing across it at ``air_speed`` [m/s], by :func:`churchill_bernstein_nusselt`."""
     if not (air_speed > 0 and diameter > 0):
-        raise ValueError(f"air_speed and diameter must be > 0, got {air_speed!r} m/s, {diameter!r} m")
+        raise InputError(f"air_speed and diameter must be > 0, got {air_speed!r} m/s, {diameter!r} m")
     reynolds = air_speed * diameter / AIR_KINEMATIC_VISCOSITY
     return churchill_bernstein_nusselt(reynolds) * AIR_CONDUCTIVITY / diameter

@@ -1,0 +1,23 @@
+"""Files shockheat reads and writes: measurements (CSV + JSON sidecar), units, numeric tables.
+
+- :mod:`~shockheat.io.table`: the one reader of numeric text tables (measurements and road
+  profiles), vectorised, with errors naming file, line and column;
+- :mod:`~shockheat.io.units`: ``name [unit]`` header cells and their conversion to SI;
+- :mod:`~shockheat.io.measurement`: :func:`read_measurement`, :func:`write_measurement`.
+"""
+
+from .measurement import CHANNELS, SIDECAR_SCHEMA, Measurement, read_measurement, write_measurement
+from .table import NumericTable, read_numeric_table
+from .units import UNITS, parse_header_cell
+
+__all__ = [
+    "CHANNELS",
+    "SIDECAR_SCHEMA",
+    "UNITS",
+    "Measurement",
+    "NumericTable",
+    "parse_header_cell",
+    "read_measurement",
+    "read_numeric_table",
+    "write_measurement",
+]

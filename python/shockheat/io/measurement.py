@@ -1,0 +1,252 @@
+"""Measurement files: a CSV of ``name [unit]`` columns plus an optional JSON sidecar.
+
+The CSV's header row is ``t [s]`` (strictly increasing) and any channels, each ``name [unit]``;
+then one sample a line (the table rules of :mod:`shockheat.io.table`: UTF-8, ``#`` comment and
+blank lines skipped). Values are written in SI; the reader also accepts the units of
+:data:`shockheat.io.units.UNITS` and converts them. The sidecar ``<stem>.json`` beside the CSV
+is one JSON object with any of the keys of :data:`SIDECAR_SCHEMA`.
+
+Every problem raises :class:`~shockheat.errors.MeasurementFileError` naming the file and,
+where it applies, line, column or key.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import MeasurementFileError
+from .table import format_number, read_numeric_table
+from .units import UNITS, parse_header_cell
+
+__all__ = ["CHANNELS", "SIDECAR_SCHEMA", "Measurement", "read_measurement", "write_measurement"]
+
+FloatArray = NDArray[np.float64]
+
+#: Channels of the format with their SI unit (other channels are allowed, in any known unit).
+CHANNELS: dict[str, str] = {
+    "zr": "m", "z1": "m", "z2": "m", "a1": "m/s^2", "a2": "m/s^2", "dz": "m", "dv": "m/s",
+    "F_sh": "N", "F_t": "N", "T_sh": "K",
+}  # fmt: skip
+
+#: Sidecar keys with the JSON type of their value: speed_m_s [m/s], mileage_km [km],
+#: ambient_degC [degC], vehicle (parameter-set name), kind ("vehicle" or "damper_dyno"),
+#: description (free text).
+SIDECAR_SCHEMA: dict[str, type] = {
+    "speed_m_s": float,
+    "mileage_km": float,
+    "ambient_degC": float,
+    "vehicle": str,
+    "kind": str,
+    "description": str,
+}
+_KINDS = ("vehicle", "damper_dyno")
+
+
+@dataclass
+class Measurement:
+    """A measurement in SI: time ``t`` [s], channels by name, their SI units, the sidecar data."""
+
+    path: Path | None
+    t: FloatArray
+    channels: dict[str, FloatArray]
+    units: dict[str, str]
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> FloatArray:
+        if name == "t":
+            return self.t
+        if name not in self.channels:
+            raise MeasurementFileError(
+                f"no channel {name!r}; the file has t, {', '.join(self.channels)}",
+                source=None if self.path is None else str(self.path),
+                key=name,
+            )
+        return self.channels[name]
+
+
+def sidecar_path(path: str | os.PathLike[str]) -> Path:
+    """The sidecar of a measurement CSV: the same name with ``.json``."""
+    return Path(path).with_suffix(".json")
+
+
+def validate_sidecar(metadata: object, source: str) -> dict[str, Any]:
+    """The sidecar content as a dict, or :class:`MeasurementFileError` naming the bad key."""
+    if not isinstance(metadata, Mapping):
+        raise MeasurementFileError(
+            f"the sidecar must be one JSON object {{key: value}}, found {type(metadata).__name__} {metadata!r}",
+            source=source,
+        )
+    out: dict[str, Any] = {}
+    for key, value in metadata.items():
+        want = SIDECAR_SCHEMA.get(key)
+        if want is None:
+            raise MeasurementFileError(
+                f"unknown key {key!r}; known: {', '.join(SIDECAR_SCHEMA)}", source=source, key=str(key)
+            )
+        if want is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+                raise MeasurementFileError(f"{key} must be a finite number, got {value!r}", source=source, key=key)
+            value = float(value)
+        elif not isinstance(value, str):
+            raise MeasurementFileError(f"{key} must be text, got {value!r}", source=source, key=key)
+        if key == "kind" and value not in _KINDS:
+            raise MeasurementFileError(
+                f"kind must be one of {', '.join(_KINDS)}, got {value!r}", source=source, key=key
+            )
+        out[key] = value
+    return out
+
+
+def _read_sidecar(path: Path) -> dict[str, Any]:
+    sidecar = sidecar_path(path)
+    if not sidecar.exists():
+        return {}
+    try:
+        text = sidecar.read_bytes().decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise MeasurementFileError("is not UTF-8 text", source=str(sidecar)) from None
+    try:
+        content = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise MeasurementFileError(err.msg, source=str(sidecar), line=err.lineno, column=err.colno) from None
+    return validate_sidecar(content, str(sidecar))
+
+
+def read_measurement(path: str | os.PathLike[str]) -> Measurement:
+    """Read a measurement CSV (and its sidecar), converting every channel to SI.
+
+    Raises :class:`~shockheat.errors.MeasurementFileError` naming file, line and column for: a
+    header cell not of the form ``name [unit]``, an unknown unit or one that does not fit the
+    channel, a duplicate column, a missing ``t`` column, a cell that is not a finite number, a
+    row with another number of cells, fewer than two samples, duplicate or decreasing times,
+    and a sidecar that is not a JSON object of known keys. A missing file raises
+    :class:`~shockheat.errors.MeasurementFileNotFoundError` (also a FileNotFoundError).
+    """
+    path = Path(path)
+    if path.suffix.lower() == ".json":
+        raise MeasurementFileError("is a sidecar; pass the measurement CSV beside it", source=str(path))
+    table = read_numeric_table(path, MeasurementFileError)
+    source, line = table.source, table.header_line
+    names: list[str] = []
+    units: dict[str, str] = {}
+    data = table.data.copy()
+    for column, cell in enumerate(table.header, start=1):
+        parsed = parse_header_cell(cell)
+        if parsed is None:
+            raise MeasurementFileError(f"header {cell!r} is not 'name [unit]'", source=source, line=line, column=column)
+        name, unit = parsed
+        if unit not in UNITS:
+            raise MeasurementFileError(
+                f"unknown unit {unit!r} of {name}; known: {', '.join(UNITS)}", source=source, line=line, column=column
+            )
+        expected = "s" if name == "t" else CHANNELS.get(name)
+        si = UNITS[unit]
+        if expected is not None and si.si != expected:
+            raise MeasurementFileError(
+                f"channel {name} needs a unit of {expected}, got {unit!r}", source=source, line=line, column=column
+            )
+        if name in names:
+            raise MeasurementFileError(f"channel {name} appears twice", source=source, line=line, column=column)
+        names.append(name)
+        units[name] = si.si
+        data[:, column - 1] = si.factor * data[:, column - 1] + si.offset
+    if "t" not in names:
+        raise MeasurementFileError("no time column 't [s]' in the header", source=source, line=line)
+    if data.shape[0] < 2:
+        raise MeasurementFileError(f"{data.shape[0]} sample(s); a measurement needs at least two", source=source)
+    it = names.index("t")
+    t = data[:, it]
+    steps = np.diff(t)
+    bad = np.flatnonzero(steps <= 0.0)
+    if bad.size:
+        k = int(bad[0]) + 1
+        what = "duplicate" if steps[k - 1] == 0.0 else "decreasing"
+        raise MeasurementFileError(
+            f"{what} time {format_number(t[k])} s after {format_number(t[k - 1])} s; times must increase",
+            source=source,
+            line=table.line_of(k),
+            column=it + 1,
+        )
+    channels = {n: np.ascontiguousarray(data[:, j]) for j, n in enumerate(names) if n != "t"}
+    del units["t"]
+    return Measurement(path, np.ascontiguousarray(t), channels, units, _read_sidecar(path))
+
+
+def write_measurement(
+    path: str | os.PathLike[str],
+    t: ArrayLike,
+    channels: Mapping[str, ArrayLike],
+    units: Mapping[str, str],
+    metadata: Mapping[str, Any] | None = None,
+) -> Path:
+    """Write ``t`` [s] and ``channels`` (in the SI ``units`` given per channel) as a measurement
+    CSV, with its JSON sidecar when ``metadata`` is given; returns the CSV path.
+
+    Everything is checked first (path not ``.json``, channel lengths, units, sidecar keys); then
+    the CSV and the sidecar are written to temporary files beside the target and renamed only
+    when both are complete, so a failure leaves no partial or stale file. Without metadata, an
+    existing sidecar of an earlier file at ``path`` is removed (it would describe other data).
+    Values are written with 17 significant digits (they read back bit for bit).
+    """
+    path = Path(path)
+    if path.suffix.lower() == ".json":
+        raise MeasurementFileError("a measurement is a .csv; .json is the name of its sidecar", source=str(path))
+    sidecar = sidecar_path(path)
+    meta = validate_sidecar(dict(metadata), str(sidecar)) if metadata else None
+    columns = [np.asarray(t, dtype=float)]
+    header = ["t [s]"]
+    for name, values in channels.items():
+        if name not in units:
+            raise MeasurementFileError(f"channel {name!r} has no unit", source=str(path), key=name)
+        unit = units[name]
+        if unit not in UNITS or UNITS[unit].si != unit:
+            raise MeasurementFileError(
+                f"channel {name!r}: {unit!r} is not an SI unit of the format", source=str(path), key=name
+            )
+        column = np.asarray(values, dtype=float)
+        if column.shape != columns[0].shape or column.ndim != 1:
+            raise MeasurementFileError(
+                f"channel {name!r} has shape {column.shape}, t has {columns[0].shape}", source=str(path), key=name
+            )
+        columns.append(column)
+        header.append(f"{name} [{unit}]")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporaries: list[Path] = []
+    try:
+        csv_tmp = _temporary(path, temporaries)
+        with csv_tmp.open("w", encoding="utf-8", newline="\n") as handle:
+            np.savetxt(
+                handle, np.column_stack(columns), fmt="%.17g", delimiter=",", header=",".join(header), comments=""
+            )
+        json_tmp = None
+        if meta is not None:
+            json_tmp = _temporary(sidecar, temporaries)
+            json_tmp.write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
+        os.replace(csv_tmp, path)
+        if json_tmp is not None:
+            os.replace(json_tmp, sidecar)
+        elif sidecar.exists():
+            sidecar.unlink()
+    finally:
+        for tmp in temporaries:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
+    return path
+
+
+def _temporary(target: Path, created: list[Path]) -> Path:
+    handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.close(handle)
+    created.append(Path(name))
+    os.chmod(name, 0o644)  # mkstemp's 0600 would survive the rename
+    return Path(name)

@@ -1,0 +1,50 @@
+"""Road excitation: longitudinal road profiles in space, sampled excitations in time, their names.
+
+Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)):
+
+- :mod:`~shockheat.road.base`: :class:`Road` (``elevation``, ``slope``, ``time_table``, ``psd``,
+  ``describe``), :class:`RoadTable` (what the core interpolates), :class:`FlatRoad`;
+- :mod:`~shockheat.road.iso8608`: :func:`iso8608_psd`, :func:`iso8608_gd0`, the class letters;
+- :mod:`~shockheat.road.harmonic`: :class:`HarmonicRoad` (sum of sines; ``from_psd``,
+  ``iso8608``), :func:`polyharmonic_good_asphalt`;
+- :mod:`~shockheat.road.periodic`: :class:`PeriodicHarmonicRoad` (repeats after a stated length);
+- :mod:`~shockheat.road.measured`: :class:`MeasuredProfile` (z(x) from a file or arrays) and
+  :class:`MeasuredExcitation` (zr(t) sampled in time, smoothed derivative);
+- :mod:`~shockheat.road.time_defined`: :class:`TimeDefinedRoad` (one zr(t) at every speed);
+- :mod:`~shockheat.road.envelope`: :class:`EnvelopedRoad`, :func:`enveloped` (tyre contact patch);
+- :mod:`~shockheat.road.names`: :func:`parse_road_name`, the one road-name grammar of the
+  command line and the reproduction study.
+"""
+
+from .base import FlatRoad, Road, RoadTable
+from .envelope import EnvelopedRoad, enveloped
+from .harmonic import HarmonicRoad, polyharmonic_good_asphalt
+from .iso8608 import ISO8608_CLASSES, ISO8608_N0, ISO8608_N_MAX, ISO8608_N_MIN, iso8608_gd0, iso8608_psd
+from .measured import MeasuredExcitation, MeasuredProfile, savgol_window
+from .names import RoadName, parse_road_name, road_from_name
+from .periodic import PeriodicHarmonicRoad
+from .time_defined import TimeDefinedRoad
+
+__all__ = [
+    "ISO8608_CLASSES",
+    "ISO8608_N0",
+    "ISO8608_N_MAX",
+    "ISO8608_N_MIN",
+    "EnvelopedRoad",
+    "FlatRoad",
+    "HarmonicRoad",
+    "MeasuredExcitation",
+    "MeasuredProfile",
+    "PeriodicHarmonicRoad",
+    "Road",
+    "RoadName",
+    "RoadTable",
+    "TimeDefinedRoad",
+    "enveloped",
+    "iso8608_gd0",
+    "iso8608_psd",
+    "parse_road_name",
+    "polyharmonic_good_asphalt",
+    "road_from_name",
+    "savgol_window",
+]

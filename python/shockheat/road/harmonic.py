@@ -1,0 +1,281 @@
+"""Roads as sums of sines: random-phase harmonic synthesis of a PSD, and the paper's good asphalt."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import InputError
+from .base import FloatArray, Road
+from .iso8608 import ISO8608_N_MAX, ISO8608_N_MIN, iso8608_gd0, iso8608_psd
+
+__all__ = ["HarmonicRoad", "polyharmonic_good_asphalt"]
+
+#: Points x harmonics evaluated at once by :class:`HarmonicRoad` (bounds temporary memory to
+#: about 8 MB per work array).
+_CHUNK_ELEMENTS = 1 << 20
+
+
+class HarmonicRoad(Road):
+    """Sum of sines: z(x) = sum_k a_k sin(2 pi n_k x + phi_k).
+
+    Parameters
+    ----------
+    spatial_frequencies : n_k [cycles/m], finite, > 0.
+    amplitudes : a_k [m], finite.
+    phases : phi_k [rad], finite.
+    bandwidths : optional Δn_k [cycles/m] each harmonic represents (set by :meth:`from_psd`);
+        used by :meth:`realised_psd` and :meth:`psd` documentation only.
+    target_psd : optional callable Gd(n) [m^3] the harmonics were drawn from; returned by
+        :meth:`psd` (inside the synthesised band, zero outside).
+    band : (n_min, n_max) [cycles/m] of the synthesis, used with ``target_psd``.
+
+    The derivative is analytic: dz/dx = sum_k 2 pi n_k a_k cos(2 pi n_k x + phi_k).
+    Evaluation is vectorised in chunks of about 2**20 (point, harmonic) pairs, so 400 harmonics
+    on 1e5 points need ~8 MB of temporaries rather than 320 MB.
+    """
+
+    def __init__(
+        self,
+        spatial_frequencies: ArrayLike,
+        amplitudes: ArrayLike,
+        phases: ArrayLike,
+        *,
+        bandwidths: ArrayLike | None = None,
+        target_psd: Callable[[FloatArray], FloatArray] | None = None,
+        band: tuple[float, float] | None = None,
+    ) -> None:
+        n = np.atleast_1d(np.asarray(spatial_frequencies, dtype=float)).copy()
+        a = np.atleast_1d(np.asarray(amplitudes, dtype=float)).copy()
+        p = np.atleast_1d(np.asarray(phases, dtype=float)).copy()
+        if not (n.ndim == a.ndim == p.ndim == 1) or not (n.size == a.size == p.size):
+            raise InputError(
+                "HarmonicRoad: spatial_frequencies, amplitudes and phases must be 1-D and of equal "
+                f"length (got {n.shape}, {a.shape}, {p.shape})"
+            )
+        if not (np.all(np.isfinite(n)) and np.all(np.isfinite(a)) and np.all(np.isfinite(p))):
+            raise InputError("HarmonicRoad: frequencies, amplitudes and phases must be finite")
+        if np.any(n <= 0.0):
+            raise InputError("HarmonicRoad: spatial frequencies [cycles/m] must be > 0")
+        self.spatial_frequencies: FloatArray = n
+        self.amplitudes: FloatArray = a
+        self.phases: FloatArray = p
+        self.bandwidths: FloatArray | None = None if bandwidths is None else np.asarray(bandwidths, dtype=float).copy()
+        self._target_psd = target_psd
+        self.band = band
+        for arr in (self.spatial_frequencies, self.amplitudes, self.phases):
+            arr.setflags(write=False)
+
+    # -- constructors ------------------------------------------------------------------------
+    @classmethod
+    def from_psd(
+        cls,
+        psd_function: Callable[[FloatArray], ArrayLike],
+        n_min: float,
+        n_max: float,
+        n_harmonics: int,
+        seed: int | None,
+        spacing: str = "linear",
+    ) -> HarmonicRoad:
+        """Harmonic sum whose expected PSD is ``psd_function`` over [n_min, n_max].
+
+        The band is split into n_harmonics cells [e_k, e_k+1] (equal widths for
+        spacing="linear", equal ratios for "log"); harmonic k sits at the cell centre
+        (arithmetic for linear, geometric for log), with
+
+            a_k = sqrt(2 Gd(n_k) Δn_k),    phi_k ~ U[0, 2 pi)  (numpy default_rng(seed)),
+
+        so each harmonic carries the variance a_k^2 / 2 = Gd(n_k) Δn_k of its cell and
+        sum_k a_k^2/2 ≈ ∫ Gd dn (the random-phase harmonic synthesis of Shinozuka & Jan, J. Sound
+        Vib. 25 (1972) 111-128). The same seed gives the same bits.
+
+        Parameters
+        ----------
+        psd_function : Gd(n) [m^3] of n [cycles/m].
+        n_min, n_max : band [cycles/m], 0 < n_min < n_max.
+        n_harmonics : number of harmonics, >= 1.
+        seed : seed for ``numpy.random.default_rng`` (phases only).
+        spacing : "linear" or "log".
+        """
+        if not (math.isfinite(n_min) and math.isfinite(n_max) and 0.0 < n_min < n_max):
+            raise InputError(f"from_psd: need 0 < n_min < n_max, got n_min={n_min}, n_max={n_max}")
+        if int(n_harmonics) != n_harmonics or n_harmonics < 1:
+            raise InputError(f"from_psd: n_harmonics must be an integer >= 1, got {n_harmonics!r}")
+        n_harmonics = int(n_harmonics)
+        if spacing == "linear":
+            edges = np.linspace(n_min, n_max, n_harmonics + 1)
+            centres = 0.5 * (edges[:-1] + edges[1:])
+        elif spacing == "log":
+            edges = np.geomspace(n_min, n_max, n_harmonics + 1)
+            centres = np.sqrt(edges[:-1] * edges[1:])
+        else:
+            raise InputError(f"from_psd: spacing must be 'linear' or 'log', got {spacing!r}")
+        widths = np.diff(edges)
+        gd = np.asarray(psd_function(centres), dtype=float)
+        if gd.shape != centres.shape or not np.all(np.isfinite(gd)) or np.any(gd < 0.0):
+            raise InputError("from_psd: psd_function must return finite values >= 0, one per n")
+        amplitudes = np.sqrt(2.0 * gd * widths)
+        rng = np.random.default_rng(seed)
+        phases = rng.uniform(0.0, 2.0 * np.pi, size=n_harmonics)
+
+        def target(n: FloatArray) -> FloatArray:
+            return np.asarray(psd_function(n), dtype=float)
+
+        return cls(
+            centres,
+            amplitudes,
+            phases,
+            bandwidths=widths,
+            target_psd=target,
+            band=(float(n_min), float(n_max)),
+        )
+
+    @classmethod
+    def iso8608(
+        cls,
+        road_class: str,
+        n_min: float = ISO8608_N_MIN,
+        n_max: float = ISO8608_N_MAX,
+        n_harmonics: int = 400,
+        seed: int | None = 0,
+        spacing: str = "linear",
+        waviness: float = 2.0,
+    ) -> HarmonicRoad:
+        """Random-phase harmonic realisation of an ISO 8608 class (see :meth:`from_psd`).
+
+        Defaults cover the ISO 8608:2016 classification band 0.011 .. 2.83 cycles/m; a wider band
+        is allowed (e.g. up to 10 cycles/m for short wavelengths the tyre still feels, or
+        down to 0.005 cycles/m). Gd is :func:`iso8608_psd` with waviness w.
+        """
+        iso8608_gd0(road_class)  # validate early with the class-listing message
+
+        def gd(n: FloatArray) -> FloatArray:
+            return iso8608_psd(n, road_class, waviness)
+
+        return cls.from_psd(gd, n_min, n_max, n_harmonics, seed, spacing)
+
+    # -- evaluation --------------------------------------------------------------------------
+    def _sum(self, x: ArrayLike, derivative: int) -> FloatArray:
+        x_arr = np.asarray(x, dtype=float)
+        flat = x_arr.ravel()
+        out = np.empty_like(flat)
+        omega = 2.0 * np.pi * self.spatial_frequencies  # [rad/m]
+        if derivative == 0:
+            weights = self.amplitudes
+            func = np.sin
+        elif derivative == 1:
+            weights = self.amplitudes * omega
+            func = np.cos
+        else:  # derivative == -1: antiderivative  -a/omega cos(...)
+            weights = -self.amplitudes / omega
+            func = np.cos
+        chunk = max(1, _CHUNK_ELEMENTS // max(1, omega.size))
+        for start in range(0, flat.size, chunk):
+            xs = flat[start : start + chunk]
+            arg = np.multiply.outer(xs, omega)
+            arg += self.phases
+            out[start : start + chunk] = func(arg, out=arg) @ weights
+        return out.reshape(x_arr.shape)
+
+    def sample(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
+        """Elevation [m] and slope [-] on x_j = x0 + j*dx, by exact phase rotation.
+
+        In blocks of B points starting at x_b, with E[j, k] = exp(i 2 pi n_k j dx) tabulated once
+        and c_k = a_k exp(i (2 pi n_k x_b + phi_k)):  z = Im(E c),  dz/dx = Re(E (2 pi n c)).
+        Every factor is evaluated directly (no recurrence), so no round-off accumulates, and
+        the work is one complex matrix-vector product per block instead of N*K sines.
+        """
+        if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
+            raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")
+        n_points = int(n_points)
+        omega = 2.0 * np.pi * self.spatial_frequencies
+        block = max(1, min(n_points, (_CHUNK_ELEMENTS // 2) // max(1, omega.size)))
+        rot = np.exp(1j * np.multiply.outer(dx * np.arange(block), omega))  # (block, K)
+        z = np.empty(n_points)
+        dz = np.empty(n_points)
+        for start in range(0, n_points, block):
+            m = min(block, n_points - start)
+            xb = x0 + dx * start
+            c = self.amplitudes * np.exp(1j * (omega * xb + self.phases))
+            prod = rot[:m] @ np.stack([c, omega * c], axis=1)  # (m, 2)
+            z[start : start + m] = prod[:, 0].imag
+            dz[start : start + m] = prod[:, 1].real
+        return z, dz
+
+    def elevation(self, x: ArrayLike) -> FloatArray:
+        """z(x) = sum_k a_k sin(2 pi n_k x + phi_k) [m]."""
+        return self._sum(x, 0)
+
+    def slope(self, x: ArrayLike) -> FloatArray:
+        """dz/dx = sum_k 2 pi n_k a_k cos(2 pi n_k x + phi_k) [-] (exact)."""
+        return self._sum(x, 1)
+
+    def antiderivative(self, x: ArrayLike) -> FloatArray:
+        """F(x) = -sum_k a_k / (2 pi n_k) cos(2 pi n_k x + phi_k) [m^2]."""
+        return self._sum(x, -1)
+
+    # -- spectra -----------------------------------------------------------------------------
+    def psd(self, n: ArrayLike) -> FloatArray:
+        """Target PSD Gd(n) [m^3] the harmonics stand for (zero outside the synthesis band).
+
+        Only defined for roads built by :meth:`from_psd` / :meth:`iso8608`; a hand-built
+        harmonic sum is a line spectrum, for which use :meth:`realised_psd`.
+        """
+        if self._target_psd is None or self.band is None:
+            raise NotImplementedError(
+                "this HarmonicRoad was built from explicit harmonics and stands for no continuous "
+                "PSD; use realised_psd(n_edges) for its band-averaged line spectrum"
+            )
+        n_arr = np.asarray(n, dtype=float)
+        inside = (n_arr >= self.band[0]) & (n_arr <= self.band[1])
+        out = np.zeros_like(n_arr)
+        if np.any(inside):
+            out[inside] = self._target_psd(n_arr[inside])
+        return out
+
+    def variance(self) -> float:
+        """Variance of z over a long distance: sum_k a_k^2 / 2 [m^2] (distinct n_k)."""
+        return float(0.5 * np.sum(self.amplitudes**2))
+
+    def realised_psd(self, n_edges: ArrayLike) -> FloatArray:
+        """Band-averaged PSD [m^3] the harmonics actually realise.
+
+        For bands [e_i, e_i+1): G_i = sum_{n_k in band} (a_k^2 / 2) / (e_i+1 - e_i), i.e. the
+        variance of the harmonics in the band divided by its width (Parseval for a sum of
+        sines with distinct frequencies). Returns len(n_edges) - 1 values.
+        """
+        edges = np.asarray(n_edges, dtype=float)
+        if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0.0):
+            raise InputError("realised_psd: n_edges must be a strictly increasing 1-D array")
+        power, _ = np.histogram(self.spatial_frequencies, bins=edges, weights=0.5 * self.amplitudes**2)
+        return power / np.diff(edges)
+
+    def __repr__(self) -> str:
+        n = self.spatial_frequencies
+        return (
+            f"HarmonicRoad({n.size} harmonics, n = {n.min():.4g}..{n.max():.4g} cycles/m, "
+            f"rms = {math.sqrt(self.variance()):.4g} m)"
+        )
+
+
+def polyharmonic_good_asphalt(seed: int | None = 0, n_harmonics: int = 400) -> HarmonicRoad:
+    """The paper's "polyharmonic" good-asphalt excitation — our reading of it.
+
+    The paper (seed 000, "a poliharmonial function ... good approximation for the actual road
+    microprofile", Fig. 2) does not give the harmonics, their amplitudes or the band. This is a
+    documented model choice, not the paper's data:
+
+    - ISO 8608:2016 class A (Gd(n0) = 16e-6 m^3 at n0 = 0.1 cycles/m, waviness w = 2), the class
+      of very good / good asphalt;
+    - band 0.011 .. 2.83 cycles/m (the ISO 8608 classification band: wavelengths 0.35 .. 91 m;
+      at 10 m/s this is 0.11 .. 28 Hz, at 35 m/s 0.39 .. 99 Hz, covering both body and wheel
+      modes);
+    - ``n_harmonics`` linearly spaced harmonics with a_k = sqrt(2 Gd Δn) and uniform phases
+      from ``numpy.random.default_rng(seed)``.
+
+    The resulting rms elevation is ≈ 3.8 mm (∫Gd dn ≈ Gd(n0) n0^2 / n_min).
+    """
+    return HarmonicRoad.iso8608("A", n_min=ISO8608_N_MIN, n_max=ISO8608_N_MAX, n_harmonics=n_harmonics, seed=seed)
