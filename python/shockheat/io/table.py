@@ -5,15 +5,17 @@ one row of numbers a line. Lines that are blank (also a trailing one) or whose f
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
-Reading is vectorised: all data rows are parsed at once by :func:`numpy.loadtxt` (the fast
-path). Only when that fails, or a value is NaN/inf, does a second pass go cell by cell to name
-the first offending line and column (the slow path), so a good file of 10^6 rows costs about
-a second and a bad one a few more.
+Reading is vectorised (the fast path): the cell count of every row is checked at once from the
+positions of commas and line ends, and all numbers are parsed in one call of
+:func:`numpy.fromstring`. Only when that fails does a second pass go cell by cell to name the
+first offending line and column (the slow path). NaN/inf cells are found by one vectorised
+test and named the same way.
 """
 
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -87,8 +89,18 @@ def _decode(path: str, error: type[InputError]) -> str:
         ) from None
 
 
-def _split_cells(line: str) -> list[str]:
-    return line.split(",")
+def _is_skipped(line: str) -> bool:
+    stripped = line.strip()
+    return not stripped or stripped.startswith("#")
+
+
+def _has_skipped_lines(body: str) -> bool:
+    """Whether a table body (no trailing newline) holds a comment or blank line (cheap scans)."""
+    if "#" in body or "\n\n" in body or body.startswith("\n"):
+        return True
+    if "\n " in body or "\n\t" in body or " \n" in body or "\t\n" in body:
+        return any(not line.strip() for line in body.split("\n"))
+    return False
 
 
 def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = InputError) -> NumericTable:
@@ -102,61 +114,91 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     """
     source = os.fspath(path)
     text = _decode(source, error)
-    all_lines = text.split("\n")
-    kept = [
-        (number, line.rstrip("\r"))
-        for number, line in enumerate(all_lines, start=1)
-        if line.strip() and not line.lstrip().startswith("#")
-    ]
-    if not kept:
-        raise error("the file is empty (no header row)", source=source)
-    header_line, header_text = kept[0]
-    header = tuple(cell.strip() for cell in _split_cells(header_text))
-    numbers = np.fromiter((number for number, _ in kept[1:]), dtype=np.int64, count=len(kept) - 1)
-    rows = [line for _, line in kept[1:]]
-    n_columns = len(header)
-    if not rows:
-        return NumericTable(source, header, header_line, np.empty((0, n_columns)), numbers)
-    try:
-        data = np.loadtxt(rows, delimiter=",", dtype=float, comments=None, ndmin=2)
-        if data.shape[1] != n_columns:
-            raise ValueError("column count")
-    except ValueError:
-        _locate_bad_cell(rows, numbers, header, source, error)
-        raise error("cannot be read as a numeric table", source=source) from None  # pragma: no cover
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    header_line, start = 0, 0
+    while True:
+        if start >= len(text):
+            raise error("the file is empty (no header row)", source=source)
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        header_line += 1
+        if not _is_skipped(text[start:end]):
+            break
+        start = end + 1
+    header = tuple(cell.strip() for cell in text[start:end].split(","))
+    body = text[end + 1 :].rstrip(" \t\n")
+    if not body:
+        return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
+    if _has_skipped_lines(body):
+        kept = [(n, line) for n, line in enumerate(body.split("\n"), start=header_line + 1) if not _is_skipped(line)]
+        numbers = np.fromiter((n for n, _ in kept), dtype=np.int64, count=len(kept))
+        body = "\n".join(line for _, line in kept)
+    else:
+        numbers = header_line + 1 + np.arange(body.count("\n") + 1, dtype=np.int64)
+    data = _parse_fast(body, numbers.size, len(header))
+    if data is None:
+        data = _parse_slow(body, numbers, header, source, error)
     finite = np.isfinite(data)
     if not finite.all():
-        row, column = np.argwhere(~finite)[0]
-        cell = _split_cells(rows[row])[column]
+        row, column = (int(i) for i in np.argwhere(~finite)[0])
+        cell = body.split("\n")[row].split(",")[column]
         raise error(
             f"{cell.strip()!r} is not finite (NaN or inf) in column {header[column]!r}",
             source=source,
             line=int(numbers[row]),
-            column=int(column) + 1,
+            column=column + 1,
         )
     return NumericTable(source, header, header_line, data, numbers)
 
 
-def _locate_bad_cell(
-    rows: list[str], numbers: NDArray[np.int64], header: tuple[str, ...], source: str, error: type[InputError]
-) -> None:
-    """The slow path: raise ``error`` at the first row with a wrong cell count or a bad cell."""
-    for row, line in enumerate(rows):
-        cells = _split_cells(line)
-        where_line = int(numbers[row])
+def _parse_fast(body: str, n_rows: int, n_columns: int) -> FloatArray | None:
+    """All rows at once, or None when any row is not ``n_columns`` plain numbers (then the slow
+    path finds which). The cell count of every row is checked exactly from the positions of the
+    commas and line ends; the numbers are parsed by :func:`numpy.fromstring` (C strtod)."""
+    raw = np.frombuffer(body.encode("utf-8"), dtype=np.uint8)
+    commas = np.flatnonzero(raw == ord(","))
+    line_ends = np.flatnonzero(raw == ord("\n"))
+    per_row = n_columns - 1
+    if commas.size != n_rows * per_row:
+        return None
+    if line_ends.size and not np.array_equal(
+        np.searchsorted(commas, line_ends), per_row * np.arange(1, line_ends.size + 1)
+    ):
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # numpy warns, and stops, at the first cell it cannot read
+        try:
+            values = np.fromstring(body.replace("\n", ","), dtype=float, sep=",")
+        except (DeprecationWarning, ValueError):
+            return None
+    if values.size != n_rows * n_columns:
+        return None
+    return values.reshape(n_rows, n_columns)
+
+
+def _parse_slow(
+    body: str, numbers: NDArray[np.int64], header: tuple[str, ...], source: str, error: type[InputError]
+) -> FloatArray:
+    """Cell by cell: raise ``error`` at the first row with a wrong cell count or a bad cell; the
+    rows when every cell reads (cells the fast path refuses but Python's float accepts)."""
+    data = np.empty((numbers.size, len(header)))
+    for row, line in enumerate(body.split("\n")):
+        cells = line.split(",")
         if len(cells) != len(header):
             raise error(
                 f"{len(cells)} cells, the header has {len(header)} ({', '.join(header)})",
                 source=source,
-                line=where_line,
+                line=int(numbers[row]),
             )
         for column, cell in enumerate(cells):
             try:
-                float(cell)
+                data[row, column] = float(cell)
             except ValueError:
                 raise error(
                     f"{cell.strip()!r} is not a number (column {header[column]!r})",
                     source=source,
-                    line=where_line,
+                    line=int(numbers[row]),
                     column=column + 1,
                 ) from None
+    return data
