@@ -62,8 +62,9 @@ class NumericTable:
 
 
 def format_number(value: float) -> str:
-    """A number as a message prints it: the shortest form that reads back to the same float."""
-    return repr(float(value))
+    """A number as a message prints it: plain, up to 9 significant digits (``0.286``, not
+    ``np.float64(0.28600000000000003)``)."""
+    return f"{float(value):.9g}"
 
 
 def _decode(path: str, error: type[InputError]) -> str:

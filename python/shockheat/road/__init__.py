@@ -8,8 +8,9 @@ Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)
 - :mod:`~shockheat.road.harmonic`: :class:`HarmonicRoad` (sum of sines; ``from_psd``,
   ``iso8608``), :func:`polyharmonic_good_asphalt`;
 - :mod:`~shockheat.road.periodic`: :class:`PeriodicHarmonicRoad` (repeats after a stated length);
-- :mod:`~shockheat.road.measured`: :class:`MeasuredProfile` (z(x) from a file or arrays) and
-  :class:`MeasuredExcitation` (zr(t) sampled in time, smoothed derivative);
+- :mod:`~shockheat.road.measured`: :class:`MeasuredProfile` (z(x) from a file or arrays);
+- :mod:`~shockheat.road.excitation`: :class:`MeasuredExcitation` (zr(t) sampled in time, with a
+  smoothing derivative);
 - :mod:`~shockheat.road.time_defined`: :class:`TimeDefinedRoad` (one zr(t) at every speed);
 - :mod:`~shockheat.road.envelope`: :class:`EnvelopedRoad`, :func:`enveloped` (tyre contact patch);
 - :mod:`~shockheat.road.names`: :func:`parse_road_name`, the one road-name grammar of the
@@ -18,9 +19,10 @@ Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)
 
 from .base import FlatRoad, Road, RoadTable
 from .envelope import EnvelopedRoad, enveloped
+from .excitation import MeasuredExcitation, savgol_cutoff, savgol_window
 from .harmonic import HarmonicRoad, polyharmonic_good_asphalt
 from .iso8608 import ISO8608_CLASSES, ISO8608_N0, ISO8608_N_MAX, ISO8608_N_MIN, iso8608_gd0, iso8608_psd
-from .measured import MeasuredExcitation, MeasuredProfile, savgol_window
+from .measured import MeasuredProfile
 from .names import RoadName, parse_road_name, road_from_name
 from .periodic import PeriodicHarmonicRoad
 from .time_defined import TimeDefinedRoad
@@ -46,5 +48,6 @@ __all__ = [
     "parse_road_name",
     "polyharmonic_good_asphalt",
     "road_from_name",
+    "savgol_cutoff",
     "savgol_window",
 ]

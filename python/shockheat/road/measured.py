@@ -1,10 +1,8 @@
-"""Measured roads: a longitudinal profile z(x) in space, and a sampled excitation zr(t) in time.
+"""A measured road profile: elevation z [m] over distance x [m] (a profilometer record).
 
-- :class:`MeasuredProfile`: elevation z [m] over distance x [m] (a profilometer record), read
-  from a CSV ``x [unit], z [unit]`` or given as arrays; driven at any speed by eq. (1) of
-  :mod:`shockheat.road.base`.
-- :class:`MeasuredExcitation`: the road input zr [m] sampled in time t [s] (e.g. a wheel-pad or
-  hub record); the same at every vehicle speed.
+Read from a CSV ``x [unit], z [unit]`` or given as arrays; driven at any speed by eq. (1) of
+:mod:`shockheat.road.base`. A road input sampled in *time* is
+:class:`~shockheat.road.excitation.MeasuredExcitation`.
 """
 
 from __future__ import annotations
@@ -14,15 +12,14 @@ import os
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicHermiteSpline, CubicSpline
-from scipy.signal import savgol_filter
+from scipy.interpolate import CubicSpline
 
-from ..errors import InputError, RoadProfileError
+from ..errors import RoadProfileError
 from ..io.table import format_number, read_numeric_table
 from ..io.units import UNITS, parse_header_cell
-from .base import FloatArray, Road, RoadTable, check_speed
+from .base import FloatArray, Road
 
-__all__ = ["MeasuredExcitation", "MeasuredProfile", "savgol_window"]
+__all__ = ["MIN_POINTS", "MeasuredProfile"]
 
 #: Fewest points of a profile or sampled excitation.
 MIN_POINTS = 4
@@ -170,189 +167,6 @@ class MeasuredProfile(Road):
             f"MeasuredProfile({self.source or 'arrays'}, {self.x.size} points, "
             f"dx = {self.dx:.4g} m, length = {self.length:.4g} m)"
         )
-
-
-# --------------------------------------------------------------------------------------------
-# Sampled excitation zr(t)
-# --------------------------------------------------------------------------------------------
-#: Polynomial order of the Savitzky-Golay fit of :class:`MeasuredExcitation`.
-SAVGOL_ORDER = 3
-#: Relative deviation of a sampling step from the median step tolerated as "uniform".
-UNIFORM_TOLERANCE = 1e-6
-
-
-def savgol_window(cutoff_frequency: float, sample_rate: float, polyorder: int = SAVGOL_ORDER) -> int:
-    """Window length [samples, odd] of a Savitzky-Golay smoother of order ``polyorder`` whose
-    -3 dB frequency is about ``cutoff_frequency`` [Hz] at ``sample_rate`` [Hz].
-
-    R. W. Schafer, "What is a Savitzky-Golay filter?", IEEE Signal Processing Magazine 28(4)
-    (2011) 111-117, fits the 3 dB cut-off of an order-N smoother of half-width M as
-    f_c = (N + 1) / (3.2 M - 4.6) * fs / 2; solved for M and rounded up (a cut-off at or
-    below the one asked for). The window is at least N + 2 samples.
-    """
-    if not (math.isfinite(sample_rate) and sample_rate > 0.0):
-        raise InputError(f"sample rate must be finite and > 0 Hz, got {sample_rate!r}")
-    nyquist = 0.5 * sample_rate
-    if not (math.isfinite(cutoff_frequency) and 0.0 < cutoff_frequency < nyquist):
-        raise InputError(
-            f"cut-off frequency must be > 0 Hz and below the Nyquist frequency {nyquist:g} Hz of the "
-            f"{sample_rate:g} Hz record, got {cutoff_frequency!r}"
-        )
-    half = math.ceil(((polyorder + 1) * nyquist / cutoff_frequency + 4.6) / 3.2)
-    return max(2 * half + 1, polyorder + 2 + (polyorder + 1) % 2)
-
-
-class MeasuredExcitation(Road):
-    """A road given by its input zr [m] sampled at times t [s]: the same excitation at every speed.
-
-    The core needs zr and zr_dot on its own table step. This road
-
-    1. checks the sampling is uniform (every step within 1e-6 of the median step). Otherwise it
-       raises :class:`~shockheat.errors.RoadProfileError` naming the first offending sample, or,
-       with ``nonuniform="resample"``, puts the record on the uniform grid of the median step by
-       a not-a-knot cubic spline through the raw samples;
-    2. smooths zr and takes zr_dot from the same local fit: a Savitzky-Golay filter of order 3
-       (``scipy.signal.savgol_filter``, ``deriv=0`` and ``deriv=1``, ``mode="interp"``) with the
-       window of :func:`savgol_window` for ``cutoff_frequency`` f_c [Hz] and the sampling rate.
-       A difference quotient would multiply white sensor noise of deviation σ by about
-       sqrt(2) fs in zr_dot (2e-5 m at 200 Hz: 6 mm/s); the fit passes what lies below f_c and
-       attenuates the noise above it. Choose f_c above what the quarter car responds to (its
-       wheel hop lies near 10-15 Hz) and below where the sensor noise dominates the record;
-    3. resamples to the core's table step by the cubic Hermite interpolant through the smoothed
-       samples with their Savitzky-Golay slopes (C1, exact at the samples); the table's zr_dot
-       is the derivative of that interpolant.
-
-    ``time_table`` ignores the speed (checked, then unused). Times outside the record are an
-    error: the record is not periodic. ``rezero`` (default True) shifts times so the record
-    starts at t = 0 s, where the simulation starts.
-    """
-
-    def __init__(
-        self,
-        t: ArrayLike,
-        zr: ArrayLike,
-        *,
-        cutoff_frequency: float,
-        nonuniform: str = "error",
-        rezero: bool = True,
-        source: str | None = None,
-    ) -> None:
-        where = source or "sampled excitation"
-        t_raw = np.asarray(t, dtype=float)
-        z_raw = np.asarray(zr, dtype=float)
-        if t_raw.ndim != 1 or t_raw.shape != z_raw.shape:
-            raise RoadProfileError(
-                f"t and zr must be 1-D of equal length, got {t_raw.shape}, {z_raw.shape}", source=where
-            )
-        if t_raw.size < MIN_POINTS:
-            raise RoadProfileError(
-                f"{t_raw.size} samples; a sampled excitation needs at least {MIN_POINTS}", source=where
-            )
-        for arr, name in ((t_raw, "t"), (z_raw, "zr")):
-            bad = np.flatnonzero(~np.isfinite(arr))
-            if bad.size:
-                raise RoadProfileError(f"sample {int(bad[0])}: {name} is not finite (NaN or inf)", source=where)
-        if nonuniform not in ("error", "resample"):
-            raise InputError(f"nonuniform must be 'error' or 'resample', got {nonuniform!r}", key="nonuniform")
-        steps = np.diff(t_raw)
-        if np.any(steps <= 0.0):
-            i = int(np.flatnonzero(steps <= 0.0)[0]) + 1
-            raise RoadProfileError(
-                f"sample {i}: time {format_number(t_raw[i])} s after {format_number(t_raw[i - 1])} s; times must increase",
-                source=where,
-            )
-        step = float(np.median(steps))
-        off = np.flatnonzero(np.abs(steps - step) > UNIFORM_TOLERANCE * step)
-        if off.size and nonuniform == "error":
-            i = int(off[0]) + 1
-            raise RoadProfileError(
-                f"sample {i} (t = {format_number(t_raw[i])} s) is {format_number(steps[i - 1])} s after the one "
-                f"before, the median step is {format_number(step)} s: the sampling is not uniform; pass "
-                "nonuniform='resample' to interpolate it onto the median step (cubic spline)",
-                source=where,
-            )
-        if rezero:
-            t_raw = t_raw - t_raw[0]
-        n_steps = int(math.floor((t_raw[-1] - t_raw[0]) / step + 1e-9))
-        self.t: FloatArray = t_raw[0] + step * np.arange(n_steps + 1)
-        samples = np.asarray(CubicSpline(t_raw, z_raw)(self.t), dtype=float) if off.size else z_raw.copy()
-        self.sample_step = step
-        self.cutoff_frequency = float(cutoff_frequency)
-        self.window = savgol_window(self.cutoff_frequency, 1.0 / step)
-        if self.window > self.t.size:
-            raise RoadProfileError(
-                f"{self.t.size} samples are fewer than the Savitzky-Golay window of {self.window} samples for a "
-                f"cut-off of {self.cutoff_frequency:g} Hz at {1.0 / step:g} Hz; raise the cut-off or give a longer record",
-                source=where,
-            )
-        self.source = source
-        self.resampled = bool(off.size)
-        self.zr: FloatArray = savgol_filter(samples, self.window, SAVGOL_ORDER, deriv=0, mode="interp")
-        self.zr_dot: FloatArray = savgol_filter(samples, self.window, SAVGOL_ORDER, deriv=1, delta=step, mode="interp")
-        self._hermite = CubicHermiteSpline(self.t, self.zr, self.zr_dot)
-        self._hermite_dot = self._hermite.derivative()
-
-    @classmethod
-    def from_file(
-        cls, path: str | os.PathLike[str], *, cutoff_frequency: float, channel: str = "zr", nonuniform: str = "error"
-    ) -> MeasuredExcitation:
-        """The ``channel`` [m] (default ``zr``) of a measurement CSV (:mod:`shockheat.io.measurement`)."""
-        from ..io.measurement import read_measurement
-
-        measurement = read_measurement(path)
-        values = measurement[channel]
-        if measurement.units[channel] != "m":
-            raise RoadProfileError(
-                f"channel {channel} is in {measurement.units[channel]}, an excitation is a displacement in m",
-                source=os.fspath(path),
-                key=channel,
-            )
-        return cls(
-            measurement.t, values, cutoff_frequency=cutoff_frequency, nonuniform=nonuniform, source=os.fspath(path)
-        )
-
-    @property
-    def duration(self) -> float:
-        """Length of the record [s]."""
-        return float(self.t[-1] - self.t[0])
-
-    def elevation(self, x: ArrayLike) -> FloatArray:
-        """Not defined: a sampled excitation has no profile in space (use :meth:`time_table`)."""
-        raise InputError(f"{self.describe()} is defined in time, not over distance; it has no elevation z(x)")
-
-    def slope(self, x: ArrayLike) -> FloatArray:
-        """Not defined: a sampled excitation has no profile in space (use :meth:`time_table`)."""
-        raise InputError(f"{self.describe()} is defined in time, not over distance; it has no slope dz/dx")
-
-    def time_table(self, speed: float, t_end: float, dt: float = 1e-3, t0: float = 0.0) -> RoadTable:
-        """zr [m] and zr_dot [m/s] at t0 + i*dt [s] covering [t0, t_end]; ``speed`` [m/s] is ignored."""
-        check_speed(speed)
-        if not (math.isfinite(dt) and dt > 0.0):
-            raise InputError(f"time_table: dt must be finite and > 0 s, got {dt!r}")
-        n_steps = math.ceil((t_end - t0) / dt - 1e-9)
-        times = t0 + dt * np.arange(n_steps + 1)
-        tol = 1e-9 * max(1.0, abs(self.t[-1]))
-        if times[0] < self.t[0] - tol or times[-1] > self.t[-1] + tol:
-            raise RoadProfileError(
-                f"the simulation needs {times[0]:g}..{times[-1]:g} s, the record covers {self.t[0]:g}..{self.t[-1]:g} s",
-                source=self.source or "sampled excitation",
-            )
-        inside = np.clip(times, self.t[0], self.t[-1])
-        zr = np.ascontiguousarray(self._hermite(inside), dtype=float)
-        zr_dot = np.ascontiguousarray(self._hermite_dot(inside), dtype=float)
-        return RoadTable(t0=float(t0), dt=float(dt), zr=zr, zr_dot=zr_dot)
-
-    def describe(self) -> str:
-        """One line: source, samples, rate [Hz], cut-off [Hz]; the record does not repeat."""
-        return (
-            f"sampled excitation {self.source or '(arrays)'}: {self.t.size} samples at {1.0 / self.sample_step:g} Hz "
-            f"over {self.duration:.6g} s{' (resampled to uniform steps)' if self.resampled else ''}, Savitzky-Golay "
-            f"order {SAVGOL_ORDER}, {self.window} samples (cut-off about {self.cutoff_frequency:g} Hz); the same at "
-            "every speed, not periodic"
-        )
-
-    def __repr__(self) -> str:
-        return f"MeasuredExcitation({self.source or 'arrays'}, {self.t.size} samples, dt = {self.sample_step:.4g} s)"
 
 
 _LENGTH_UNITS = tuple(u for u, unit in UNITS.items() if unit.si == "m")

@@ -36,9 +36,10 @@ import scipy.fft
 from ..errors import InputError, RoadProfileError
 from ..io.table import read_numeric_table
 from .base import FlatRoad, Road
+from .excitation import MeasuredExcitation
 from .harmonic import polyharmonic_good_asphalt
 from .iso8608 import ISO8608_CLASSES
-from .measured import MeasuredExcitation, MeasuredProfile
+from .measured import MeasuredProfile
 from .periodic import PeriodicHarmonicRoad
 from .time_defined import TimeDefinedRoad
 
