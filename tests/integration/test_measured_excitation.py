@@ -29,7 +29,9 @@ CHANNELS = ("a2", "F_sh")
 
 
 def _run(road):
-    return simulate(Scenario(vehicle="zastava1100-consistent", speed=SPEED, duration=DURATION, output_step=STEP, road=road))
+    return simulate(
+        Scenario(vehicle="zastava1100-consistent", speed=SPEED, duration=DURATION, output_step=STEP, road=road)
+    )
 
 
 def _rms(x):

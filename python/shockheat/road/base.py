@@ -88,6 +88,10 @@ class Road(abc.ABC):
         """
         raise NotImplementedError(f"{type(self).__name__} does not define a PSD")
 
+    def describe(self) -> str:
+        """One line saying what the road is and, for a periodic road, its repeat length [m]."""
+        return repr(self)
+
     def antiderivative(self, x: ArrayLike) -> FloatArray | None:
         """An antiderivative F(x) [m^2] of z(x), or None when not available in closed form.
 
@@ -144,6 +148,9 @@ class FlatRoad(Road):
 
     def antiderivative(self, x: ArrayLike) -> FloatArray:
         return np.zeros_like(np.asarray(x, dtype=float))
+
+    def describe(self) -> str:
+        return "flat road (z = 0 m everywhere)"
 
     def __repr__(self) -> str:
         return "FlatRoad()"

@@ -66,6 +66,9 @@ class EnvelopedRoad(Road):
         n_arr = np.asarray(n, dtype=float)
         return self.road.psd(n_arr) * np.sinc(n_arr * self.contact_length) ** 2
 
+    def describe(self) -> str:
+        return f"{self.road.describe()}, seen through a {self.contact_length:g} m tyre contact patch"
+
     def __repr__(self) -> str:
         return f"EnvelopedRoad({self.road!r}, contact_length={self.contact_length:g} m)"
 

@@ -253,6 +253,15 @@ class HarmonicRoad(Road):
         power, _ = np.histogram(self.spatial_frequencies, bins=edges, weights=0.5 * self.amplitudes**2)
         return power / np.diff(edges)
 
+    def describe(self) -> str:
+        """Harmonics, band [cycles/m], rms [m]; a general harmonic sum is not periodic (its
+        frequencies are not chosen as multiples of one fundamental)."""
+        n = self.spatial_frequencies
+        return (
+            f"{n.size} harmonics, n = {n.min():.4g}..{n.max():.4g} cycles/m, rms elevation "
+            f"{1e3 * math.sqrt(self.variance()):.3g} mm; not periodic"
+        )
+
     def __repr__(self) -> str:
         n = self.spatial_frequencies
         return (

@@ -92,6 +92,14 @@ class PeriodicHarmonicRoad(HarmonicRoad):
         index = (int(round(j0)) + np.arange(int(n_points))) % m
         return z_period[index], slope_period[index]
 
+    def describe(self) -> str:
+        """Harmonics, band [cycles/m], rms [m] and the repeat length L [m]."""
+        return (
+            f"{self._k.size} harmonics 1/L apart, n = {self.spatial_frequencies[0]:.4g}.."
+            f"{self.spatial_frequencies[-1]:.4g} cycles/m, rms elevation {1e3 * math.sqrt(self.variance()):.3g} mm; "
+            f"repeats every {self.length:.6g} m"
+        )
+
     def __repr__(self) -> str:
         return (f"PeriodicHarmonicRoad({self._k.size} harmonics 1/L apart, L = {self.length:.6g} m, "
                 f"n = {self.spatial_frequencies[0]:.4g}..{self.spatial_frequencies[-1]:.4g} cycles/m, "

@@ -5,6 +5,7 @@ from __future__ import annotations
 from numpy.typing import ArrayLike
 
 from .base import FloatArray, Road, RoadTable, check_speed
+from .periodic import PeriodicHarmonicRoad
 
 __all__ = ["TimeDefinedRoad"]
 
@@ -36,6 +37,16 @@ class TimeDefinedRoad(Road):
         """The table of the underlying road at ``reference_speed``; ``speed`` is checked, then ignored."""
         check_speed(speed)
         return self.road.time_table(self.reference_speed, t_end, dt=dt, t0=t0)
+
+    def describe(self) -> str:
+        """The underlying road, its reference speed [m/s] and, if it repeats, its period [s]."""
+        repeat = ""
+        if isinstance(self.road, PeriodicHarmonicRoad):
+            repeat = f"; repeats every {self.road.length / self.reference_speed:.6g} s"
+        return (
+            f"defined in time: {self.road.describe()}, driven at {self.reference_speed:g} m/s, the same zr(t) at "
+            f"every speed{repeat}"
+        )
 
     def __repr__(self) -> str:
         return f"TimeDefinedRoad({self.road!r}, reference_speed={self.reference_speed:g} m/s)"
