@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
+from .parameters import ParameterSet
 from .road import Road
 from .simulate import Scenario
 
@@ -22,7 +24,10 @@ class PaperCase:
         state = "new" if self.mileage_km == 0 else f"{self.mileage_km:,.0f} km"
         return f"{self.letter}: {self.speed:g} m/s, {state}"
 
-    def scenario(self, vehicle="zastava1100-paper", road: Road | None = None, **kwargs) -> Scenario:
+    def scenario(
+        self, vehicle: str | ParameterSet = "zastava1100-paper", road: Road | None = None, **kwargs: Any
+    ) -> Scenario:
+        """The case as a :class:`~shockheat.Scenario` (further Scenario fields as keywords)."""
         return Scenario(vehicle=vehicle, speed=self.speed, mileage_km=self.mileage_km, road=road,
                         label=self.description, **kwargs)  # fmt: skip
 

@@ -154,7 +154,7 @@ def _profile(tmp_path, rows):
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
-        ({"road": "iso-Z"}, "unknown ISO 8608 road class 'Z'"),
+        ({"road": "iso-Z"}, "unknown ISO 8608 class 'Z'"),
         ({"road": "cobbles"}, "unknown road 'cobbles'"),
         ({"speeds": (-35.0, 10.0)}, r"speed \[m/s\] must be a finite number > 0"),
         ({"speeds": (35.0, float("nan"))}, r"speed \[m/s\] must be a finite number > 0"),
@@ -172,10 +172,10 @@ def test_bad_study_input_is_refused_before_simulating(tmp_path, changes, message
 
 def test_bad_profile_files_are_refused_with_file_and_line(tmp_path):
     decreasing = _profile(tmp_path, ["0, 0", "1, 1", "0.5, 2", "2, 0", "3, 1"])
-    with pytest.raises(ValueError, match=r"profile.csv:4: distance decreases"):
+    with pytest.raises(ValueError, match=r"profile.csv, line 4: distance decreases"):
         StudyConfig.quick(road=decreasing).validate()
     nan = _profile(tmp_path, ["0, 0", "1, nan", "2, 2", "3, 0"])
-    with pytest.raises(ValueError, match=r"profile.csv:3: column 'z \[mm\]': 'nan' is not finite"):
+    with pytest.raises(ValueError, match=r"profile.csv, line 3, column 2: 'nan' is not finite \(NaN or inf\) in column 'z \[mm\]'"):
         StudyConfig.quick(road=nan).validate()
     short = _profile(tmp_path, [f"{x}, 0" for x in range(10)])
     with pytest.raises(ValueError, match="the profile covers 9 m"):
@@ -184,7 +184,7 @@ def test_bad_profile_files_are_refused_with_file_and_line(tmp_path):
 
 def test_bad_input_through_the_cli_is_a_message_and_exit_code_2(tmp_path, capsys):
     for argv, message in (
-        (["--road", "iso-Z"], "unknown ISO 8608 road class"),
+        (["--road", "iso-Z"], "unknown ISO 8608 class"),
         (["--speeds", "-35", "10"], "speed [m/s] must be"),
         (["--duration", "5"], "record too short for the requested averaging: duration = 5 s"),
         (["--road", _profile(tmp_path, ["0, 0", "1, 1", "1, 2", "2, 0"])], "duplicate distance"),

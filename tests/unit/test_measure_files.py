@@ -2,7 +2,6 @@
 round trip, unit conversion, the table rules (BOM, comments, blank lines), speed, clear errors,
 atomic writing."""
 
-import json
 import time
 
 import numpy as np

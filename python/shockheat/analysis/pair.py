@@ -73,16 +73,16 @@ def analyse_pair(
     sxx = auto_spectrum(xa, fs, nperseg, overlap, window, n_averages=n_averages)
     syy = auto_spectrum(ya, fs, nperseg, overlap, window)
     sxy = cross_spectrum(xa, ya, fs, nperseg, overlap, window)
-    gxx = sxx.density
+    gxx, gyy, gxy = sxx.real_density, syy.real_density, sxy.complex_density
     with np.errstate(invalid="ignore", divide="ignore"):
-        h = np.where(gxx > 0.0, sxy.density / np.where(gxx > 0.0, gxx, 1.0), 0.0)
-    g2 = _coherence_from(gxx, syy.density, sxy.density)
+        h = np.where(gxx > 0.0, gxy / np.where(gxx > 0.0, gxx, 1.0), 0.0)
+    g2 = _coherence_from(gxx, gyy, gxy)
     corr = cross_correlation_coefficient(xa, ya, fs, max_lag)
     return PairAnalysis(
         f=sxx.f,
         Gxx=gxx,
-        Gyy=syy.density,
-        Gxy=sxy.density,
+        Gyy=gyy,
+        Gxy=gxy,
         coherence=g2,
         H1=h,
         magnitude=np.abs(h),

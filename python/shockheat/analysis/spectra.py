@@ -52,6 +52,16 @@ class Spectrum:
     window: str
 
     @property
+    def real_density(self) -> FloatArray:
+        """The density of an auto-spectrum, as real numbers [u^2/Hz]."""
+        return np.asarray(np.real(self.density), dtype=np.float64)
+
+    @property
+    def complex_density(self) -> ComplexArray:
+        """The density of a cross-spectrum, as complex numbers [u v/Hz]."""
+        return np.asarray(self.density, dtype=np.complex128)
+
+    @property
     def resolution(self) -> float:
         """Resolution bandwidth B_e = fs/nperseg = 1/(N Δt) [Hz] (B&P 2010 §11.5)."""
         return self.fs / self.nperseg
@@ -202,7 +212,7 @@ def coherence(
     sxx = auto_spectrum(xa, fs, nperseg, overlap, window, n_averages=n_averages)
     syy = auto_spectrum(ya, fs, nperseg, overlap, window)
     sxy = cross_spectrum(xa, ya, fs, nperseg, overlap, window)
-    g2 = _coherence_from(sxx.density, syy.density, sxy.density)
+    g2 = _coherence_from(sxx.real_density, syy.real_density, sxy.complex_density)
     return Coherence(sxx.f, g2, sxx.n_d, sxx.n_eff)
 
 
@@ -227,11 +237,11 @@ def transfer_function_h1(
     sxx = auto_spectrum(xa, fs, nperseg, overlap, window, n_averages=n_averages)
     syy = auto_spectrum(ya, fs, nperseg, overlap, window)
     sxy = cross_spectrum(xa, ya, fs, nperseg, overlap, window)
-    gxx = sxx.density
+    gxx = sxx.real_density
     with np.errstate(invalid="ignore", divide="ignore"):
-        h = np.where(gxx > 0.0, sxy.density / np.where(gxx > 0.0, gxx, 1.0), 0.0)
+        h = np.where(gxx > 0.0, sxy.complex_density / np.where(gxx > 0.0, gxx, 1.0), 0.0)
     phase = np.angle(h)
     if unwrap:
         phase = np.unwrap(phase)
-    g2 = _coherence_from(gxx, syy.density, sxy.density)
+    g2 = _coherence_from(gxx, syy.real_density, sxy.complex_density)
     return TransferFunction(sxx.f, h, np.abs(h), phase, g2, sxx.n_d, sxx.n_eff)

@@ -56,9 +56,11 @@ def churchill_bernstein_nusselt(reynolds: float, prandtl: float = AIR_PRANDTL) -
     * (1 + (Re/282000)^(5/8))^(4/5)``."""
     if reynolds * prandtl <= 0.2:
         raise InputError(f"Churchill-Bernstein needs Re*Pr > 0.2, got {reynolds * prandtl:.3g}")
-    return 0.3 + (0.62 * math.sqrt(reynolds) * prandtl ** (1 / 3)) / (1 + (0.4 / prandtl) ** (2 / 3)) ** 0.25 * (
-        1 + (reynolds / 282000) ** (5 / 8)
-    ) ** (4 / 5)
+    laminar: float = (
+        0.62 * math.sqrt(reynolds) * prandtl ** (1.0 / 3.0) / (1.0 + (0.4 / prandtl) ** (2.0 / 3.0)) ** 0.25
+    )
+    turbulent: float = (1.0 + (reynolds / 282000.0) ** (5.0 / 8.0)) ** (4.0 / 5.0)
+    return 0.3 + laminar * turbulent
 
 
 def convection_coefficient(air_speed: float, diameter: float) -> float:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -123,8 +124,9 @@ def physical_check(result: SimulationResult, i0: int = 0) -> tuple[str | None, l
     else:
         from ..model.elements import static_tyre_compression
 
-        load = (p["m1"] + p["m2"]) * p["g"]
-        delta0 = float(static_tyre_compression(load, p["c3"], p["c4"], p["c5"]))
+        load: Any = (p["m1"] + p["m2"]) * p["g"]
+        numbers: dict[str, Any] = dict(p)  # casadi's functions take numbers where they take symbols
+        delta0 = float(static_tyre_compression(load, numbers["c3"], numbers["c4"], numbers["c5"]))
         if np.any(D > delta0):
             flags.append(f"tyre in tension (would lift off) for {100 * np.mean(D > delta0):.2f} % of the time")
     travel = float(np.max(np.abs(result["dz"][i0:])))
@@ -212,7 +214,9 @@ class CaseOutcome:
     def note(self) -> str:
         """A short status: '' (valid), 'fell 0.70 s', 'runaway', 'failed: ...'."""
         if not self.ok:
-            return f"failed ({self.failure.split(':')[0]}{'; ' + self.confirmation if self.confirmation else ''})"
+            return (
+                f"failed ({(self.failure or '').split(':')[0]}{'; ' + self.confirmation if self.confirmation else ''})"
+            )
         parts = ([f"fell {self.fell_at:.2f} s"] if self.fell else []) + (["runaway"] if self.runaway else [])
         return ", ".join(parts)
 

@@ -9,7 +9,7 @@ import math
 import sys
 import time
 from dataclasses import dataclass, replace
-from typing import TextIO
+from typing import Any, TextIO
 
 from .. import analysis
 from ..errors import InputError
@@ -43,7 +43,7 @@ class Progress:
         if self.sink is not None:
             self.sink.append(line)
         if self.stream is not None:
-            print(line, file=sys.stdout if self.stream == "stdout" else self.stream, flush=True)
+            print(line, file=sys.stdout if isinstance(self.stream, str) else self.stream, flush=True)
 
 
 # ============================================================================================
@@ -145,9 +145,9 @@ class StudyConfig:
     dpi: int = 100
 
     @classmethod
-    def quick(cls, **changes) -> StudyConfig:
+    def quick(cls, **changes: Any) -> StudyConfig:
         """A short configuration for tests and smoke runs (seconds, not minutes)."""
-        base = dict(duration=40.96, settle=5.12, sweep_duration=20.48, averages=4, mileages=(0.0, 300_000.0), check_duration=5.12,
+        base: dict[str, Any] = dict(duration=40.96, settle=5.12, sweep_duration=20.48, averages=4, mileages=(0.0, 300_000.0), check_duration=5.12,
                     readings=("literal", "consistent", "consistent/time"), alphas=(20.0, 100.0), areas=(0.03, 0.08))  # fmt: skip
         base.update(changes)
         return cls(**base)
@@ -198,22 +198,22 @@ class StudyConfig:
                     f"points, {have} segment(s) of {self.nperseg} (overlap {self.overlap:g}); {wanted} average(s) need at least "
                     f"{need} points = {need * self.dt:g} s"
                 )
-        name = parse_road_name(self.road)
+        road_name = parse_road_name(self.road)
         for r in self.selected_readings():
             parse_road_name(r.road)
-        if name.kind == "file":
+        if road_name.kind == "file":
             total = self.settle + self.duration
-            road = name.build(max(self.speeds), total)
+            road = road_name.build(max(self.speeds), total)
             if isinstance(road, MeasuredProfile) and max(self.speeds) * total > road.length:
                 raise InputError(
                     f"the main cases drive {max(self.speeds) * total:.6g} m at {max(self.speeds):g} m/s for "
                     f"{total:g} s, the profile covers {road.length:.6g} m",
-                    source=name.path,
+                    source=road_name.path,
                 )
             if isinstance(road, MeasuredExcitation) and total > road.duration:
                 raise InputError(
                     f"the main cases need {total:g} s of excitation, the record lasts {road.duration:.6g} s",
-                    source=name.path,
+                    source=road_name.path,
                 )
 
     def selected_readings(self) -> tuple[Reading, ...]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -10,8 +11,8 @@ from matplotlib.figure import Figure
 
 from ..analysis import thermal
 from ..parameters import load_parameter_set
-from ..road.names import parse_road_name
 from ..plots import new_figure
+from ..road.names import parse_road_name
 from .cases import PAPER_RATIOS, PAPER_RESONANCE_HZ, RATIOS, CaseOutcome
 from .config import CONSISTENT, LITERAL
 from .results import StudyResults, middle_area
@@ -43,7 +44,13 @@ def _case_label(c: CaseOutcome, psr: bool = False) -> str:
     return text + (f", Psr = {c.psr:.4g} W" if psr and c.ok else "")
 
 
-def _panels(plt, results: StudyResults, title: str, ylabel: str, xlabel: str, draw, sharey: bool = False):
+#: Draws one case on an axis; True when it drew something.
+Draw = Callable[[Any, CaseOutcome], bool]
+
+
+def _panels(
+    plt: _AggFigures, results: StudyResults, title: str, ylabel: str, xlabel: str, draw: Draw, sharey: bool = False
+) -> Figure:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=sharey)
     for ax, (vehicle, outcome) in zip(axes, results.main.items()):
         any_line = False
@@ -72,7 +79,7 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
     folder = out / "figures"
     files: list[Path] = []
 
-    def save(fig, name: str) -> None:
+    def save(fig: Figure, name: str) -> None:
         path = folder / name
         fig.savefig(path, dpi=config.dpi)
         files.append(path)
@@ -92,7 +99,14 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
                         label=f"D: {c.speed:g} m/s, new" + (f" (fell at {c.fell_at:.2f} s)" if c.fell and row else ""))  # fmt: skip
                 ax.legend(fontsize=7, loc="upper right")
             else:
-                ax.text(0.02, 0.5, f"D failed: {c.failure[:100]}", transform=ax.transAxes, fontsize=7, color="crimson")
+                ax.text(
+                    0.02,
+                    0.5,
+                    f"D failed: {(c.failure or '')[:100]}",
+                    transform=ax.transAxes,
+                    fontsize=7,
+                    color="crimson",
+                )
             ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)
         axes[0, col].set_title(VEHICLE_LABELS[vehicle], fontsize=10)
@@ -102,8 +116,8 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
     fig.tight_layout()
     save(fig, "fig3_excitation_wheel_body.png")
 
-    def lines(channel, scale=1.0, psr=False):
-        def draw(ax, c):
+    def lines(channel: str, scale: float = 1.0, psr: bool = False) -> Draw:
+        def draw(ax: Any, c: CaseOutcome) -> bool:
             ax.plot(
                 c.history["t"],
                 c.history[channel] * scale,
@@ -120,15 +134,17 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
     save(_panels(plt, results, "Fig. 5 counterpart: heat flux P(t) = F_sh·dv (eq. 8), first segment; legend: mean Psr (eq. 9)",
                  "heat flux P [W]", "time t [s]", lines("P", psr=True)), "fig5_heat_flux.png")  # fmt: skip
 
-    def corr(ax, c):
+    def corr(ax: Any, c: CaseOutcome) -> bool:
+        assert c.pair is not None
         ax.plot(c.pair.lags, c.pair.rho, lw=0.9, color=CASE_COLOURS[c.letter], label=_case_label(c))
         return True
 
     save(_panels(plt, results, "Fig. 6 counterpart: cross-correlation coefficient ρ(τ), excitation zr → heat flux P",
                  "cross-correlation coefficient ρ [-]", "time lag τ [s]", corr, sharey=True), "fig6_cross_correlation.png")  # fmt: skip
 
-    def spectral(quantity):
-        def draw(ax, c):
+    def spectral(quantity: str) -> Draw:
+        def draw(ax: Any, c: CaseOutcome) -> bool:
+            assert c.pair is not None
             f = c.pair.f
             keep = (f > 0) & (f <= 25)
             if quantity == "coherence":
@@ -222,7 +238,7 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
     return files
 
 
-def damper_law_figure(plt):
+def damper_law_figure(plt: _AggFigures) -> Figure:
     """F_sh(dv) and P = F_sh·dv at dz = 0 for the literal law in m/s, cm/s, mm/s and the consistent
     set, from the model's own force law (:func:`shockheat.model.elements.damper_force`)."""
     import casadi as ca
@@ -243,7 +259,7 @@ def damper_law_figure(plt):
             if vehicle == LITERAL
             else load_parameter_set(vehicle)
         )
-        p = pset.model_values()
+        p: dict[str, Any] = dict(pset.model_values())  # numbers where the law takes casadi symbols: casadi accepts both
         f = ca.Function("f", [dz, dv], [damper_force(dz, dv, p["k1"], p["k_rebound"], p["k_compression"], p["k4"], p["k5"],
                                                      p["k6"], p["sigma_dz"], p["v_scale"], pset.damper_shape)])  # fmt: skip
         F = np.array([float(f(0.0, x)) for x in v])

@@ -231,7 +231,8 @@ def section_statistical_errors(ctx: ReportContext) -> list[str]:
         g2 = float(c.pair.coherence[i])
         e = analysis.spectral_errors(cfg.nperseg, cfg.dt, c.pair.n_d, coherence=g2 if g2 > 0 else None)
         rows.append(f"| {vehicle} | {c.pair.n_d} | {c.pair.n_eff:.1f} | {e.resolution_bandwidth:.4f} | {1 / math.sqrt(c.pair.n_eff):.4f} | "
-                    f"{g2:.3f} | {_fmt(e.gain, 3)} | {_fmt(e.phase, 3)} |")  # fmt: skip
+                    f"{g2:.3f} | {_fmt(e.gain if e.gain is not None else math.nan, 3)} | "
+                    f"{_fmt(e.phase if e.phase is not None else math.nan, 3)} |")  # fmt: skip
     w("\n".join(rows) + "\n")
     return out
 

@@ -82,7 +82,9 @@ def section_answer_in_brief(ctx: ReportContext) -> list[str]:
         if s is not None and not s.complete:
             conf = [c.confirmation for c in s.cases.values() if c.confirmation]
             times = [
-                c.failure.split("t = ")[1].split(" s")[0] for c in s.cases.values() if not c.ok and "t = " in c.failure
+                (c.failure or "").split("t = ")[1].split(" s")[0]
+                for c in s.cases.values()
+                if not c.ok and "t = " in (c.failure or "")
             ]
             w(f"- With dv read in **{unit}** the literal damper diverges in {len(s.failures)} of 4 cases (state non-finite at t = "
               f"{', '.join(times)} s){'; CVODES diverges too, so it is the model, not the step' if conf and all('also fails' in c for c in conf) else ''}.")  # fmt: skip
@@ -114,8 +116,8 @@ def section_answer_in_brief(ctx: ReportContext) -> list[str]:
           + ". No reading reproduces B/C ≈ 3 or D/E ≈ 3.7: degradation (ξ2 = 0.83 on the damper, 0.70 on the tyre) changes Psr by "
           "tens of per cent, not by a factor 3.")  # fmt: skip
     xi = _sweep(results, "consistent/xi-all")
-    if xi is not None and xi.complete and con.complete:
-        base = _sweep(results, "consistent")
+    base = _sweep(results, "consistent")
+    if xi is not None and base is not None and xi.complete and con.complete:
         w(f"- **How ξ applies** hardly matters: Psr C = {base.psr('C'):.4g} W with ξ2 on the force, {xi.psr('C'):.4g} W with ξ2 on every "
           "coefficient (force × ξ2²): a damper driven by a broadband road velocity dissipates roughly what the road puts in, whatever "
           "its own coefficient (the motion grows as the damping falls).")  # fmt: skip
@@ -268,7 +270,7 @@ def section_readings(ctx: ReportContext) -> list[str]:
                       (f"|H| maximum within {RESONANCE_BAND_HZ[0]:g}–{RESONANCE_BAND_HZ[1]:g} Hz in all four cases", "resonance_near"),
                       ("At the body resonance, higher speed → higher |H| (B > D and C > E)", "higher_speed_higher_at_resonance")):  # fmt: skip
         keys = [s.reading.key for s in results.sweep if getattr(s, fn)()]
-        valid = [k for k in keys if _sweep(results, k).valid]
+        valid = [k for k in keys if (found := _sweep(results, k)) is not None and found.valid]
         w(
             f"- {label}: {_list(keys)}"
             + (f"; of these on the physical branch in every case: {_list(valid)}" if keys != valid else "")
@@ -296,8 +298,9 @@ def section_conclusions(ctx: ReportContext) -> list[str]:
       "higher speed → higher abs(H) at resonance | speed exponent new / worn |")  # fmt: skip
     w("|---|:-:|:-:|:-:|:-:|:-:|---|")
     w(f"| paper | — | yes | yes | yes | yes | {paper_exp[0]:.3f} / {paper_exp[1]:.3f} |")
-    rows_for = [(f"`{k}` ({_sweep(results, k).reading.road})", _sweep(results, k)) for k in
-                ("literal", "literal/iso-B", "literal/iso-C", "consistent", "consistent/iso-B", "consistent/iso-C") if _sweep(results, k)]  # fmt: skip
+    rows_for = [(f"`{k}` ({s.reading.road})", s) for k in
+                ("literal", "literal/iso-B", "literal/iso-C", "consistent", "consistent/iso-B", "consistent/iso-C")
+                if (s := _sweep(results, k)) is not None]  # fmt: skip
     rows_for += [(f"literal, long record ({cfg.road})", lit), (f"consistent, long record ({cfg.road})", con)]
     for name, s in rows_for:
         ex = _exponents(s, vh, vl) if s.complete else (math.nan, math.nan)

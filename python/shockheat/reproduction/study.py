@@ -7,6 +7,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from ..analysis import thermal
 from ..paper import PaperCase
@@ -28,7 +29,8 @@ class _Roads:
     """Roads built once per (spec, speed, length) and shared by every reading."""
 
     def __init__(self, config: StudyConfig) -> None:
-        self.config, self.cache = config, {}
+        self.config = config
+        self.cache: dict[tuple[str, float, float], Road] = {}
 
     def get(self, spec: str, speed: float, duration: float) -> Road:
         key = (spec, speed, duration)
@@ -149,7 +151,7 @@ def run_study(config: StudyConfig | None = None, out: str | Path = "out/paper_re
     return results
 
 
-def method_check(config: StudyConfig, roads: _Roads, duration: float = 20.48) -> list[dict]:
+def method_check(config: StudyConfig, roads: _Roads, duration: float = 20.48) -> list[dict[str, Any]]:
     """Psr of B and D for the two base readings with the study's integrator and with CVODES
     (rtol 1e-8, atol 1e-11) on a short record: the relative difference bounds the integrator's
     share of every Psr in the study."""
@@ -190,7 +192,7 @@ def method_check(config: StudyConfig, roads: _Roads, duration: float = 20.48) ->
 # ============================================================================================
 # Thermal (eq. 10)
 # ============================================================================================
-def temperature_rise_rows(main: dict[str, ReadingOutcome], config: StudyConfig) -> list[dict]:
+def temperature_rise_rows(main: dict[str, ReadingOutcome], config: StudyConfig) -> list[dict[str, Any]]:
     """Δt = P̄/(α S) [K] for every main case, α in ``config.alphas`` and at the Churchill-Bernstein
     α for an air speed ``air_speed_fraction`` x vehicle speed, S in ``config.areas``."""
     rows = []

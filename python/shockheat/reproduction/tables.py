@@ -6,13 +6,14 @@ import csv
 import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 from .cases import PAPER_PSR, PAPER_RATIOS, RATIOS, RUNAWAY_TRAVEL, CaseOutcome
 from .config import CONSISTENT, LITERAL
 from .results import StudyResults
 
 
-def _write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence]) -> Path:
+def _write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]]) -> Path:
     """Write ``header`` and ``rows`` to the CSV file ``path``; return ``path``."""
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
@@ -31,7 +32,7 @@ def _yes(flag: bool | None) -> str:
     return "—" if flag is None else ("yes" if flag else "no")
 
 
-def psr_table_rows(results: StudyResults) -> list[list]:
+def psr_table_rows(results: StudyResults) -> list[list[Any]]:
     """Rows (quantity, paper, literal, consistent): Psr of B-E [W], then D/B, B/C, D/E [-]; the
     ratios are computed from the Psr values in the same rows."""
     lit, con = results.main[LITERAL], results.main[CONSISTENT]
@@ -99,7 +100,10 @@ def psr_table_markdown(results: StudyResults) -> str:
     for case in results.config.cases():
         k = case.letter
         a, b = lit.cases[k], con.cases[k]
-        cell = lambda c: f"{_psr_cell(c)} ± {_se(c.psr_se)}" if c.ok else "failed"
+
+        def cell(c: CaseOutcome) -> str:
+            return f"{_psr_cell(c)} ± {_se(c.psr_se)}" if c.ok else "failed"
+
         lines.append(f"| {k} ({case.speed:g} m/s, {case.mileage_km:,.0f} km) | {PAPER_PSR[k]:.3f} | {cell(a)} | "
                      f"{_fmt(a.psr / PAPER_PSR[k], 3)} | {cell(b)} | {_fmt(b.psr / PAPER_PSR[k], 3)} |")  # fmt: skip
     for name, _, _ in RATIOS:

@@ -52,7 +52,7 @@ class RoadTable:
     @property
     def t(self) -> FloatArray:
         """Sample times [s]."""
-        return self.t0 + self.dt * np.arange(self.zr.size)
+        return np.asarray(self.t0 + self.dt * np.arange(self.zr.size), dtype=np.float64)
 
     @property
     def t_end(self) -> float:

@@ -163,6 +163,7 @@ class HarmonicRoad(Road):
         flat = x_arr.ravel()
         out = np.empty_like(flat)
         omega = 2.0 * np.pi * self.spatial_frequencies  # [rad/m]
+        func: Callable[..., FloatArray]
         if derivative == 0:
             weights = self.amplitudes
             func = np.sin

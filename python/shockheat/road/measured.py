@@ -153,7 +153,7 @@ class MeasuredProfile(Road):
             nperseg = max(MIN_POINTS, 1 << int(math.floor(math.log2(max(1, self.z.size // 8)))))
         spec = auto_spectrum(self.z, 1.0 / self.dx, nperseg=nperseg)
         n_arr = np.asarray(n, dtype=float)
-        return np.interp(n_arr, spec.f, spec.density, left=0.0, right=0.0)
+        return np.asarray(np.interp(n_arr, spec.f, spec.real_density, left=0.0, right=0.0), dtype=np.float64)
 
     def describe(self) -> str:
         """One line: source, length [m] and step [m]; a measured profile does not repeat."""

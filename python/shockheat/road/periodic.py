@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from .base import FloatArray
@@ -30,7 +32,14 @@ class PeriodicHarmonicRoad(HarmonicRoad):
     direct sum. ``length`` L [m] > 0; other parameters as :meth:`HarmonicRoad.from_psd`.
     """
 
-    def __init__(self, psd_function, length: float, n_min: float, n_max: float, seed: int | None) -> None:
+    def __init__(
+        self,
+        psd_function: Callable[[FloatArray], ArrayLike],
+        length: float,
+        n_min: float,
+        n_max: float,
+        seed: int | None,
+    ) -> None:
         if not (math.isfinite(length) and length > 0.0):
             raise InputError(f"PeriodicHarmonicRoad: length must be finite and > 0 m, got {length!r}")
         if not (math.isfinite(n_min) and math.isfinite(n_max) and 0.0 < n_min < n_max):
