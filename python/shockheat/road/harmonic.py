@@ -274,8 +274,9 @@ class HarmonicRoad(Road):
 def polyharmonic_good_asphalt(seed: int | None = 0, n_harmonics: int = 400) -> HarmonicRoad:
     """The paper's "polyharmonic" good-asphalt excitation — our reading of it.
 
-    The paper (seed 000, "a poliharmonial function ... good approximation for the actual road
-    microprofile", Fig. 2) does not give the harmonics, their amplitudes or the band. This is a
+    The paper (Demić, Diligenski, Milovanović, J. Appl. Eng. Sci. 11(1), article 246: "a
+    poliharmonial function ... good approximation for the actual road microprofile", Fig. 2) does
+    not give the harmonics, their amplitudes or the band. This is a
     documented model choice, not the paper's data:
 
     - ISO 8608:2016 class A (Gd(n0) = 16e-6 m^3 at n0 = 0.1 cycles/m, waviness w = 2), the class
