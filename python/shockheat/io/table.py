@@ -95,15 +95,6 @@ def _is_skipped(line: str) -> bool:
     return not stripped or stripped.startswith("#")
 
 
-def _has_skipped_lines(body: str) -> bool:
-    """Whether a table body (no trailing newline) holds a comment or blank line (cheap scans)."""
-    if "#" in body or "\n\n" in body or body.startswith("\n"):
-        return True
-    if "\n " in body or "\n\t" in body or " \n" in body or "\t\n" in body:
-        return any(not line.strip() for line in body.split("\n"))
-    return False
-
-
 def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = InputError) -> NumericTable:
     """Read a numeric table; every problem raises ``error`` (a subclass of
     :class:`~shockheat.errors.InputError`) naming the file and, where it applies, line and column.
@@ -131,15 +122,16 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     body = text[end + 1 :].rstrip(" \t\n")
     if not body:
         return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
-    if _has_skipped_lines(body):
+    plain = _parse_fast(body, len(header))  # no comment or blank line among the rows: the common case
+    if plain is not None:
+        data = plain
+        numbers = header_line + 1 + np.arange(data.shape[0], dtype=np.int64)
+    else:
         kept = [(n, line) for n, line in enumerate(body.split("\n"), start=header_line + 1) if not _is_skipped(line)]
         numbers = np.fromiter((n for n, _ in kept), dtype=np.int64, count=len(kept))
         body = "\n".join(line for _, line in kept)
-    else:
-        numbers = header_line + 1 + np.arange(body.count("\n") + 1, dtype=np.int64)
-    data = _parse_fast(body, numbers.size, len(header))
-    if data is None:
-        data = _parse_slow(body, numbers, header, source, error)
+        parsed = _parse_fast(body, len(header))
+        data = parsed if parsed is not None else _parse_slow(body, numbers, header, source, error)
     finite = np.isfinite(data)
     if not finite.all():
         row, column = (int(i) for i in np.argwhere(~finite)[0])
@@ -153,13 +145,19 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     return NumericTable(source, header, header_line, data, numbers)
 
 
-def _parse_fast(body: str, n_rows: int, n_columns: int) -> FloatArray | None:
-    """All rows at once, or None when any row is not ``n_columns`` plain numbers (then the slow
-    path finds which). The cell count of every row is checked exactly from the positions of the
-    commas and line ends; the numbers are parsed by :func:`numpy.fromstring` (C strtod)."""
+def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
+    """All rows at once, or None when a row is a comment or blank, or is not ``n_columns`` plain
+    numbers (then the caller filters the rows, or the slow path finds the bad cell). The cell
+    count of every row is checked exactly from the positions of the commas and line ends; the
+    numbers are parsed by :func:`numpy.fromstring` (C strtod)."""
     raw = np.frombuffer(body.encode("utf-8"), dtype=np.uint8)
-    commas = np.flatnonzero(raw == ord(","))
+    if raw.size == 0 or raw[0] == ord("\n") or np.any(raw == ord("#")):
+        return None
     line_ends = np.flatnonzero(raw == ord("\n"))
+    if line_ends.size and np.any(np.diff(line_ends) == 1):
+        return None  # an empty line
+    n_rows = line_ends.size + 1
+    commas = np.flatnonzero(raw == ord(","))
     per_row = n_columns - 1
     if commas.size != n_rows * per_row:
         return None
