@@ -5,11 +5,11 @@ one row of numbers a line. Lines that are blank (also a trailing one) or whose f
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
-Reading is vectorised (the fast path): the cell count of every row is checked at once from the
-positions of commas and line ends, and all numbers are parsed in one call of
-:func:`numpy.fromstring`. Only when that fails does a second pass go cell by cell to name the
-first offending line and column (the slow path). NaN/inf cells are found by one vectorised
-test and named the same way.
+Reading is vectorised (the fast path): comment and blank lines are found by one pass of numpy
+over the bytes (only when there are some are the rows filtered line by line), and all rows are
+parsed by one call of :func:`numpy.loadtxt` (its C reader). Only when that fails does a second
+pass go cell by cell to name the first offending line and column (the slow path). NaN/inf
+cells are found by one vectorised test and named the same way.
 """
 
 from __future__ import annotations
@@ -146,34 +146,24 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
 
 
 def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
-    """All rows at once, or None when a row is a comment or blank, or is not ``n_columns`` plain
-    numbers (then the caller filters the rows, or the slow path finds the bad cell). The cell
-    count of every row is checked exactly from the positions of the commas and line ends; the
-    numbers are parsed by :func:`numpy.fromstring` (C strtod)."""
+    """All rows at once, or None when a row is a comment or blank, or is not ``n_columns``
+    numbers (then the caller filters the rows, or the slow path finds the bad cell). Comment
+    and blank lines are found by one vectorised pass over the bytes; the rows are parsed by
+    :func:`numpy.loadtxt` (its C reader), which refuses any row with another cell count."""
     raw = np.frombuffer(body.encode("utf-8"), dtype=np.uint8)
-    if raw.size == 0 or raw[0] == ord("\n") or np.any(raw == ord("#")):
+    newline = raw == ord("\n")
+    if raw.size == 0 or newline[0] or np.any(raw == ord("#")) or np.any(newline[1:] & newline[:-1]):
         return None
-    line_ends = np.flatnonzero(raw == ord("\n"))
-    if line_ends.size and np.any(np.diff(line_ends) == 1):
-        return None  # an empty line
-    n_rows = line_ends.size + 1
-    commas = np.flatnonzero(raw == ord(","))
-    per_row = n_columns - 1
-    if commas.size != n_rows * per_row:
-        return None
-    if line_ends.size and not np.array_equal(
-        np.searchsorted(commas, line_ends), per_row * np.arange(1, line_ends.size + 1)
-    ):
-        return None
+    rows = body.split("\n")
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # numpy warns, and stops, at the first cell it cannot read
+        warnings.simplefilter("error")  # e.g. numpy's warning on an empty row
         try:
-            values = np.fromstring(body.replace("\n", ","), dtype=float, sep=",")
-        except (DeprecationWarning, ValueError):
+            data = np.loadtxt(rows, delimiter=",", dtype=float, comments=None, ndmin=2)
+        except (ValueError, UserWarning):
             return None
-    if values.size != n_rows * n_columns:
+    if data.shape != (len(rows), n_columns):
         return None
-    return values.reshape(n_rows, n_columns)
+    return np.asarray(data, dtype=np.float64)
 
 
 def _parse_slow(
