@@ -136,9 +136,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rep.add_argument("--averages", type=int, help="segments the main spectral analysis must have (default 256)")
     rep.add_argument("--overlap", type=float, help="segment overlap fraction (default 0)")
-    rep.add_argument(
-        "--road", help=f"road of the main cases: {ROAD_NAMES_HELP} (default iso-A)"
-    )
+    rep.add_argument("--road", help=f"road of the main cases: {ROAD_NAMES_HELP} (default iso-A)")
     rep.add_argument(
         "--speeds", type=float, nargs=2, metavar=("HIGH", "LOW"), help="speeds of B/C and D/E [m/s] (default 35 10)"
     )

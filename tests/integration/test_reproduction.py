@@ -175,7 +175,9 @@ def test_bad_profile_files_are_refused_with_file_and_line(tmp_path):
     with pytest.raises(ValueError, match=r"profile.csv, line 4: distance decreases"):
         StudyConfig.quick(road=decreasing).validate()
     nan = _profile(tmp_path, ["0, 0", "1, nan", "2, 2", "3, 0"])
-    with pytest.raises(ValueError, match=r"profile.csv, line 3, column 2: 'nan' is not finite \(NaN or inf\) in column 'z \[mm\]'"):
+    with pytest.raises(
+        ValueError, match=r"profile.csv, line 3, column 2: 'nan' is not finite \(NaN or inf\) in column 'z \[mm\]'"
+    ):
         StudyConfig.quick(road=nan).validate()
     short = _profile(tmp_path, [f"{x}, 0" for x in range(10)])
     with pytest.raises(ValueError, match="the profile covers 9 m"):

@@ -33,6 +33,7 @@ def test_churchill_bernstein_agrees_with_hilpert_within_ten_percent(reynolds, C,
 
 def test_convection_coefficient_grows_with_air_speed_and_refuses_nonsense():
     slow, fast = thermal.convection_coefficient(1.0, 0.05), thermal.convection_coefficient(10.0, 0.05)
-    assert 5.0 < slow < fast < 200.0  # forced convection in air: 10-200 W/(m^2 K) (Incropera & DeWitt, Table 1.1: gases 25-250)
+    # Forced convection of gases: 25-250 W/(m^2 K) (Incropera & DeWitt, Table 1.1); 1 m/s across 5 cm is at its low end.
+    assert 5.0 < slow < fast < 250.0
     with pytest.raises(ValueError, match="air_speed and diameter"):
         thermal.convection_coefficient(-1.0, 0.05)
