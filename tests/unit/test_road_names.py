@@ -56,6 +56,13 @@ def test_bad_names_say_what_is_known(text, message):
     assert err.value.key == "road"
 
 
+def test_a_file_that_is_not_a_csv_is_refused_by_name(tmp_path):
+    sidecar = tmp_path / "run.json"
+    sidecar.write_text("{}")
+    with pytest.raises(InputError, match="a road file is a CSV named"):
+        parse_road_name(str(sidecar))
+
+
 def test_each_name_builds_its_road():
     assert isinstance(road_from_name("flat", 10.0, 5.0), FlatRoad)
     good = road_from_name("good-asphalt", 10.0, 5.0, seed=2)

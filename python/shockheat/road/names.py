@@ -160,8 +160,10 @@ def parse_road_name(text: str) -> RoadName:
             if not math.isfinite(waviness):
                 raise InputError(f"road {name!r}: the waviness must be finite", key="road")
         return RoadName(name, "iso", parts[0].upper(), waviness)
-    if Path(name).suffix.lower() == ".csv" or Path(name).exists():
+    if Path(name).suffix.lower() == ".csv":
         return RoadName(name, "file", path=name)
+    if Path(name).exists():
+        raise InputError(f"road file {name!r}: a road file is a CSV named *.csv", key="road")
     raise _unknown(name)
 
 
