@@ -87,8 +87,16 @@ class MeasuredExcitation(Road):
        derivative of that interpolant.
 
     ``time_table`` ignores the speed (checked, then unused). Times outside the record are an
-    error: the record is not periodic. ``rezero`` (default True) shifts times so the record
-    starts at t = 0 s, where the simulation starts.
+    error: the record is not periodic.
+
+    Parameters
+    ----------
+    t : sample times [s], strictly increasing.
+    zr : road input under the tyre [m], one per time.
+    cutoff_frequency : f_c [Hz] of the Savitzky-Golay slope, 0 < f_c < half the sampling rate.
+    nonuniform : ``"error"`` (default) or ``"resample"`` for a record whose steps differ.
+    rezero : shift times so the record starts at t = 0 s, where a simulation starts (default).
+    source : where the record came from (a file name), for messages.
     """
 
     def __init__(
