@@ -68,6 +68,7 @@ def format_number(value: float) -> str:
 
 
 def _decode(path: str, error: type[InputError]) -> str:
+    """The text of ``path``: UTF-8 (a BOM dropped); missing, binary or undecodable files refused."""
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
