@@ -10,7 +10,18 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray: TypeAlias = NDArray[np.float64]
 
 class SolverError(RuntimeError):
-    """The integration failed: a CVODES flag (name and time in the message) or a non-finite state."""
+    """The integration failed; the message states the time and the cause.
+
+    ``t`` is the time reached [s] (NaN when no time applies); ``flag`` names the failure: a CVODES
+    return flag ("CV_TOO_MUCH_WORK", "CV_CONV_FAILURE", "CV_REPTD_RHSFUNC_ERR", ...) or one of the
+    core's own: "nonfinite" (the RK4 state became non-finite), "function_error" (generated code
+    returned an error), "out_of_memory", "too_many_roots" (chattering switches),
+    "sensitivity_at_root" (forward sensitivities across a discontinuity).
+    """
+
+    t: float
+    flag: str
+    def __init__(self, message: str, t: float = ..., flag: str = "") -> None: ...
 
 class ModelError(RuntimeError):
     """A model library or symbol is missing, or the code does not fulfil the contract."""
@@ -65,9 +76,11 @@ class Request(TypedDict, total=False):
     atol: float  # CVODES, scalar, default 1e-8
     max_step: float  # CVODES [s], default 0 = unlimited
     initial_step: float  # CVODES [s], default 0 = CVODES's estimate
-    max_steps: int  # CVODES, steps of the whole run, default 500000
+    max_steps: int | None  # CVODES, cap on the steps of the whole run; default None: per second
+    max_steps_per_second: float  # CVODES steps per simulated second [1/s] when max_steps is None, default 20000
     fixed_step: float  # RK4 step [s], default 1e-3
     sens_params: Sequence[int]  # parameter indices for forward sensitivities (CVODES)
+    sx0: ArrayLike  # (nx, ns) initial sensitivities, column k = d x0 / d p[sens_params[k]]; default 0
 
 class Result(TypedDict, total=False):
     t: FloatArray  # (nt,)

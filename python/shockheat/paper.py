@@ -7,7 +7,7 @@ from typing import Any
 
 from .parameters import ParameterSet
 from .road import Road
-from .simulate import Scenario
+from .simulation import Scenario
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .simulate import SimulationResult
+from .simulation import SimulationResult
 
 __all__ = ["CHANNEL_LABELS", "new_figure", "plot_channels", "save_figure"]
 

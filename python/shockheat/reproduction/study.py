@@ -13,7 +13,7 @@ from ..analysis import thermal
 from ..paper import PaperCase
 from ..road import Road
 from ..road.names import parse_road_name
-from ..simulate import Scenario
+from ..simulation import Scenario
 from .cases import CaseOutcome, ReadingOutcome, run_isolated, summarise
 from .config import CONSISTENT, LITERAL, Progress, Reading, StudyConfig, default_readings
 from .figures import write_figures
