@@ -6,8 +6,12 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .road.names import ROAD_NAMES_HELP, road_from_name
+
+if TYPE_CHECKING:
+    from .reproduction import StudyConfig
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
@@ -44,7 +48,7 @@ def _cmd_export_c(args: argparse.Namespace) -> int:
 
     scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect))
     model = scenario.model()
-    files = export_c(model, Path(args.out), scenario.parameter_vector(model))
+    files = export_c(model, Path(args.out), [float(v) for v in scenario.parameter_vector(model)])
     print(f"exported {identifier(model)} to {args.out}: " + ", ".join(p.name for p in files.values()))
     return 0
 
@@ -56,7 +60,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def study_config_from_args(args: argparse.Namespace):
+def study_config_from_args(args: argparse.Namespace) -> StudyConfig:
     """The :class:`~shockheat.reproduction.StudyConfig` of ``reproduce-paper``'s options."""
     from .reproduction import StudyConfig
 
@@ -155,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        return int(args.func(args))
     except (ValueError, FileNotFoundError, RuntimeError) as err:
         print(f"shockheat: error: {err}", file=sys.stderr)
         return 2
