@@ -5,8 +5,8 @@ one row of numbers a line. Lines that are blank (also a trailing one) or whose f
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
-Reading is vectorised (the fast path): comment and blank lines are found by one pass of numpy
-over the bytes (only when there are some are the rows filtered line by line), and all rows are
+Reading is vectorised (the fast path): comment and blank lines are found by substring search
+(only when there are some are the rows filtered line by line), and all rows are
 parsed by one call of :func:`numpy.loadtxt` (its C reader). Only when that fails does a second
 pass go cell by cell to name the first offending line and column (the slow path). NaN/inf
 cells are found by one vectorised test and named the same way.
@@ -149,11 +149,10 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
 def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
     """All rows at once, or None when a row is a comment or blank, or is not ``n_columns``
     numbers (then the caller filters the rows, or the slow path finds the bad cell). Comment
-    and blank lines are found by one vectorised pass over the bytes; the rows are parsed by
+    and empty lines are found by substring search (whitespace-only lines make the parse fail
+    and are filtered then); the rows are parsed by
     :func:`numpy.loadtxt` (its C reader), which refuses any row with another cell count."""
-    raw = np.frombuffer(body.encode("utf-8"), dtype=np.uint8)
-    newline = raw == ord("\n")
-    if raw.size == 0 or newline[0] or np.any(raw == ord("#")) or np.any(newline[1:] & newline[:-1]):
+    if not body or body[0] == "\n" or "#" in body or "\n\n" in body:
         return None
     rows = body.split("\n")
     with warnings.catch_warnings():
