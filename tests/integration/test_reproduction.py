@@ -1,4 +1,4 @@
-"""The paper reproduction study (issue 3) on a short configuration: files, table arithmetic,
+"""The paper reproduction study on a short configuration: files, table arithmetic,
 progress, failure isolation, and clear errors for bad input through the study and the CLI."""
 
 import csv
@@ -12,7 +12,6 @@ from shockheat.paper import PAPER_CASES
 from shockheat.reproduction import (
     PAPER_RATIOS,
     Progress,
-    RoadSpec,
     StudyConfig,
     run_isolated,
     run_study,
@@ -20,6 +19,7 @@ from shockheat.reproduction import (
     tyre_second_zero,
 )
 from shockheat.road import polyharmonic_good_asphalt
+from shockheat.road.names import parse_road_name
 
 FIGURES = [
     "fig3_excitation_wheel_body.png", "fig4_work.png", "fig5_heat_flux.png", "fig6_cross_correlation.png",
@@ -154,7 +154,7 @@ def _profile(tmp_path, rows):
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
-        ({"road": "iso-Z"}, "unknown ISO 8608 road class 'Z'"),
+        ({"road": "iso-Z"}, "unknown ISO 8608 class 'Z'"),
         ({"road": "cobbles"}, "unknown road 'cobbles'"),
         ({"speeds": (-35.0, 10.0)}, r"speed \[m/s\] must be a finite number > 0"),
         ({"speeds": (35.0, float("nan"))}, r"speed \[m/s\] must be a finite number > 0"),
@@ -172,10 +172,12 @@ def test_bad_study_input_is_refused_before_simulating(tmp_path, changes, message
 
 def test_bad_profile_files_are_refused_with_file_and_line(tmp_path):
     decreasing = _profile(tmp_path, ["0, 0", "1, 1", "0.5, 2", "2, 0", "3, 1"])
-    with pytest.raises(ValueError, match=r"profile.csv:4: distance decreases"):
+    with pytest.raises(ValueError, match=r"profile.csv, line 4: distance decreases"):
         StudyConfig.quick(road=decreasing).validate()
     nan = _profile(tmp_path, ["0, 0", "1, nan", "2, 2", "3, 0"])
-    with pytest.raises(ValueError, match=r"profile.csv:3: column 'z \[mm\]': 'nan' is not finite"):
+    with pytest.raises(
+        ValueError, match=r"profile.csv, line 3, column 2: 'nan' is not finite \(NaN or inf\) in column 'z \[mm\]'"
+    ):
         StudyConfig.quick(road=nan).validate()
     short = _profile(tmp_path, [f"{x}, 0" for x in range(10)])
     with pytest.raises(ValueError, match="the profile covers 9 m"):
@@ -184,7 +186,7 @@ def test_bad_profile_files_are_refused_with_file_and_line(tmp_path):
 
 def test_bad_input_through_the_cli_is_a_message_and_exit_code_2(tmp_path, capsys):
     for argv, message in (
-        (["--road", "iso-Z"], "unknown ISO 8608 road class"),
+        (["--road", "iso-Z"], "unknown ISO 8608 class"),
         (["--speeds", "-35", "10"], "speed [m/s] must be"),
         (["--duration", "5"], "record too short for the requested averaging: duration = 5 s"),
         (["--road", _profile(tmp_path, ["0, 0", "1, 1", "1, 2", "2, 0"])], "duplicate distance"),
@@ -193,12 +195,12 @@ def test_bad_input_through_the_cli_is_a_message_and_exit_code_2(tmp_path, capsys
         assert message in capsys.readouterr().err, argv
 
 
-def test_road_specs():
-    assert RoadSpec.parse("iso-b").road_class == "B"
-    assert RoadSpec.parse("iso-A-w0").waviness == 0.0
-    spec = RoadSpec.parse("time@35-iso-C")
+def test_road_names_of_the_study():
+    assert parse_road_name("iso-b").road_class == "B"
+    assert parse_road_name("iso-A-w0").waviness == 0.0
+    spec = parse_road_name("time@35-iso-C")
     assert spec.kind == "time" and spec.reference_speed == 35.0 and spec.road_class == "C"
     # The time-defined road gives the same table at any speed (its reference speed's).
-    road = RoadSpec.parse("time-iso-A").build(35.0, 2.0, 1e-3, seed=0)
+    road = parse_road_name("time-iso-A").build(35.0, 2.0, 1e-3, seed=0)
     a, b = road.time_table(35.0, 2.0), road.time_table(10.0, 2.0)
     np.testing.assert_array_equal(a.zr, b.zr)

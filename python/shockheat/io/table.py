@@ -1,0 +1,193 @@
+"""The one reader of numeric text tables: measurement files and road profiles both use it.
+
+A table is UTF-8 text (a byte-order mark is allowed), comma separated, one header row, then
+one row of numbers a line. Lines that are blank (also a trailing one) or whose first non-blank
+character is ``#`` are skipped wherever they are; line numbers in messages count every line of
+the file, from 1.
+
+Reading is vectorised (the fast path): comment and blank lines are found by substring search
+(only when there are some are the rows filtered line by line), and all rows are
+parsed by one call of :func:`numpy.loadtxt` (its C reader). Only when that fails does a second
+pass go cell by cell to name the first offending line and column (the slow path). NaN/inf
+cells are found by one vectorised test and named the same way.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import (
+    InputError,
+    InputFileNotFoundError,
+    MeasurementFileError,
+    MeasurementFileNotFoundError,
+    RoadProfileError,
+    RoadProfileNotFoundError,
+)
+
+__all__ = ["NumericTable", "format_number", "read_numeric_table"]
+
+FloatArray = NDArray[np.float64]
+
+_NOT_FOUND: dict[type[InputError], type[InputFileNotFoundError]] = {
+    MeasurementFileError: MeasurementFileNotFoundError,
+    RoadProfileError: RoadProfileNotFoundError,
+}
+
+
+@dataclass(frozen=True)
+class NumericTable:
+    """A table read from a text file, numbers as written (no unit conversion).
+
+    ``source``: the file path; ``header``: the header cells (stripped); ``header_line``: its
+    1-based line number; ``data``: (rows, columns) array of finite floats; ``lines``: the
+    1-based line number of each data row.
+    """
+
+    source: str
+    header: tuple[str, ...]
+    header_line: int
+    data: FloatArray = field(repr=False)
+    lines: NDArray[np.int64] = field(repr=False)
+
+    def line_of(self, row: int) -> int:
+        """Line number [1-based] of data row ``row`` [0-based]."""
+        return int(self.lines[row])
+
+
+def format_number(value: float) -> str:
+    """A number as a message prints it: plain, up to 9 significant digits (``0.286``, not
+    ``np.float64(0.28600000000000003)``)."""
+    return f"{float(value):.9g}"
+
+
+def _decode(path: str, error: type[InputError]) -> str:
+    """The text of ``path``: UTF-8 (a BOM dropped); missing, binary or undecodable files refused."""
+    try:
+        raw = Path(path).read_bytes()
+    except FileNotFoundError:
+        missing = _NOT_FOUND.get(error, InputFileNotFoundError)
+        raise missing("the file does not exist", source=path) from None
+    except IsADirectoryError:
+        raise error("is a directory, not a file", source=path) from None
+    except OSError as exc:
+        raise error(f"cannot be read ({exc.strerror})", source=path) from None
+    if b"\x00" in raw[:65536]:
+        raise error("is not a text file (it contains NUL bytes; binary data?)", source=path)
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise error(
+            f"is not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start}); save it as UTF-8",
+            source=path,
+            line=line,
+        ) from None
+
+
+def _is_skipped(line: str) -> bool:
+    stripped = line.strip()
+    return not stripped or stripped.startswith("#")
+
+
+def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = InputError) -> NumericTable:
+    """Read a numeric table; every problem raises ``error`` (a subclass of
+    :class:`~shockheat.errors.InputError`) naming the file and, where it applies, line and column.
+
+    A missing file raises the matching ``...NotFoundError`` (also a :class:`FileNotFoundError`);
+    a binary or non-UTF-8 file, an empty file (no header), a row with another number of cells
+    than the header, a cell that is not a finite number each raise ``error``. A header with no
+    data rows gives a table of zero rows (the caller decides how many it needs).
+    """
+    source = os.fspath(path)
+    text = _decode(source, error)
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    header_line, start = 0, 0
+    while True:
+        if start >= len(text):
+            raise error("the file is empty (no header row)", source=source)
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        header_line += 1
+        if not _is_skipped(text[start:end]):
+            break
+        start = end + 1
+    header = tuple(cell.strip() for cell in text[start:end].split(","))
+    body = text[end + 1 :].rstrip(" \t\n")
+    if not body:
+        return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
+    plain = _parse_fast(body, len(header))  # no comment or blank line among the rows: the common case
+    if plain is not None:
+        data = plain
+        numbers = header_line + 1 + np.arange(data.shape[0], dtype=np.int64)
+    else:
+        kept = [(n, line) for n, line in enumerate(body.split("\n"), start=header_line + 1) if not _is_skipped(line)]
+        numbers = np.fromiter((n for n, _ in kept), dtype=np.int64, count=len(kept))
+        body = "\n".join(line for _, line in kept)
+        parsed = _parse_fast(body, len(header))
+        data = parsed if parsed is not None else _parse_slow(body, numbers, header, source, error)
+    finite = np.isfinite(data)
+    if not finite.all():
+        row, column = (int(i) for i in np.argwhere(~finite)[0])
+        cell = body.split("\n")[row].split(",")[column]
+        raise error(
+            f"{cell.strip()!r} is not finite (NaN or inf) in column {header[column]!r}",
+            source=source,
+            line=int(numbers[row]),
+            column=column + 1,
+        )
+    return NumericTable(source, header, header_line, data, numbers)
+
+
+def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
+    """All rows at once, or None when a row is a comment or blank, or is not ``n_columns``
+    numbers (then the caller filters the rows, or the slow path finds the bad cell). Comment
+    and empty lines are found by substring search (whitespace-only lines make the parse fail
+    and are filtered then); the rows are parsed by
+    :func:`numpy.loadtxt` (its C reader), which refuses any row with another cell count."""
+    if not body or body[0] == "\n" or "#" in body or "\n\n" in body:
+        return None
+    rows = body.split("\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # e.g. numpy's warning on an empty row
+        try:
+            data = np.loadtxt(rows, delimiter=",", dtype=float, comments=None, ndmin=2)
+        except (ValueError, UserWarning):
+            return None
+    if data.shape != (len(rows), n_columns):
+        return None
+    return np.asarray(data, dtype=np.float64)
+
+
+def _parse_slow(
+    body: str, numbers: NDArray[np.int64], header: tuple[str, ...], source: str, error: type[InputError]
+) -> FloatArray:
+    """Cell by cell: raise ``error`` at the first row with a wrong cell count or a bad cell; the
+    rows when every cell reads (cells the fast path refuses but Python's float accepts)."""
+    data = np.empty((numbers.size, len(header)))
+    for row, line in enumerate(body.split("\n")):
+        cells = line.split(",")
+        if len(cells) != len(header):
+            raise error(
+                f"{len(cells)} cells, the header has {len(header)} ({', '.join(header)})",
+                source=source,
+                line=int(numbers[row]),
+            )
+        for column, cell in enumerate(cells):
+            try:
+                data[row, column] = float(cell)
+            except ValueError:
+                raise error(
+                    f"{cell.strip()!r} is not a number (column {header[column]!r})",
+                    source=source,
+                    line=int(numbers[row]),
+                    column=column + 1,
+                ) from None
+    return data
