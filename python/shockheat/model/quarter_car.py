@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import cached_property
 
 import casadi as ca
@@ -67,6 +68,46 @@ _BASE_OUTPUT_UNITS = {
     "dz": "m", "dv": "m/s", "zr": "m", "zr_dot": "m/s", "D": "m",
     "F_s": "N", "F_sh": "N", "F_t": "N", "P": "W", "A": "J", "W_road": "J", "A_other": "J", "E": "J",
 }  # fmt: skip
+
+
+@dataclass(frozen=True)
+class SymbolicModel:
+    """The model's CasADi expressions: ``rhs(t, x, u, p)``, outputs ``y`` and switches ``g``.
+
+    ``u = (zr [m], zr_dot [m/s])``; ``states``, ``inputs``, ``parameters``, ``outputs`` describe
+    the entries of ``x``, ``u``, ``p`` and ``y`` in order, with units.
+    """
+
+    t: ca.SX
+    x: ca.SX
+    u: ca.SX
+    p: ca.SX
+    rhs: ca.SX
+    y: ca.SX
+    g: ca.SX
+    states: tuple[Quantity, ...]
+    inputs: tuple[Quantity, ...]
+    parameters: tuple[Quantity, ...]
+    outputs: tuple[Quantity, ...]
+
+    @staticmethod
+    def _index(quantities: tuple[Quantity, ...], name: str, what: str) -> int:
+        for i, q in enumerate(quantities):
+            if q.name == name:
+                return i
+        raise KeyError(f"no {what} {name!r}; {what}s: {[q.name for q in quantities]}")
+
+    def state(self, name: str) -> ca.SX:
+        """The state ``name`` as an entry of ``x``."""
+        return self.x[self._index(self.states, name, "state")]
+
+    def parameter(self, name: str) -> ca.SX:
+        """The parameter ``name`` as an entry of ``p``."""
+        return self.p[self._index(self.parameters, name, "parameter")]
+
+    def output(self, name: str) -> ca.SX:
+        """The output ``name`` as an expression of ``(t, x, u, p)``."""
+        return self.y[self._index(self.outputs, name, "output")]
 
 
 class QuarterCar:
@@ -207,6 +248,14 @@ class QuarterCar:
             values[name], units[name] = expr, unit
         y = ca.vertcat(*values.values())
         return {"t": t, "x": x, "u": u, "p": p, "xdot": xdot, "y": y, "g": ca.SX(0, 1), "output_units": units}
+
+    def symbolic(self) -> SymbolicModel:
+        """The model's CasADi expressions, from which every consumer derives its functions."""
+        s = self._symbolic
+        return SymbolicModel(
+            t=s["t"], x=s["x"], u=s["u"], p=s["p"], rhs=s["xdot"], y=s["y"], g=s["g"],
+            states=self.states, inputs=INPUTS, parameters=self.parameters, outputs=self.outputs,
+        )  # fmt: skip
 
     def functions(self, prefix: str | None = None) -> dict[str, ca.Function]:
         """The seven CasADi functions of the contract, named ``{prefix}_{f}`` (default: plain ``f``)."""
