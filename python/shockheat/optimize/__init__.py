@@ -1,0 +1,24 @@
+"""Damper design by optimal control on the model the simulator runs (CasADi + IPOPT).
+
+>>> from shockheat import Scenario
+>>> from shockheat.optimize import DamperDesign, DesignLimits
+>>> design = DamperDesign(Scenario(vehicle="zastava1100-consistent"), limits=DesignLimits())
+>>> result = design.solve()              # doctest: +SKIP
+>>> result.write_toml("design.toml")     # doctest: +SKIP
+"""
+
+from .limits import CONSTRAINT_UNITS, DesignLimits
+from .problem import DamperDesign
+from .result import DesignResult, InfeasibleDesignError, parameter_set_toml
+from .variables import STANDARD_VARIABLES, DesignVariable
+
+__all__ = [
+    "CONSTRAINT_UNITS",
+    "STANDARD_VARIABLES",
+    "DamperDesign",
+    "DesignLimits",
+    "DesignResult",
+    "DesignVariable",
+    "InfeasibleDesignError",
+    "parameter_set_toml",
+]

@@ -1,0 +1,141 @@
+"""The outcome of a damper design: optimal coefficients, their heat and ride metrics, a parameter set."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import InputError, OutputPathError
+from ..model.elements import DAMPER_VELOCITY_UNITS
+from ..parameters import ParameterSet
+from .limits import CONSTRAINT_UNITS, DesignLimits
+from .variables import DesignVariable
+
+
+class InfeasibleDesignError(InputError):
+    """No damper within the variables' bounds meets the limits asked for.
+
+    ``key`` names the binding constraint; ``best`` is the best value of it any damper within the
+    bounds reaches (in the constraint's unit, see :data:`~shockheat.optimize.limits.CONSTRAINT_UNITS`).
+    """
+
+    def __init__(self, message: str, *, key: str, best: float) -> None:
+        super().__init__(message, key=key)
+        self.best = best
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """An optimal damper and what it does on the design drive.
+
+    ``values`` [SI] the chosen coefficients by name (N·s/m for the slopes, N·s²/m² for ``k4``);
+    ``objective`` [W] the mean heat flux of the optimiser's model (RK4, smoothed switch);
+    ``constraints`` the ride metrics of the optimiser's model (``weighted_acceleration_rms``
+    [m/s²], ``tyre_load_ratio`` [-], ``travel_rms``, ``travel_peak`` [m]), set as limits or not;
+    ``initial_*`` the same of the optimiser's model at the warm start (the vehicle's damper); ``status``, ``iterations``, ``solve_time`` [s] of
+    IPOPT; ``base`` the vehicle's parameter set the design changes.
+    """
+
+    variables: tuple[DesignVariable, ...]
+    values: Mapping[str, float]
+    objective: float
+    constraints: Mapping[str, float]
+    limits: DesignLimits
+    initial_values: Mapping[str, float]
+    initial_objective: float
+    initial_constraints: Mapping[str, float]
+    status: str
+    converged: bool
+    iterations: int
+    solve_time: float
+    base: ParameterSet
+    mileage_km: float
+    step: float
+    dv_smooth: float
+
+    # ------------------------------------------------------------------ parameter set
+    def to_parameter_set(self, name: str | None = None) -> ParameterSet:
+        """The base set with the designed damper, at 0 km (values undone of the degradation at
+        :attr:`mileage_km`, so the set degraded to that mileage has the designed damper)."""
+        base = self.base
+        xi_damper = base.degradation.at(self.mileage_km)["damper"]
+        v_scale = DAMPER_VELOCITY_UNITS[base.velocity_unit]
+        compression_key = "k3" if base.rebound_coefficient == "k2" else "k2"
+        file_key = {"k_rebound": base.rebound_coefficient, "k_compression": compression_key, "k4": "k4"}
+        changes: dict[str, float] = {}
+        for v in self.variables:
+            changes[file_key[v.name]] = v.to_model(self.values[v.name], v_scale) / xi_damper
+        chosen = ", ".join(f"{v.name} = {self.values[v.name]:.6g} {v.unit}" for v in self.variables)
+        return base.replace(
+            name=name or f"{base.name}-design",
+            description=f"{base.name} with a damper designed for least heat: {chosen}.",
+            source=(
+                f"shockheat.optimize: mean heat flux {self.objective:.4g} W under {self.limits.describe()} "
+                f"(IPOPT {self.status}, {self.iterations} iterations; RK4 step {self.step * 1e3:g} ms, "
+                f"switch smoothed over {self.dv_smooth * 1e3:g} mm/s). Base set: {base.source}"
+            ),
+            mileage_km=0.0,
+            **changes,
+        )
+
+    def write_toml(self, path: str | Path, name: str | None = None) -> Path:
+        """Write :meth:`to_parameter_set` as a parameter TOML (``shockheat simulate --vehicle PATH``)."""
+        path = Path(path)
+        if path.suffix != ".toml":
+            raise InputError("a parameter set file must end in .toml", source=str(path))
+        text = parameter_set_toml(self.to_parameter_set(name))
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text, encoding="utf-8")
+        except OSError as err:
+            raise OutputPathError(f"cannot write {path}: {err.strerror}") from None
+        return path
+
+    # ------------------------------------------------------------------ reporting
+    def summary(self) -> str:
+        """A few lines: the damper, heat and ride metrics before and after, the solver's account."""
+        lines = [f"IPOPT: {self.status}, {self.iterations} iterations, {self.solve_time:.2f} s"]
+        for v in self.variables:
+            lines.append(f"  {v.name:15s} {self.initial_values[v.name]:10.5g} -> {self.values[v.name]:10.5g} {v.unit}")
+        lines.append(f"  {'heat':15s} {self.initial_objective:10.5g} -> {self.objective:10.5g} W")
+        for key, value in self.constraints.items():
+            limit = getattr(self.limits, key)
+            bound = f"  (limit {limit:.4g})" if limit is not None else ""
+            unit = CONSTRAINT_UNITS[key]
+            lines.append(f"  {key:15s} {self.initial_constraints[key]:10.5g} -> {value:10.5g} {unit}{bound}")
+        return "\n".join(lines)
+
+
+def _toml_value(value: float | str) -> str:
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)  # a JSON string is a TOML basic string
+    if not math.isfinite(value):
+        raise ValueError(f"cannot write the non-finite number {value!r} to TOML")
+    return repr(float(value))
+
+
+def parameter_set_toml(pset: ParameterSet) -> str:
+    """A parameter set in the layout of the shipped sets (``parameters/sets/*.toml``)."""
+    d = pset.degradation
+    sections: list[tuple[str, Mapping[str, float | str]]] = [
+        ("model", {"tyre_reference": pset.tyre_reference, "damper_shape": pset.damper_shape}),
+        (
+            "damper",
+            {
+                "rebound_coefficient": pset.rebound_coefficient,
+                "velocity_unit": pset.velocity_unit,
+                "sigma_dz": pset.sigma_dz,
+                "degradation": pset.damper_degradation,
+            },
+        ),
+        ("values", dict(pset.values)),
+        ("degradation", {"reference_km": d.reference_km, "spring": d.spring, "damper": d.damper, "tyre": d.tyre}),
+    ]
+    lines = [f"name = {_toml_value(pset.name)}", f"description = {_toml_value(pset.description)}"]
+    lines.append(f"source = {_toml_value(pset.source)}")
+    for title, entries in sections:
+        lines += ["", f"[{title}]"] + [f"{key} = {_toml_value(value)}" for key, value in entries.items()]
+    return "\n".join(lines) + "\n"

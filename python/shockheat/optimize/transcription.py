@@ -1,0 +1,158 @@
+"""Single shooting of the quarter car over a road record: the model's own rhs, integrated by RK4.
+
+The design problem needs, for a damper parameter vector ``p``, the heat and the ride metrics of a
+whole drive, with exact first and second derivatives. :class:`ShootingTranscription` builds them
+from :meth:`QuarterCar.symbolic` (no second copy of the equations):
+
+- the damper's switch between rebound and compression, ``k23 = k_rebound if dv > 0 else
+  k_compression`` (eq. 3), is smoothed inside the problem only. The model's rhs is affine in the
+  damper force and the force is affine in ``k23``, so blending two evaluations of the model's
+  own rhs, ``σ f(p | k23 = k_rebound) + (1 - σ) f(p | k23 = k_compression)`` with
+  ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is the model with ``k23 = σ k_rebound + (1 - σ)
+  k_compression``, and is the model itself as ``dv_smooth → 0``;
+- the ISO 2631-1 Wk filter (without its 100 Hz band limit, see
+  :func:`shockheat.analysis.comfort.wk_state_space`) is appended, driven by the body
+  acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²`` and ``dz²``;
+- classic RK4 with the road sampled at the step's start, middle and end (a table with half the
+  step), rolled out by ``mapaccum`` so the expression graph stays one step long.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+
+from ..analysis.comfort import wk_state_space
+
+if TYPE_CHECKING:
+    from ..model.quarter_car import QuarterCar
+
+FloatArray = NDArray[np.float64]
+
+#: Names of the quadratures appended after the model's and the filter's states.
+QUADRATURES = ("int_aw2", "int_Ft2", "int_dz2")
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """CasADi expressions of one drive's results in terms of the parameter vector.
+
+    ``heat`` [W] mean damper heat flux A(T)/T (eq. 9); ``aw_ms`` [m²/s⁴] mean square of the
+    Wk-weighted body acceleration; ``ft_ms`` [N²] mean square dynamic tyre load; ``dz_ms`` [m²]
+    mean square suspension travel; ``dz`` [m] the travel at every step end (a row).
+    """
+
+    heat: ca.MX
+    aw_ms: ca.MX
+    ft_ms: ca.MX
+    dz_ms: ca.MX
+    dz: ca.MX
+
+
+class ShootingTranscription:
+    """RK4 single shooting of ``model`` over a road record.
+
+    Parameters
+    ----------
+    model: the quarter car (its :meth:`~shockheat.model.quarter_car.QuarterCar.symbolic` form).
+    x0: the model's initial state [SI].
+    zr, zr_dot: road elevation [m] and velocity [m/s] at ``t = i h/2``, ``i = 0 .. 2N``.
+    step: the RK4 step ``h`` [s].
+    dv_smooth: velocity [m/s] over which the rebound/compression switch is blended.
+    """
+
+    def __init__(
+        self,
+        model: QuarterCar,
+        x0: FloatArray,
+        zr: FloatArray,
+        zr_dot: FloatArray,
+        step: float,
+        dv_smooth: float,
+    ) -> None:
+        if zr.size % 2 != 1 or zr.size < 3 or zr.shape != zr_dot.shape:
+            raise ValueError("the road record needs 2N + 1 samples at half the RK4 step")
+        self.model = model
+        self.step = float(step)
+        self.n_steps = (zr.size - 1) // 2
+        self.duration = self.n_steps * self.step
+        self.dv_smooth = float(dv_smooth)
+        self._sym = model.symbolic()
+        self._nx = self._sym.x.numel()
+        self._wk = wk_state_space(band_limit_high=False)
+        self.x0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self._wk.order + len(QUADRATURES))])
+        u = np.vstack([zr, zr_dot])
+        # columns: (zr, zr_dot) at the start, middle and end of each step
+        self.road = np.vstack([u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]])
+        self._rollout = self._build_rollout()
+
+    # ----------------------------------------------------------------- building
+    def _smoothed(self) -> ca.Function:
+        """``(x, u, p) -> (xdot, a2, F_t, dz)`` with the switch blended over ``dv_smooth``."""
+        s = self._sym
+        i_r = [q.name for q in s.parameters].index("k_rebound")
+        i_c = [q.name for q in s.parameters].index("k_compression")
+        out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
+        f = ca.Function("model", [s.t, s.x, s.u, s.p], [out])
+        p_rebound = ca.vertcat(*[s.p[i_r] if i == i_c else s.p[i] for i in range(s.p.numel())])
+        p_compression = ca.vertcat(*[s.p[i_c] if i == i_r else s.p[i] for i in range(s.p.numel())])
+        sigma = (1 + ca.tanh(s.output("dv") / self.dv_smooth)) / 2
+        blended = sigma * f(s.t, s.x, s.u, p_rebound) + (1 - sigma) * f(s.t, s.x, s.u, p_compression)
+        return ca.Function("smoothed", [s.x, s.u, s.p], [blended])
+
+    def _augmented(self) -> ca.Function:
+        """``(xa, u, p) -> xa_dot``: model, Wk filter states, quadratures."""
+        nx, nw = self._nx, self._wk.order
+        xa = ca.SX.sym("xa", nx + nw + len(QUADRATURES))
+        u = ca.SX.sym("u", 2)
+        p = ca.SX.sym("p", self._sym.p.numel())
+        out = self._smoothed()(xa[:nx], u, p)
+        xdot, a2, f_t, dz = out[:nx], out[nx], out[nx + 1], out[nx + 2]
+        w = xa[nx : nx + nw]
+        wk = self._wk
+        w_dot = ca.mtimes(ca.DM(wk.A), w) + ca.DM(wk.B) * a2
+        aw = ca.mtimes(ca.DM(wk.C), w) + ca.DM(wk.D) * a2
+        rhs = ca.vertcat(xdot, w_dot, aw**2, f_t**2, dz**2)
+        return ca.Function("augmented", [xa, u, p], [rhs])
+
+    def _build_rollout(self) -> ca.Function:
+        f = self._augmented()
+        n = self.x0.size
+        xa = ca.SX.sym("xa", n)
+        road = ca.SX.sym("road", 6)
+        p = ca.SX.sym("p", self._sym.p.numel())
+        h = self.step
+        u0, um, u1 = road[0:2], road[2:4], road[4:6]
+        k1 = f(xa, u0, p)
+        k2 = f(xa + h / 2 * k1, um, p)
+        k3 = f(xa + h / 2 * k2, um, p)
+        k4 = f(xa + h * k3, u1, p)
+        x_next = xa + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        rk4 = ca.Function("rk4", [xa, road, p], [x_next])
+        return rk4.mapaccum("rollout", self.n_steps, [0], [0])
+
+    # ----------------------------------------------------------------- using
+    def metrics(self, p: ca.MX) -> Metrics:
+        """The drive's metrics as expressions of the parameter vector ``p`` (model order, SI)."""
+        states = self._rollout(ca.DM(self.x0), ca.DM(self.road), ca.repmat(p, 1, self.n_steps))
+        names = [q.name for q in self._sym.states]
+        final = states[:, -1]
+        base = self._nx + self._wk.order
+        T = self.duration
+        dz = states[names.index("z2"), :] - states[names.index("z1"), :]
+        heat = (final[names.index("A")] - self.x0[names.index("A")]) / T
+        return Metrics(heat, final[base] / T, final[base + 1] / T, final[base + 2] / T, dz)
+
+    def evaluator(self) -> ca.Function:
+        """``p -> (heat [W], aw_ms, ft_ms, dz_ms, max |dz| [m])`` as a numeric function."""
+        p = ca.MX.sym("p", self._sym.p.numel())
+        m = self.metrics(p)
+        return ca.Function("drive", [p], [m.heat, m.aw_ms, m.ft_ms, m.dz_ms, ca.mmax(ca.fabs(m.dz))])
+
+    def trajectory(self, p: FloatArray) -> Any:
+        """States after every step (rows: model states, filter states, quadratures) at ``p``."""
+        return np.asarray(self._rollout(ca.DM(self.x0), ca.DM(self.road), ca.repmat(ca.DM(p), 1, self.n_steps)))
