@@ -93,9 +93,8 @@ def wk_state_space(band_limit_high: bool = True) -> StateSpace:
     """ISO 2631-1 Wk weighting as a state-space system, input and output in m/s^2.
 
     ``band_limit_high=False`` leaves out the 100 Hz low pass (6 states instead of 8): its gain is
-    above 0.99 below 20 Hz, and its fast poles (628 rad/s) would bound the step of an explicit
-    integrator (an RK4 step must stay below about 4.4 ms), so optimal-control problems that
-    integrate the filter with the model use it without.
+    above 0.9999 below 20 Hz, and its fast poles (628 rad/s) bound the step of an explicit
+    integrator that carries the filter (RK4 is unstable above about 4.4 ms).
     """
     w = {
         k: 2 * math.pi * f for k, f in {"1": WK_F1, "2": WK_F2, "3": WK_F3, "4": WK_F4, "5": WK_F5, "6": WK_F6}.items()

@@ -18,12 +18,15 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
+from ..analysis.comfort import WK_F2
 from ..errors import InputError
 from ..simulate import Scenario, simulate
 from .limits import CONSTRAINT_UNITS, DesignLimits
@@ -46,7 +49,8 @@ class DamperDesign:
     or :class:`DesignVariable` objects; ``limits``: :class:`DesignLimits`; ``step`` [s]: the
     RK4 step of the optimiser's model; ``dv_smooth`` [m/s]: the velocity over which the
     rebound/compression switch is smoothed inside the problem; ``max_iterations``,
-    ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled problem).
+    ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled problem); ``grid_points``:
+    points per variable of the coarse grid that seeds a second start (see :meth:`solve`).
     """
 
     scenario: Scenario
@@ -56,6 +60,7 @@ class DamperDesign:
     dv_smooth: float = 0.005
     max_iterations: int = 200
     tolerance: float = 1e-8
+    grid_points: int = 5
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", design_variables(tuple(self.variables)))
@@ -67,6 +72,8 @@ class DamperDesign:
                 or not (math.isfinite(value) and value > 0)
             ):
                 raise InputError(f"{name} must be a number > 0, got {value!r}", key=name)
+        if isinstance(self.grid_points, bool) or not isinstance(self.grid_points, int) or self.grid_points < 2:
+            raise InputError(f"grid_points must be an integer >= 2, got {self.grid_points!r}", key="grid_points")
         n = self.scenario.duration / self.step
         if abs(n - round(n)) > 1e-6 * n:
             raise InputError(
@@ -82,24 +89,26 @@ class DamperDesign:
             )
 
     def _check_step_stability(self) -> None:
-        """Refuse an RK4 step the stiffest damper within the bounds would make unstable.
+        """Refuse an RK4 step that the stiffest damper within the bounds, or the Wk filter, would
+        make unstable or inaccurate.
 
         The damper's fastest mode relaxes at about ``c / μ`` [1/s], c the largest slope and
-        ``μ = m1 m2 / (m1 + m2)`` the reduced mass; classic RK4 is stable for ``h λ < 2.78`` on the
-        real axis, and accurate well inside (kept below 2).
+        ``μ = m1 m2 / (m1 + m2)`` the reduced mass; the Wk band limit has poles at ``2π·100 Hz``.
+        Classic RK4 is stable for ``h |λ| < 2.78`` on the real axis; kept below 2.
         """
-        slopes = [v.upper for v in self.design_variables if v.velocity_power == 1]
-        if not slopes:
-            return
         values = self.scenario.parameter_set().model_values()
         mu = values["m1"] * values["m2"] / (values["m1"] + values["m2"])
-        rate = max(slopes) / mu
-        if self.step * rate > RK4_STEP_LIMIT:
-            raise InputError(
-                f"RK4 step {self.step} s is too long for a damper slope of {max(slopes):.4g} N*s/m "
-                f"(relaxation rate {rate:.4g} 1/s); use step <= {RK4_STEP_LIMIT / rate:.3g} s or a lower bound",
-                key="step",
-            )
+        rates = {"the Wk band limit at 100 Hz": 2 * math.pi * WK_F2}
+        slopes = [v.upper for v in self.design_variables if v.velocity_power == 1]
+        if slopes:
+            rates[f"a damper slope of {max(slopes):.4g} N*s/m"] = max(slopes) / mu
+        for what, rate in rates.items():
+            if self.step * rate > RK4_STEP_LIMIT:
+                raise InputError(
+                    f"RK4 step {self.step} s is too long for {what} (rate {rate:.4g} 1/s); "
+                    f"use step <= {RK4_STEP_LIMIT / rate:.3g} s",
+                    key="step",
+                )
 
     @property
     def design_variables(self) -> tuple[DesignVariable, ...]:
@@ -128,63 +137,128 @@ class DamperDesign:
         p: ca.MX = ca.vertcat(*entries)
         return p
 
-    # ------------------------------------------------------------------ solving
-    def solve(self) -> DesignResult:
-        """Solve the design problem from the vehicle's damper; see :class:`DesignResult`.
-
-        Raises :class:`~shockheat.optimize.result.InfeasibleDesignError` when no damper within the
-        bounds meets the limits, naming the binding limit and the best value reachable.
-        """
+    # ------------------------------------------------------------------ the NLP
+    @cached_property
+    def _nlp(self) -> _Nlp:
+        """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz``."""
         warm = simulate(dataclasses.replace(self.scenario, output_step=self.step))
         names = self.scenario.model().parameter_names
         p0 = np.array([warm.parameters[n] for n in names], dtype=float)  # sigma_dz as iterated
         v_scale = float(p0[names.index("v_scale")])
         variables = self.design_variables
-        theta0 = np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables])
-        lower = np.array([var.lower / var.scale for var in variables])
-        upper = np.array([var.upper / var.scale for var in variables])
-
-        shooting = self.transcription(p0)
-        static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
         theta = ca.MX.sym("theta", len(variables))
-        squares = _squared_metrics(shooting.metrics(self.parameter_expression(theta, p0)), static_load)
-        heat = squares.pop("heat")
-        evaluate = ca.Function("evaluate", [theta], [heat, *(ca.mmax(e) for e in squares.values())])
-        initial = _values(evaluate, theta0)
-        heat_scale = max(abs(initial["heat"]), 1e-3)
-        limits = self.limits.active()
-        g = ca.vertcat(*[ca.vec(squares[k]) / limits[k] ** 2 - 1 for k in limits])
-        solver = ca.nlpsol(
-            "damper_design", "ipopt", {"x": theta, "f": heat / heat_scale, "g": g}, self._ipopt_options()
+        static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
+        squares = _squared_metrics(self.transcription(p0).metrics(self.parameter_expression(theta, p0)), static_load)
+        return _Nlp(
+            theta=theta,
+            theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
+            lower=np.array([var.lower / var.scale for var in variables]),
+            upper=np.array([var.upper / var.scale for var in variables]),
+            squares=squares,
+            evaluate=ca.Function("evaluate", [theta], [ca.mmax(e) for e in squares.values()]),
         )
-        start = time.perf_counter()
-        sol = solver(x0=np.clip(theta0, lower, upper), lbx=lower, ubx=upper, ubg=0)
-        elapsed = time.perf_counter() - start
-        stats = solver.stats()
-        theta_opt = np.asarray(sol["x"], dtype=float).ravel()
 
-        values = _values(evaluate, theta_opt)
-        violated = self._worst_violation(values)
+    def evaluate(self, values: Mapping[str, float]) -> dict[str, float]:
+        """Heat [W] and ride metrics (units: :data:`CONSTRAINT_UNITS`) of the optimiser's model
+        for the design variables ``values`` [SI] (RK4 step :attr:`step`, smoothed switch)."""
+        missing = [v.name for v in self.design_variables if v.name not in values]
+        if missing:
+            raise InputError(f"no values for the design variables {missing}", key=missing[0])
+        theta = np.array([values[v.name] / v.scale for v in self.design_variables])
+        return _values(self._nlp.evaluate, theta)
+
+    # ------------------------------------------------------------------ solving
+    def solve(self) -> DesignResult:
+        """Solve the design problem; see :class:`DesignResult`.
+
+        The heat is not convex in the slopes (it falls both towards an open and towards a
+        locked valve), so IPOPT starts from the vehicle's damper and, where a coarse grid of
+        :attr:`grid_points` per variable (log-spaced over the bounds) holds a feasible point with
+        less heat than that first optimum, once more from that point; the better optimum wins.
+
+        Raises :class:`~shockheat.optimize.result.InfeasibleDesignError` when no damper within the
+        bounds meets the limits, naming the binding limit and the best value reachable.
+        """
+        nlp = self._nlp
+        initial = _values(nlp.evaluate, nlp.theta0)
+        grid = self._grid()
+        if not any(self._worst_violation(values) is None for _, values in grid):
+            self._check_reachable(grid)
+        best = self._local_solve(np.clip(nlp.theta0, nlp.lower, nlp.upper), initial["heat"])
+        feasible = [(theta, v) for theta, v in grid if self._worst_violation(v) is None]
+        if feasible:
+            theta, values = min(feasible, key=lambda item: item[1]["heat"])
+            if values["heat"] < best.values["heat"] or self._worst_violation(best.values) is not None:
+                second = self._local_solve(theta, initial["heat"])
+                best = min(
+                    (best, second), key=lambda s: (self._worst_violation(s.values) is not None, s.values["heat"])
+                )
+        violated = self._worst_violation(best.values)
         if violated is not None:
-            self._raise_infeasible(violated, theta, squares[violated], lower, upper, theta_opt)
+            self._raise_infeasible(violated, best.theta)
+        variables = self.design_variables
         return DesignResult(
             variables=variables,
-            values={var.name: float(theta_opt[i] * var.scale) for i, var in enumerate(variables)},
-            objective=values["heat"],
-            constraints={k: values[k] for k in CONSTRAINT_UNITS},
+            values={var.name: float(best.theta[i] * var.scale) for i, var in enumerate(variables)},
+            objective=best.values["heat"],
+            constraints={k: best.values[k] for k in CONSTRAINT_UNITS},
             limits=self.limits,
-            initial_values={var.name: float(theta0[i] * var.scale) for i, var in enumerate(variables)},
+            initial_values={var.name: float(nlp.theta0[i] * var.scale) for i, var in enumerate(variables)},
             initial_objective=initial["heat"],
             initial_constraints={k: initial[k] for k in CONSTRAINT_UNITS},
-            status=str(stats["return_status"]),
-            converged=bool(stats["success"]),
-            iterations=int(stats["iter_count"]),
-            solve_time=elapsed,
+            status=best.status,
+            converged=best.converged,
+            iterations=best.iterations,
+            solve_time=best.solve_time,
             base=self.scenario.parameter_set().at_mileage(0.0),
             mileage_km=self.scenario.mileage_km,
             step=self.step,
             dv_smooth=self.dv_smooth,
         )
+
+    @cached_property
+    def _solver(self) -> ca.Function:
+        nlp = self._nlp
+        limits = self.limits.active()
+        g = ca.vertcat(*[ca.vec(nlp.squares[k]) / limits[k] ** 2 - 1 for k in limits])
+        heat_scale = ca.MX.sym("heat_scale")  # the warm start's heat, passed as a parameter
+        problem = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
+        return ca.nlpsol("damper_design", "ipopt", problem, self._ipopt_options())
+
+    def _local_solve(self, start: np.ndarray, heat0: float) -> _LocalSolution:
+        nlp = self._nlp
+        began = time.perf_counter()
+        sol = self._solver(x0=start, p=max(abs(heat0), 1e-3), lbx=nlp.lower, ubx=nlp.upper, ubg=0)
+        elapsed = time.perf_counter() - began
+        stats = self._solver.stats()
+        theta = np.asarray(sol["x"], dtype=float).ravel()
+        return _LocalSolution(
+            theta, _values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
+            int(stats["iter_count"]), elapsed,
+        )  # fmt: skip
+
+    def _grid(self) -> list[tuple[np.ndarray, dict[str, float]]]:
+        """Every point of a log-spaced grid over the bounds (linear from a zero bound) and its metrics."""
+        nlp = self._nlp
+        axes = []
+        for lo, hi in zip(nlp.lower, nlp.upper):
+            axes.append(np.geomspace(lo, hi, self.grid_points) if lo > 0 else np.linspace(lo, hi, self.grid_points))
+        points = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(axes), -1)
+        columns = [np.asarray(out, dtype=float).ravel() for out in nlp.evaluate.map(points.shape[1])(points)]
+        keys = ("heat", *CONSTRAINT_UNITS)
+        return [
+            (points[:, j], _metrics_from_squares({k: c[j] for k, c in zip(keys, columns)}))
+            for j in range(points.shape[1])
+        ]
+
+    def _check_reachable(self, grid: list[tuple[np.ndarray, dict[str, float]]]) -> None:
+        """No grid point is feasible: for the limit the grid misses most, find its least value."""
+        limits = self.limits.active()
+        key = max(limits, key=lambda k: min(v[k] for _, v in grid) / limits[k])
+        theta, _ = min(grid, key=lambda item: item[1][key])
+        best, at = self._least(key, theta)
+        if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
+            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
 
     def _ipopt_options(self) -> dict[str, Any]:
         return {
@@ -204,35 +278,65 @@ class DamperDesign:
                 worst, name = excess, key
         return name
 
-    def _raise_infeasible(
-        self, key: str, theta: ca.MX, square: ca.MX, lower: np.ndarray, upper: np.ndarray, start: np.ndarray
-    ) -> None:
-        """Find the least value of the violated metric within the bounds alone, and say it."""
+    def _least(self, key: str, start: np.ndarray) -> tuple[float, np.ndarray]:
+        """Least value of the metric ``key`` (its unit) within the bounds alone, and where."""
+        nlp = self._nlp
         limit = self.limits.active()[key]
         level = ca.MX.sym("level")  # epigraph: least level with every squared value below it
-        solver = ca.nlpsol(
-            "least_" + key, "ipopt",
-            {"x": ca.vertcat(theta, level), "f": level, "g": ca.vec(square) / limit**2 - level},
-            self._ipopt_options(),
-        )  # fmt: skip
-        level0 = float(ca.Function("level0", [theta], [ca.mmax(square)])(start)) / limit**2
-        sol = solver(x0=np.append(start, level0), lbx=np.append(lower, 0.0), ubx=np.append(upper, np.inf), ubg=0)
-        x_best = np.asarray(sol["x"], dtype=float).ravel()
-        best = math.sqrt(max(float(x_best[-1]), 0.0)) * limit
-        unit = CONSTRAINT_UNITS[key]
-        at = ", ".join(f"{v.name} = {x_best[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(self.design_variables))
+        problem = {"x": ca.vertcat(nlp.theta, level), "f": level, "g": ca.vec(nlp.squares[key]) / limit**2 - level}
+        solver = ca.nlpsol("least_" + key, "ipopt", problem, self._ipopt_options())
+        level0 = float(ca.Function("level0", [nlp.theta], [ca.mmax(nlp.squares[key])])(start)) / limit**2
+        lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
+        x = np.asarray(solver(x0=np.append(start, level0), lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
+        return math.sqrt(max(float(x[-1]), 0.0)) * limit, x[:-1]
+
+    def _describe_point(self, theta: np.ndarray) -> str:
+        return ", ".join(f"{v.name} = {theta[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(self.design_variables))
+
+    def _alone_message(self, key: str, best: float, theta: np.ndarray) -> str:
+        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
+        return (
+            f"no damper within the bounds meets {key} <= {limit:.4g} {unit}: the best reachable is "
+            f"{best:.4g} {unit} (at {self._describe_point(theta)})"
+        )
+
+    def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
+        """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
+        best, at = self._least(key, start)
+        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
         if best > limit * (1 + FEASIBILITY_TOLERANCE):
-            message = (
-                f"no damper within the bounds meets {key} <= {limit:.4g} {unit}: the best reachable is "
-                f"{best:.4g} {unit} (at {at})"
-            )
-        else:
-            others = ", ".join(k for k in self.limits.active() if k != key)
-            message = (
-                f"the limits cannot be met together: {key} <= {limit:.4g} {unit} is reachable alone "
-                f"(best {best:.4g} {unit} at {at}) but not together with {others}"
-            )
-        raise InfeasibleDesignError(message, key=key, best=best)
+            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+        others = ", ".join(k for k in self.limits.active() if k != key)
+        raise InfeasibleDesignError(
+            f"the limits cannot be met together: {key} <= {limit:.4g} {unit} is reachable alone "
+            f"(best {best:.4g} {unit} at {self._describe_point(at)}) but not together with {others}",
+            key=key,
+            best=best,
+        )
+
+
+@dataclass(frozen=True)
+class _LocalSolution:
+    """One IPOPT run: the scaled point, its metrics, IPOPT's status, iterations, wall time [s]."""
+
+    theta: np.ndarray
+    values: dict[str, float]
+    status: str
+    converged: bool
+    iterations: int
+    solve_time: float
+
+
+@dataclass(frozen=True)
+class _Nlp:
+    """Scaled decisions ``theta`` (start, bounds) and the drive's metrics as their expressions."""
+
+    theta: ca.MX
+    theta0: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    squares: dict[str, ca.MX]
+    evaluate: ca.Function
 
 
 def _squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
@@ -246,10 +350,15 @@ def _squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
     }
 
 
-def _values(evaluate: ca.Function, theta: np.ndarray) -> dict[str, float]:
-    """Heat [W] and every ride metric in its unit at ``theta``, from ``evaluate``'s squares."""
-    out = [float(v) for v in evaluate(theta)]
-    values = {"heat": out[0]}
-    for key, square in zip(CONSTRAINT_UNITS, out[1:]):
-        values[key] = math.sqrt(max(square, 0.0))
+def _metrics_from_squares(squares: Mapping[str, float]) -> dict[str, float]:
+    """Heat [W] and every ride metric in its unit from the heat and the metrics' squares."""
+    values = {"heat": float(squares["heat"])}
+    for key in CONSTRAINT_UNITS:
+        values[key] = math.sqrt(max(float(squares[key]), 0.0))
     return values
+
+
+def _values(evaluate: ca.Function, theta: np.ndarray) -> dict[str, float]:
+    """Heat [W] and every ride metric in its unit at ``theta``."""
+    out = [float(v) for v in evaluate(theta)]
+    return _metrics_from_squares(dict(zip(("heat", *CONSTRAINT_UNITS), out)))

@@ -10,9 +10,9 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
   own rhs, ``σ f(p | k23 = k_rebound) + (1 - σ) f(p | k23 = k_compression)`` with
   ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is the model with ``k23 = σ k_rebound + (1 - σ)
   k_compression``, and is the model itself as ``dv_smooth → 0``;
-- the ISO 2631-1 Wk filter (without its 100 Hz band limit, see
-  :func:`shockheat.analysis.comfort.wk_state_space`) is appended, driven by the body
-  acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²`` and ``dz²``;
+- the ISO 2631-1 Wk filter (:func:`shockheat.analysis.comfort.wk_state_space`, all 8 states)
+  is appended, driven by the body acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²``
+  and ``dz²``; its fastest poles (the 100 Hz band limit, 628 rad/s) bound the RK4 step;
 - classic RK4 with the road sampled at the step's start, middle and end (a table with half the
   step), rolled out by ``mapaccum`` so the expression graph stays one step long.
 """
@@ -83,7 +83,7 @@ class ShootingTranscription:
         self.dv_smooth = float(dv_smooth)
         self._sym = model.symbolic()
         self._nx = self._sym.x.numel()
-        self._wk = wk_state_space(band_limit_high=False)
+        self._wk = wk_state_space()
         self.x0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self._wk.order + len(QUADRATURES))])
         u = np.vstack([zr, zr_dot])
         # columns: (zr, zr_dot) at the start, middle and end of each step

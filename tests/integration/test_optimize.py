@@ -1,0 +1,109 @@
+"""Damper design: the optimum holds up in the C++ core, beats a brute-force grid, and says why it fails.
+
+The reduced problem: the consistent Zastava set on an ISO 8608 class B road (seed 1) at 10 m/s,
+1.28 s, the two linear slopes as decisions, comfort limited below what the vehicle's damper gives.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shockheat import Scenario, simulate
+from shockheat.analysis.comfort import ride_metrics
+from shockheat.cli import main
+from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, InfeasibleDesignError
+from shockheat.road import HarmonicRoad
+
+SCENARIO = Scenario(vehicle="zastava1100-consistent", speed=10.0, road=HarmonicRoad.iso8608("B", seed=1), duration=1.28)
+LIMITS = DesignLimits(weighted_acceleration_rms=0.38, tyre_load_ratio=0.1)
+#: What separates the two paths besides the optimiser's step and smoothing: the core's CVODES
+#: tolerances (rtol 1e-6) and, for comfort, the Wk filter run over 1 kHz samples (input linear
+#: between samples) instead of inside the integration. Relative.
+MODEL_FLOOR = 5e-4
+
+
+@pytest.fixture(scope="module")
+def design() -> DamperDesign:
+    return DamperDesign(SCENARIO, limits=LIMITS)
+
+
+@pytest.fixture(scope="module")
+def optimum(design: DamperDesign) -> DesignResult:
+    return design.solve()
+
+
+@pytest.fixture(scope="module")
+def design_file(optimum: DesignResult, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return optimum.write_toml(tmp_path_factory.mktemp("design") / "design.toml")
+
+
+def test_the_optimum_converges_on_the_comfort_limit(optimum: DesignResult) -> None:
+    assert optimum.converged, optimum.status
+    # the vehicle's damper exceeds the limit, so the limit binds at the optimum
+    assert optimum.initial_constraints["weighted_acceleration_rms"] > LIMITS.weighted_acceleration_rms
+    assert optimum.constraints["weighted_acceleration_rms"] == pytest.approx(0.38, rel=1e-6)
+
+
+def test_core_resimulation_reproduces_the_optimisers_numbers(
+    design: DamperDesign, optimum: DesignResult, design_file: Path
+) -> None:
+    # Independent path: the C++ core (CVODES, the real switch) on the written parameter set.
+    result = simulate(dataclasses.replace(SCENARIO, vehicle=str(design_file), output_step=1e-3))
+    core = {"heat": result.mean_heat_flux, **dataclasses.asdict(ride_metrics(result))}
+    ocp = {"heat": optimum.objective, **optimum.constraints}
+    # The optimiser's own discretisation error, measured: the same model at half the RK4 step and a
+    # switch ten times sharper.
+    sharp = dataclasses.replace(design, step=design.step / 2, dv_smooth=design.dv_smooth / 10)
+    refined = sharp.evaluate(optimum.values)
+    for key, value in ocp.items():
+        tolerance = abs(refined[key] - value) + MODEL_FLOOR * abs(value)
+        assert abs(core[key] - value) <= tolerance, key
+        # and what is left once the smoothing is refined away is the floor alone
+        assert core[key] == pytest.approx(refined[key], rel=2 * MODEL_FLOOR), key
+
+
+def test_the_optimum_balances_its_energy(design_file: Path) -> None:
+    # Energy balance of the equations: W_road = A + A_other + E - E(0), on the re-simulation.
+    r = simulate(dataclasses.replace(SCENARIO, vehicle=str(design_file)))
+    residual = r["W_road"][-1] - (r["A"][-1] + r["A_other"][-1] + r["E"][-1] - r["E"][0])
+    assert abs(residual) <= 1e-4 * abs(r["W_road"][-1])
+
+
+def test_the_optimum_is_no_worse_than_a_grid_over_the_slopes(design: DamperDesign, optimum: DesignResult) -> None:
+    # Brute force on the optimiser's own model: every feasible point of a 12 x 12 grid.
+    slopes = np.geomspace(200.0, 20_000.0, 12)
+    best = math.inf
+    for k_rebound in slopes:
+        for k_compression in slopes:
+            m = design.evaluate({"k_rebound": k_rebound, "k_compression": k_compression})
+            if all(m[k] <= limit for k, limit in LIMITS.active().items()):
+                best = min(best, m["heat"])
+    assert math.isfinite(best), "no feasible grid point: the test problem is too tight"
+    assert optimum.objective <= best * (1 + 1e-6)
+
+
+def test_the_design_file_runs_on_the_command_line(
+    optimum: DesignResult, design_file: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["simulate", "--vehicle", str(design_file), "--road", "iso-B", "--seed", "1", "--duration", "1.28"]
+    assert main(argv) == 0
+    printed = re.search(r"Psr = ([0-9.]+) W", capsys.readouterr().out)
+    assert printed is not None
+    # the same drive as the design's: its heat within the tolerance measured above (3 decimals printed)
+    assert float(printed.group(1)) == pytest.approx(optimum.objective, rel=5e-3)
+
+
+def test_an_unreachable_comfort_limit_names_the_constraint_and_the_best_value(optimum: DesignResult) -> None:
+    design = DamperDesign(SCENARIO, limits=DesignLimits(weighted_acceleration_rms=0.1), max_iterations=30)
+    with pytest.raises(InfeasibleDesignError, match="weighted_acceleration_rms <= 0.1 m/s\\^2") as err:
+        design.solve()
+    assert err.value.key == "weighted_acceleration_rms"
+    # the best reachable value is a real ride: above the limit, and no worse than a damper found
+    # feasible for a looser limit
+    assert 0.1 < err.value.best <= optimum.constraints["weighted_acceleration_rms"] * (1 + 1e-6)
+    assert f"{err.value.best:.4g}" in str(err.value)
