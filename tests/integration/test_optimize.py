@@ -16,7 +16,16 @@ import pytest
 from shockheat import Scenario, simulate
 from shockheat.analysis.comfort import ride_metrics
 from shockheat.cli import main
-from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, InfeasibleDesignError
+from shockheat.errors import InputError
+from shockheat.optimize import (
+    CONSTRAINT_UNITS,
+    STANDARD_VARIABLES,
+    DamperDesign,
+    DesignLimits,
+    DesignResult,
+    InfeasibleDesignError,
+)
+from shockheat.parameters import ParameterSet, load_parameter_set
 from shockheat.road import HarmonicRoad
 
 SCENARIO = Scenario(vehicle="zastava1100-consistent", speed=10.0, road=HarmonicRoad.iso8608("B", seed=1), duration=1.28)
@@ -107,3 +116,50 @@ def test_an_unreachable_comfort_limit_names_the_constraint_and_the_best_value(op
     # feasible for a looser limit
     assert 0.1 < err.value.best <= optimum.constraints["weighted_acceleration_rms"] * (1 + 1e-6)
     assert f"{err.value.best:.4g}" in str(err.value)
+
+
+def test_the_design_file_holds_the_designed_damper(optimum: DesignResult, design_file: Path) -> None:
+    # Reading the file back through the parameter loader gives the optimiser's coefficients.
+    values = ParameterSet.from_file(design_file).model_values()
+    for name, value in optimum.values.items():
+        assert values[name] == pytest.approx(value, rel=1e-12)
+
+
+def test_a_degraded_vehicle_gets_the_design_undone_of_its_degradation() -> None:
+    # The set written at 0 km, degraded to the scenario's mileage, carries the designed damper.
+    base = load_parameter_set("zastava1100-consistent")
+    result = dataclasses.replace(
+        _stub_result(base), mileage_km=100_000.0, values={"k_rebound": 3000.0, "k_compression": 900.0}
+    )
+    degraded = result.to_parameter_set().at_mileage(100_000.0).model_values()
+    assert degraded["k_rebound"] == pytest.approx(3000.0, rel=1e-12)
+    assert degraded["k_compression"] == pytest.approx(900.0, rel=1e-12)
+
+
+def _stub_result(base: ParameterSet) -> DesignResult:
+    variables = tuple(STANDARD_VARIABLES[n] for n in ("k_rebound", "k_compression"))
+    metrics = dict.fromkeys(CONSTRAINT_UNITS, 0.0)
+    return DesignResult(
+        variables, {}, 0.0, metrics, DesignLimits(), {}, 0.0, metrics, "stub", True, 0, 0.0, base, 0.0, 0.002, 0.005
+    )
+
+
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        ({"variables": ("k1",)}, "k1"),
+        ({"step": 0.004}, "step"),
+        ({"step": 0.0015}, "step"),  # 1.28 s is not a whole number of 1.5 ms steps
+        ({"grid_points": 1}, "grid_points"),
+    ],
+)
+def test_bad_design_options_are_input_errors(change: dict[str, object], key: str) -> None:
+    with pytest.raises(InputError) as err:
+        DamperDesign(SCENARIO, **change)  # type: ignore[arg-type]
+    assert err.value.key == key
+
+
+def test_a_limit_must_be_positive() -> None:
+    with pytest.raises(InputError, match="travel_peak") as err:
+        DesignLimits(travel_peak=0.0)
+    assert err.value.key == "travel_peak"
