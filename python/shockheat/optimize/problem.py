@@ -38,6 +38,8 @@ from .variables import DesignVariable, design_variables
 FEASIBILITY_TOLERANCE = 1e-6
 #: Largest product of the RK4 step and the damper's relaxation rate accepted (stability ends at 2.78).
 RK4_STEP_LIMIT = 2.0
+#: Starts of the search for the least value of a limit that cannot be met.
+LEAST_STARTS = 3
 
 
 @dataclass(frozen=True)
@@ -222,7 +224,7 @@ class DamperDesign:
         limits = self.limits.active()
         g = ca.vertcat(*[ca.vec(nlp.squares[k]) / limits[k] ** 2 - 1 for k in limits])
         heat_scale = ca.MX.sym("heat_scale")  # the warm start's heat, passed as a parameter
-        problem = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
+        problem: dict[str, Any] = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
         return ca.nlpsol("damper_design", "ipopt", problem, self._ipopt_options())
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> _LocalSolution:
@@ -255,8 +257,7 @@ class DamperDesign:
         """No grid point is feasible: for the limit the grid misses most, find its least value."""
         limits = self.limits.active()
         key = max(limits, key=lambda k: min(v[k] for _, v in grid) / limits[k])
-        theta, _ = min(grid, key=lambda item: item[1][key])
-        best, at = self._least(key, theta)
+        best, at = self._least(key, grid)
         if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
             raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
 
@@ -278,17 +279,30 @@ class DamperDesign:
                 worst, name = excess, key
         return name
 
-    def _least(self, key: str, start: np.ndarray) -> tuple[float, np.ndarray]:
-        """Least value of the metric ``key`` (its unit) within the bounds alone, and where."""
+    def _least(self, key: str, grid: list[tuple[np.ndarray, dict[str, float]]]) -> tuple[float, np.ndarray]:
+        """Least value of the metric ``key`` (its unit) within the bounds alone, and where.
+
+        The metric is not convex in the slopes either: IPOPT starts from the :data:`LEAST_STARTS`
+        grid points where it is least, and the best of those local minima is taken.
+        """
         nlp = self._nlp
         limit = self.limits.active()[key]
         level = ca.MX.sym("level")  # epigraph: least level with every squared value below it
-        problem = {"x": ca.vertcat(nlp.theta, level), "f": level, "g": ca.vec(nlp.squares[key]) / limit**2 - level}
+        problem: dict[str, Any] = {
+            "x": ca.vertcat(nlp.theta, level),
+            "f": level,
+            "g": ca.vec(nlp.squares[key]) / limit**2 - level,
+        }
         solver = ca.nlpsol("least_" + key, "ipopt", problem, self._ipopt_options())
-        level0 = float(ca.Function("level0", [nlp.theta], [ca.mmax(nlp.squares[key])])(start)) / limit**2
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
-        x = np.asarray(solver(x0=np.append(start, level0), lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
-        return math.sqrt(max(float(x[-1]), 0.0)) * limit, x[:-1]
+        best, where = math.inf, nlp.theta0
+        for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
+            level0 = (values[key] / limit) ** 2
+            x = np.asarray(solver(x0=np.append(theta, level0), lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
+            value = _values(nlp.evaluate, x[:-1])[key]
+            if value < best:
+                best, where = value, x[:-1]
+        return best, where
 
     def _describe_point(self, theta: np.ndarray) -> str:
         return ", ".join(f"{v.name} = {theta[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(self.design_variables))
@@ -302,7 +316,7 @@ class DamperDesign:
 
     def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
         """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
-        best, at = self._least(key, start)
+        best, at = self._least(key, [(start, _values(self._nlp.evaluate, start)), *self._grid()])
         limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
         if best > limit * (1 + FEASIBILITY_TOLERANCE):
             raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)

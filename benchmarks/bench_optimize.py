@@ -1,0 +1,143 @@
+"""Speed of damper design by IPOPT against SciPy's SLSQP over simulations, in this one script.
+
+The standard problem: the consistent Zastava set on an ISO 8608 class B road (seed 1) at 10 m/s,
+10.24 s, rebound and compression slopes as decisions: least mean heat flux at no loss of comfort
+(Wk-weighted RMS body acceleration no more than the vehicle's own damper gives on that record) and
+the RMS dynamic tyre load <= 0.1 of the static load.
+
+- IPOPT (exact Hessian by CasADi's AD through the RK4 rollout): solve time and iterations, and
+  how they grow with the record length;
+- baseline: ``scipy.optimize.minimize(method="SLSQP")`` over the C++ core's simulations
+  (CVODES, the real switch, sigma_dz fixed at the warm start's value) with finite-difference
+  gradients, from the same start; the time it takes to reach IPOPT's objective (both measured on
+  the core), as a ratio;
+- the IPOPT optimum re-simulated on a record four times longer: heat, comfort, drift of the
+  mean suspension deflection (packing down), energy balance.
+
+    python benchmarks/bench_optimize.py
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+from scipy.optimize import minimize
+from shockheat import Scenario, simulate
+from shockheat.analysis.comfort import ride_metrics
+from shockheat.optimize import DamperDesign, DesignLimits
+from shockheat.road import HarmonicRoad
+
+TYRE_LOAD_LIMIT = 0.1
+SCALE = 1000.0  # N*s/m per unit of the SLSQP variables
+#: Relative distance to IPOPT's objective (on the core) at which SLSQP counts as arrived.
+SAME_OBJECTIVE = 1e-3
+
+
+def scenario(duration: float) -> Scenario:
+    road = HarmonicRoad.iso8608("B", seed=1)
+    return Scenario(vehicle="zastava1100-consistent", speed=10.0, road=road, duration=duration)
+
+
+def on_core(base: Scenario, k_rebound: float, k_compression: float, sigma_dz: float) -> dict[str, float]:
+    """Heat [W] and ride metrics of the real model (C++ core, CVODES) with these slopes [N*s/m]."""
+    run = dataclasses.replace(
+        base,
+        output_step=1e-3,
+        parameters={"k_rebound": k_rebound, "k_compression": k_compression, "sigma_dz": sigma_dz},
+    )
+    result = simulate(run)
+    return {"heat": result.mean_heat_flux, **dataclasses.asdict(ride_metrics(result))}
+
+
+def limits_for(base: Scenario) -> DesignLimits:
+    """No loss of comfort against the vehicle's damper on this record (the core's value)."""
+    today = ride_metrics(simulate(dataclasses.replace(base, output_step=1e-3)))
+    return DesignLimits(weighted_acceleration_rms=today.weighted_acceleration_rms, tyre_load_ratio=TYRE_LOAD_LIMIT)
+
+
+def ipopt_growth() -> None:
+    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s")
+    print(
+        f"{'record [s]':>10} {'steps':>6} {'a_w limit':>9} {'iterations':>10} {'last solve [s]':>14} {'total [s]':>9} {'heat [W]':>17}"
+    )
+    for duration in (2.56, 5.12, 10.24):
+        limits = limits_for(scenario(duration))
+        start = time.perf_counter()
+        result = DamperDesign(scenario(duration), limits=limits).solve()
+        total = time.perf_counter() - start
+        steps = round(duration / 0.002)
+        print(
+            f"{duration:10.2f} {steps:6d} {limits.weighted_acceleration_rms:9.4f} {result.iterations:10d} "
+            f"{result.solve_time:14.2f} {total:9.2f} {result.initial_objective:7.4f} -> {result.objective:7.4f}"
+        )
+
+
+def main() -> None:
+    ipopt_growth()
+    base = scenario(10.24)
+    sigma = simulate(base).sigma_dz
+    limits = limits_for(base)
+    start = time.perf_counter()
+    design = DamperDesign(base, limits=limits).solve()
+    ipopt_time = time.perf_counter() - start
+    print("\nstandard problem, IPOPT:\n" + design.summary())
+    target = on_core(base, design.values["k_rebound"], design.values["k_compression"], sigma)
+    print(f"  on the core: heat {target['heat']:.5g} W, a_w {target['weighted_acceleration_rms']:.5g} m/s^2")
+
+    # ------------------------------------------------------------------ SLSQP baseline
+    cache: dict[tuple[float, float], dict[str, float]] = {}
+    log: list[tuple[float, float, bool]] = []
+    began = time.perf_counter()
+
+    def metrics(x: np.ndarray) -> dict[str, float]:
+        key = (float(x[0]), float(x[1]))
+        if key not in cache:
+            cache[key] = on_core(base, key[0] * SCALE, key[1] * SCALE, sigma)
+            m = cache[key]
+            feasible = all(m[k] <= limit * (1 + 1e-6) for k, limit in limits.active().items())
+            log.append((time.perf_counter() - began, m["heat"], feasible))
+        return cache[key]
+
+    constraints = [
+        {"type": "ineq", "fun": lambda x, k=k, limit=limit: 1.0 - metrics(x)[k] / limit}
+        for k, limit in limits.active().items()
+    ]
+    x0 = np.array([design.initial_values["k_rebound"], design.initial_values["k_compression"]]) / SCALE
+    sol = minimize(
+        lambda x: metrics(x)["heat"] / target["heat"],
+        x0,
+        method="SLSQP",
+        bounds=[(0.2, 20.0), (0.2, 20.0)],
+        constraints=constraints,
+        options={"maxiter": 100, "ftol": 1e-9},
+    )
+    slsqp_time = time.perf_counter() - began
+    reached = [t for t, heat, ok in log if ok and heat <= target["heat"] * (1 + SAME_OBJECTIVE)]
+    print(f"\nSLSQP over core simulations (finite differences): {sol.message} after {sol.nit} iterations, ")
+    print(
+        f"  {len(cache)} simulations, {slsqp_time:.2f} s; end at {sol.x * SCALE} N*s/m, heat {sol.fun * target['heat']:.5g} W"
+    )
+    if reached:
+        print(f"  reached IPOPT's objective (within {SAME_OBJECTIVE:g}) after {reached[0]:.2f} s: "
+              f"time ratio SLSQP / IPOPT = {reached[0] / ipopt_time:.2f}")  # fmt: skip
+    else:
+        best = min((heat for _, heat, ok in log if ok), default=float("nan"))
+        print(f"  never reached IPOPT's objective {target['heat']:.5g} W (best feasible {best:.5g} W); "
+              f"ran {slsqp_time / ipopt_time:.2f} times IPOPT's time")  # fmt: skip
+
+    # ------------------------------------------------------------------ stationarity
+    longer = dataclasses.replace(base, duration=4 * base.duration, vehicle=design.to_parameter_set())
+    r = simulate(longer)
+    quarters = np.array_split(r["dz"], 4)
+    balance = r["W_road"][-1] - (r["A"][-1] + r["A_other"][-1] + r["E"][-1] - r["E"][0])
+    m = ride_metrics(r)
+    print(f"\nthe optimum over {longer.duration:g} s: heat {r.mean_heat_flux:.4g} W, a_w {m.weighted_acceleration_rms:.4g} "
+          f"m/s^2, tyre load {m.tyre_load_ratio:.4g}, mean dz per quarter "
+          f"{[round(float(np.mean(q)) * 1e3, 3) for q in quarters]} mm, "
+          f"energy balance residual {balance:.2e} J of {r['W_road'][-1]:.4g} J")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+"""The ``optimize`` command: design a damper for least heat on one drive, write its parameter set.
+
+``add_parser(subparsers)`` adds the command to the ``shockheat`` command line; ``main(argv)`` runs
+it alone (``python -m shockheat.optimize.command --out design.toml``). The written TOML runs as
+``shockheat simulate --vehicle design.toml``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from ..errors import InputError
+from .limits import DesignLimits
+
+#: The command-line option of each limit.
+LIMIT_OPTIONS = {
+    "weighted_acceleration_rms": "--comfort",
+    "tyre_load_ratio": "--tyre-load",
+    "travel_rms": "--travel-rms",
+    "travel_peak": "--travel-peak",
+}
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``optimize`` to the sub-commands ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
+    opt: argparse.ArgumentParser = subparsers.add_parser(
+        "optimize", help="design the damper slopes for least heat under ride limits, write a parameter TOML"
+    )
+    configure(opt)
+    return opt
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The command's options on ``parser``."""
+    parser.add_argument("--out", required=True, help="parameter-set TOML to write")
+    parser.add_argument("--vehicle", default="zastava1100-consistent", help="parameter-set name or TOML path")
+    parser.add_argument("--speed", type=float, default=10.0, help="vehicle speed [m/s]")
+    parser.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
+    parser.add_argument("--road", default="iso-B", help="good-asphalt, flat, iso-A..iso-H, or a profile CSV")
+    parser.add_argument("--seed", type=int, default=1, help="seed of the road's random phases")
+    parser.add_argument("--duration", type=float, default=10.24, help="record of the drive [s]")
+    parser.add_argument(
+        "--variables", default="k_rebound,k_compression", help="comma-separated: k_rebound, k_compression, k4"
+    )
+    parser.add_argument(
+        "--comfort", type=float, default=0.63, help="limit of the Wk-weighted RMS body acceleration [m/s^2]"
+    )
+    parser.add_argument("--tyre-load", type=float, default=1 / 3, help="limit of RMS dynamic / static tyre load [-]")
+    parser.add_argument("--travel-rms", type=float, help="limit of the RMS suspension travel [m]")
+    parser.add_argument("--travel-peak", type=float, help="limit of the peak suspension travel [m]")
+    parser.add_argument("--step", type=float, default=0.002, help="RK4 step of the optimiser's model [s]")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Solve the design the options ask for, write the TOML, print the summary."""
+    from ..cli import road_from_spec
+    from ..simulate import Scenario
+    from .problem import DamperDesign
+
+    try:
+        limits = DesignLimits(
+            weighted_acceleration_rms=args.comfort,
+            tyre_load_ratio=args.tyre_load,
+            travel_rms=args.travel_rms,
+            travel_peak=args.travel_peak,
+        )
+    except InputError as err:
+        raise InputError(err.reason, source=LIMIT_OPTIONS.get(err.key or "", "limits"), key=err.key) from None
+    scenario = Scenario(
+        vehicle=args.vehicle,
+        mileage_km=args.mileage,
+        speed=args.speed,
+        road=road_from_spec(args.road, args.seed),
+        duration=args.duration,
+    )
+    variables = tuple(v.strip() for v in args.variables.split(",") if v.strip())
+    result = DamperDesign(scenario, variables=variables, limits=limits, step=args.step).solve()
+    path = result.write_toml(args.out)
+    print(result.summary())
+    print(f"wrote {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command alone; user errors print one line and return 2."""
+    parser = argparse.ArgumentParser(prog="shockheat optimize", description=__doc__)
+    configure(parser)
+    args = parser.parse_args(argv)
+    try:
+        return run(args)
+    except (ValueError, FileNotFoundError, RuntimeError) as err:
+        print(f"shockheat optimize: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
