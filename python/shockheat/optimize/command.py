@@ -56,8 +56,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Solve the design the options ask for, write the TOML, print the summary."""
+    from .. import Scenario
     from ..cli import road_from_spec
-    from ..simulate import Scenario
     from .problem import DamperDesign
 
     try:

@@ -26,9 +26,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from .. import Scenario, simulate
 from ..analysis.comfort import WK_F2
 from ..errors import InputError
-from ..simulate import Scenario, simulate
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .result import DesignResult, InfeasibleDesignError
 from .transcription import Metrics, ShootingTranscription
@@ -119,7 +119,7 @@ class DamperDesign:
 
     # ------------------------------------------------------------------ setup
     def transcription(self, p0: np.ndarray) -> ShootingTranscription:
-        """The optimiser's model of the drive at the base parameters ``p0`` (model order, SI)."""
+        """The optimiser's model of the drive about the base parameters ``p0`` (model order, SI)."""
         model = self.scenario.model()
         table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
         n = round(self.scenario.duration / self.step)
@@ -127,16 +127,19 @@ class DamperDesign:
         x0 = model.equilibrium(p0)
         x0[0] += zr[0]  # at rest on the road where it starts, as simulate() starts
         x0[1] += zr[0]
-        return ShootingTranscription(model, x0, zr, zr_dot, self.step, self.dv_smooth)
+        return ShootingTranscription(
+            model, x0, zr, zr_dot, self.step, self.dv_smooth,
+            lambda theta: self.parameter_expression(theta, p0), len(self.design_variables),
+        )  # fmt: skip
 
-    def parameter_expression(self, theta: ca.MX, p0: np.ndarray) -> ca.MX:
+    def parameter_expression(self, theta: ca.SX, p0: np.ndarray) -> ca.SX:
         """The model's parameter vector with the decisions ``theta`` (scaled) put in."""
         names = self.scenario.model().parameter_names
         v_scale = float(p0[names.index("v_scale")])
         entries: list[Any] = [float(v) for v in p0]
         for i, var in enumerate(self.design_variables):
             entries[names.index(var.name)] = var.to_model(1.0, v_scale) * var.scale * theta[i]
-        p: ca.MX = ca.vertcat(*entries)
+        p: ca.SX = ca.vertcat(*entries)
         return p
 
     # ------------------------------------------------------------------ the NLP
@@ -150,7 +153,7 @@ class DamperDesign:
         variables = self.design_variables
         theta = ca.MX.sym("theta", len(variables))
         static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
-        squares = _squared_metrics(self.transcription(p0).metrics(self.parameter_expression(theta, p0)), static_load)
+        squares = _squared_metrics(self.transcription(p0).metrics(theta), static_load)
         return _Nlp(
             theta=theta,
             theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),

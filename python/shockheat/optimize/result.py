@@ -9,7 +9,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError, OutputPathError
-from ..model.elements import DAMPER_VELOCITY_UNITS
 from ..parameters import ParameterSet
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .variables import DesignVariable
@@ -62,7 +61,7 @@ class DesignResult:
         :attr:`mileage_km`, so the set degraded to that mileage has the designed damper)."""
         base = self.base
         xi_damper = base.degradation.at(self.mileage_km)["damper"]
-        v_scale = DAMPER_VELOCITY_UNITS[base.velocity_unit]
+        v_scale = base.model_values()["v_scale"]
         compression_key = "k3" if base.rebound_coefficient == "k2" else "k2"
         file_key = {"k_rebound": base.rebound_coefficient, "k_compression": compression_key, "k4": "k4"}
         changes: dict[str, float] = {}

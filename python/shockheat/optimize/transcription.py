@@ -14,13 +14,17 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
   is appended, driven by the body acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²``
   and ``dz²``; its fastest poles (the 100 Hz band limit, 628 rad/s) bound the RK4 step;
 - classic RK4 with the road sampled at the step's start, middle and end (a table with half the
-  step), rolled out by ``mapaccum`` so the expression graph stays one step long.
+  step), rolled out by ``mapaccum`` so the expression graph stays one step long. The decisions
+  enter the step itself (fixed parameters folded in as numbers) and ride along as constant
+  states: the exact Hessian then costs about a third of what a full parameter vector per step
+  costs.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -29,7 +33,7 @@ from numpy.typing import NDArray
 from ..analysis.comfort import wk_state_space
 
 if TYPE_CHECKING:
-    from ..model.quarter_car import QuarterCar
+    from ..model import QuarterCar
 
 FloatArray = NDArray[np.float64]
 
@@ -59,6 +63,9 @@ class ShootingTranscription:
     Parameters
     ----------
     model: the quarter car (its :meth:`~shockheat.model.quarter_car.QuarterCar.symbolic` form).
+    parameters: maps the decision vector (SX, ``n_decisions`` long) to the model's parameter
+        vector (model order, SI).
+    n_decisions: length of the decision vector.
     x0: the model's initial state [SI].
     zr, zr_dot: road elevation [m] and velocity [m/s] at ``t = i h/2``, ``i = 0 .. 2N``.
     step: the RK4 step ``h`` [s].
@@ -73,6 +80,8 @@ class ShootingTranscription:
         zr_dot: FloatArray,
         step: float,
         dv_smooth: float,
+        parameters: Callable[[ca.SX], ca.SX],
+        n_decisions: int,
     ) -> None:
         if zr.size % 2 != 1 or zr.size < 3 or zr.shape != zr_dot.shape:
             raise ValueError("the road record needs 2N + 1 samples at half the RK4 step")
@@ -81,6 +90,8 @@ class ShootingTranscription:
         self.n_steps = (zr.size - 1) // 2
         self.duration = self.n_steps * self.step
         self.dv_smooth = float(dv_smooth)
+        self._parameters = parameters
+        self.n_decisions = int(n_decisions)
         self._sym = model.symbolic()
         self._nx = self._sym.x.numel()
         self._wk = wk_state_space()
@@ -122,9 +133,10 @@ class ShootingTranscription:
     def _build_rollout(self) -> ca.Function:
         f = self._augmented()
         n = self.x0.size
-        xa = ca.SX.sym("xa", n)
+        carried = ca.SX.sym("carried", n + self.n_decisions)  # states, then the decisions
+        xa, decisions = carried[:n], carried[n:]
         road = ca.SX.sym("road", 6)
-        p = ca.SX.sym("p", self._sym.p.numel())
+        p = self._parameters(decisions)
         h = self.step
         u0, um, u1 = road[0:2], road[2:4], road[4:6]
         k1 = f(xa, u0, p)
@@ -132,13 +144,13 @@ class ShootingTranscription:
         k3 = f(xa + h / 2 * k2, um, p)
         k4 = f(xa + h * k3, u1, p)
         x_next = xa + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        rk4 = ca.Function("rk4", [xa, road, p], [x_next])
-        return rk4.mapaccum("rollout", self.n_steps, [0], [0])
+        rk4 = ca.Function("rk4", [carried, road], [ca.vertcat(x_next, decisions)])
+        return rk4.mapaccum("rollout", self.n_steps)
 
     # ----------------------------------------------------------------- using
-    def metrics(self, p: ca.MX) -> Metrics:
-        """The drive's metrics as expressions of the parameter vector ``p`` (model order, SI)."""
-        states = self._rollout(ca.DM(self.x0), ca.DM(self.road), ca.repmat(p, 1, self.n_steps))
+    def metrics(self, decisions: ca.MX) -> Metrics:
+        """The drive's metrics as expressions of the decision vector."""
+        states = self._rollout(ca.vertcat(ca.DM(self.x0), decisions), ca.DM(self.road))
         names = [q.name for q in self._sym.states]
         final = states[:, -1]
         base = self._nx + self._wk.order
@@ -146,13 +158,3 @@ class ShootingTranscription:
         dz = states[names.index("z2"), :] - states[names.index("z1"), :]
         heat = (final[names.index("A")] - self.x0[names.index("A")]) / T
         return Metrics(heat, final[base] / T, final[base + 1] / T, final[base + 2] / T, dz)
-
-    def evaluator(self) -> ca.Function:
-        """``p -> (heat [W], aw_ms, ft_ms, dz_ms, max |dz| [m])`` as a numeric function."""
-        p = ca.MX.sym("p", self._sym.p.numel())
-        m = self.metrics(p)
-        return ca.Function("drive", [p], [m.heat, m.aw_ms, m.ft_ms, m.dz_ms, ca.mmax(ca.fabs(m.dz))])
-
-    def trajectory(self, p: FloatArray) -> Any:
-        """States after every step (rows: model states, filter states, quadratures) at ``p``."""
-        return np.asarray(self._rollout(ca.DM(self.x0), ca.DM(self.road), ca.repmat(ca.DM(p), 1, self.n_steps)))
