@@ -38,7 +38,7 @@ def test_wk_without_the_100_hz_low_pass_differs_only_above_the_body_band() -> No
 def test_weighted_rms_of_a_sine_is_gain_times_amplitude_over_root_two(f: float) -> None:
     # Steady state of a linear filter driven by a sine: amplitude |Wk(f)| * a0, RMS over whole periods.
     a0, settle, periods = 1.7, 10.0, 40
-    t = np.linspace(0.0, settle + periods / f, 60_001)
+    t = np.arange(0.0, settle + periods / f + 5e-4, 1e-3)  # 1 kHz: >= 125 samples a period
     a = a0 * np.sin(2 * math.pi * f * t)
     expected = comfort.wk_gain(f)[0] * a0 / math.sqrt(2.0)
     assert comfort.weighted_rms(t, a, settle=settle) == pytest.approx(expected, rel=2e-3)

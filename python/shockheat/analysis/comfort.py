@@ -30,7 +30,7 @@ from scipy import signal
 from ..errors import InputError
 
 if TYPE_CHECKING:
-    from ..simulate import SimulationResult
+    from .. import SimulationResult
 
 FloatArray = NDArray[np.float64]
 
