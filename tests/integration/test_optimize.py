@@ -159,6 +159,13 @@ def test_bad_design_options_are_input_errors(change: dict[str, object], key: str
     assert err.value.key == key
 
 
+def test_a_damper_law_that_injects_energy_is_refused() -> None:
+    # Table 1 read literally: k5 = -2.091 turns positive slopes into negative damping.
+    with pytest.raises(InputError, match="position factor") as err:
+        DamperDesign(dataclasses.replace(SCENARIO, vehicle="zastava1100-paper"))
+    assert err.value.key == "k5"
+
+
 def test_a_limit_must_be_positive() -> None:
     with pytest.raises(InputError, match="travel_peak") as err:
         DesignLimits(travel_peak=0.0)

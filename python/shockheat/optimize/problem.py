@@ -83,6 +83,13 @@ class DamperDesign:
                 key="step",
             )
         self._check_step_stability()
+        values = self.scenario.parameter_set().model_values()
+        if values["k5"] - abs(values["k6"]) <= 0:
+            raise InputError(
+                f"the damper's position factor k5 + k6*tanh(...) of {self.scenario.parameter_set().name!r} is not "
+                f"positive (k5 = {values['k5']:g}, k6 = {values['k6']:g}): positive slopes would not dissipate",
+                key="k5",
+            )
         if self.scenario.effects:
             raise InputError(
                 "damper design is built for the base model; the scenario's effects "
