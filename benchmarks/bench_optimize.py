@@ -26,7 +26,7 @@ import numpy as np
 from scipy.optimize import minimize
 from shockheat import Scenario, simulate
 from shockheat.analysis.comfort import ride_metrics
-from shockheat.optimize import DamperDesign, DesignLimits
+from shockheat.optimize import DamperDesign, DesignLimits, verify_design
 from shockheat.road import HarmonicRoad
 
 TYRE_LOAD_LIMIT = 0.1
@@ -128,15 +128,14 @@ def main() -> None:
               f"ran {slsqp_time / ipopt_time:.2f} times IPOPT's time")  # fmt: skip
 
     # ------------------------------------------------------------------ stationarity
-    longer = dataclasses.replace(base, duration=4 * base.duration, vehicle=design.to_parameter_set())
-    r = simulate(longer)
-    quarters = np.array_split(r["dz"], 4)
-    balance = r["W_road"][-1] - (r["A"][-1] + r["A_other"][-1] + r["E"][-1] - r["E"][0])
-    m = ride_metrics(r)
-    print(f"\nthe optimum over {longer.duration:g} s: heat {r.mean_heat_flux:.4g} W, a_w {m.weighted_acceleration_rms:.4g} "
-          f"m/s^2, tyre load {m.tyre_load_ratio:.4g}, mean dz per quarter "
-          f"{[round(float(np.mean(q)) * 1e3, 3) for q in quarters]} mm, "
-          f"energy balance residual {balance:.2e} J of {r['W_road'][-1]:.4g} J")  # fmt: skip
+    check = verify_design(design, base, length_factor=4.0)
+    for label, drive in (("design drive", check.design_drive), ("4x longer drive", check.longer_drive)):
+        m = drive.metrics
+        print(f"\ncore, {label} ({drive.duration:g} s): heat {drive.heat:.4g} W, "
+              f"a_w {m['weighted_acceleration_rms']:.4g} m/s^2, tyre load {m['tyre_load_ratio']:.4g}, "
+              f"travel rms {m['travel_rms'] * 1e3:.3g} mm; mean dz per quarter "
+              f"{[round(q * 1e3, 3) for q in drive.mean_travel_by_quarter]} mm; "
+              f"energy residual {drive.energy_residual:.2e} J of {drive.road_work:.4g} J")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -13,17 +13,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from shockheat import Scenario, simulate
-from shockheat.analysis.comfort import ride_metrics
+from shockheat import Scenario
 from shockheat.cli import main
 from shockheat.errors import InputError
 from shockheat.optimize import (
     CONSTRAINT_UNITS,
     STANDARD_VARIABLES,
     DamperDesign,
+    DesignCheck,
     DesignLimits,
     DesignResult,
     InfeasibleDesignError,
+    verify_design,
 )
 from shockheat.parameters import ParameterSet, load_parameter_set
 from shockheat.road import HarmonicRoad
@@ -58,12 +59,16 @@ def test_the_optimum_converges_on_the_comfort_limit(optimum: DesignResult) -> No
     assert optimum.constraints["weighted_acceleration_rms"] == pytest.approx(0.38, rel=1e-6)
 
 
+@pytest.fixture(scope="module")
+def check(optimum: DesignResult) -> DesignCheck:
+    return verify_design(optimum, SCENARIO, length_factor=4.0)
+
+
 def test_core_resimulation_reproduces_the_optimisers_numbers(
-    design: DamperDesign, optimum: DesignResult, design_file: Path
+    design: DamperDesign, optimum: DesignResult, check: DesignCheck
 ) -> None:
     # Independent path: the C++ core (CVODES, the real switch) on the written parameter set.
-    result = simulate(dataclasses.replace(SCENARIO, vehicle=str(design_file), output_step=1e-3))
-    core = {"heat": result.mean_heat_flux, **dataclasses.asdict(ride_metrics(result))}
+    core = {"heat": check.design_drive.heat, **check.design_drive.metrics}
     ocp = {"heat": optimum.objective, **optimum.constraints}
     # The optimiser's own discretisation error, measured: the same model at half the RK4 step and a
     # switch ten times sharper.
@@ -76,11 +81,11 @@ def test_core_resimulation_reproduces_the_optimisers_numbers(
         assert core[key] == pytest.approx(refined[key], rel=2 * MODEL_FLOOR), key
 
 
-def test_the_optimum_balances_its_energy(design_file: Path) -> None:
-    # Energy balance of the equations: W_road = A + A_other + E - E(0), on the re-simulation.
-    r = simulate(dataclasses.replace(SCENARIO, vehicle=str(design_file)))
-    residual = r["W_road"][-1] - (r["A"][-1] + r["A_other"][-1] + r["E"][-1] - r["E"][0])
-    assert abs(residual) <= 1e-4 * abs(r["W_road"][-1])
+def test_the_optimum_balances_its_energy_on_the_design_drive_and_a_longer_one(check: DesignCheck) -> None:
+    # Energy balance of the equations: W_road = A + A_other + E - E(0) (CVODES rtol 1e-6).
+    for drive in (check.design_drive, check.longer_drive):
+        assert abs(drive.energy_residual) <= 1e-4 * abs(drive.road_work)
+    assert check.longer_drive.duration == pytest.approx(4 * check.design_drive.duration, rel=1e-9)
 
 
 def test_the_optimum_is_no_worse_than_a_grid_over_the_slopes(design: DamperDesign, optimum: DesignResult) -> None:

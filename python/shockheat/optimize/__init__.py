@@ -11,14 +11,18 @@ from .limits import CONSTRAINT_UNITS, DesignLimits
 from .problem import DamperDesign
 from .result import DesignResult, InfeasibleDesignError, parameter_set_toml
 from .variables import STANDARD_VARIABLES, DesignVariable
+from .verify import DesignCheck, DriveCheck, verify_design
 
 __all__ = [
     "CONSTRAINT_UNITS",
     "STANDARD_VARIABLES",
     "DamperDesign",
+    "DesignCheck",
     "DesignLimits",
     "DesignResult",
     "DesignVariable",
+    "DriveCheck",
     "InfeasibleDesignError",
     "parameter_set_toml",
+    "verify_design",
 ]
