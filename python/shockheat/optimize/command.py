@@ -14,6 +14,10 @@ from typing import Any
 from ..errors import InputError
 from .limits import DesignLimits
 
+DESCRIPTION = (
+    "Design the damper for least mean heat flux under limits on comfort (ISO 2631-1 Wk), road holding "
+    "and suspension travel; write the vehicle's parameter set with the designed damper as TOML."
+)
 #: The command-line option of each limit.
 LIMIT_OPTIONS = {
     "weighted_acceleration_rms": "--comfort",
@@ -25,9 +29,7 @@ LIMIT_OPTIONS = {
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Add ``optimize`` to the sub-commands ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
-    opt: argparse.ArgumentParser = subparsers.add_parser(
-        "optimize", help="design the damper slopes for least heat under ride limits, write a parameter TOML"
-    )
+    opt: argparse.ArgumentParser = subparsers.add_parser("optimize", help=DESCRIPTION, description=DESCRIPTION)
     configure(opt)
     return opt
 
@@ -86,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command alone; user errors print one line and return 2."""
-    parser = argparse.ArgumentParser(prog="shockheat optimize", description=__doc__)
+    parser = argparse.ArgumentParser(prog="shockheat optimize", description=DESCRIPTION)
     configure(parser)
     args = parser.parse_args(argv)
     try:
