@@ -33,6 +33,7 @@ TYRE_LOAD_LIMIT = 0.1
 SCALE = 1000.0  # N*s/m per unit of the SLSQP variables
 #: Relative distance to IPOPT's objective (on the core) at which SLSQP counts as arrived.
 SAME_OBJECTIVE = 1e-3
+FD_STEP = 1e-3  # finite-difference step of SLSQP, in units of SCALE
 
 
 def scenario(duration: float) -> Scenario:
@@ -111,7 +112,9 @@ def main() -> None:
         method="SLSQP",
         bounds=[(0.2, 20.0), (0.2, 20.0)],
         constraints=constraints,
-        options={"maxiter": 100, "ftol": 1e-9},
+        # forward differences of 1 N*s/m: well above the noise of CVODES at rtol 1e-6 (SciPy's
+        # default, 1.5e-8 of a unit, differences that noise and stops at the start)
+        options={"maxiter": 100, "ftol": 1e-9, "eps": FD_STEP},
     )
     slsqp_time = time.perf_counter() - began
     reached = [t for t, heat, ok in log if ok and heat <= target["heat"] * (1 + SAME_OBJECTIVE)]
