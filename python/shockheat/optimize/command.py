@@ -59,7 +59,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Solve the design the options ask for, write the TOML, print the summary."""
     from .. import Scenario
-    from ..cli import road_from_spec
     from .problem import DamperDesign
 
     try:
@@ -75,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         vehicle=args.vehicle,
         mileage_km=args.mileage,
         speed=args.speed,
-        road=road_from_spec(args.road, args.seed),
+        road=_road(args.road, args.speed, args.duration, args.seed),
         duration=args.duration,
     )
     variables = tuple(v.strip() for v in args.variables.split(",") if v.strip())
@@ -84,6 +83,21 @@ def run(args: argparse.Namespace) -> int:
     print(result.summary())
     print(f"wrote {path}")
     return 0
+
+
+def _road(spec: str, speed: float, duration: float, seed: int) -> Any:
+    """The road of a command-line name, by the package's one road-name grammar.
+
+    The grammar moves into ``shockheat.road`` (``road_from_name``); until then it is the command
+    line's ``road_from_spec``.
+    """
+    from .. import road
+
+    if hasattr(road, "road_from_name"):
+        return road.road_from_name(spec, speed, duration, seed=seed)
+    from ..cli import road_from_spec
+
+    return road_from_spec(spec, seed)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -125,15 +125,13 @@ class DamperDesign:
         return self.variables  # type: ignore[return-value]
 
     # ------------------------------------------------------------------ setup
-    def transcription(self, p0: np.ndarray) -> ShootingTranscription:
-        """The optimiser's model of the drive about the base parameters ``p0`` (model order, SI)."""
+    def transcription(self, p0: np.ndarray, x0: np.ndarray) -> ShootingTranscription:
+        """The optimiser's model of the drive about the base parameters ``p0`` (model order, SI)
+        from the initial state ``x0`` [SI] (the damper's slopes do not move the rest point)."""
         model = self.scenario.model()
         table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
         n = round(self.scenario.duration / self.step)
         zr, zr_dot = table.zr[: 2 * n + 1], table.zr_dot[: 2 * n + 1]
-        x0 = model.equilibrium(p0)
-        x0[0] += zr[0]  # at rest on the road where it starts, as simulate() starts
-        x0[1] += zr[0]
         return ShootingTranscription(
             model, x0, zr, zr_dot, self.step, self.dv_smooth,
             lambda theta: self.parameter_expression(theta, p0), len(self.design_variables),
@@ -152,7 +150,8 @@ class DamperDesign:
     # ------------------------------------------------------------------ the NLP
     @cached_property
     def _nlp(self) -> _Nlp:
-        """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz``."""
+        """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz`` and the
+        initial state."""
         warm = simulate(dataclasses.replace(self.scenario, output_step=self.step))
         names = self.scenario.model().parameter_names
         p0 = np.array([warm.parameters[n] for n in names], dtype=float)  # sigma_dz as iterated
@@ -160,7 +159,9 @@ class DamperDesign:
         variables = self.design_variables
         theta = ca.MX.sym("theta", len(variables))
         static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
-        squares = _squared_metrics(self.transcription(p0).metrics(theta), static_load)
+        # the state the core started from: at rest on the road where the drive starts
+        x0 = np.array([warm[q.name][0] for q in self.scenario.model().states], dtype=float)
+        squares = _squared_metrics(self.transcription(p0, x0).metrics(theta), static_load)
         return _Nlp(
             theta=theta,
             theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
