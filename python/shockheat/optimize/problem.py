@@ -9,8 +9,10 @@ Transcription: single shooting (:class:`~shockheat.optimize.transcription.Shooti
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
 constraints scaled by their limits squared, exact Hessian of the Lagrangian by CasADi's AD. With
 two or three decisions the Hessian is a few sweeps through the rollout, so exact second
-derivatives cost little and IPOPT converges in tens of iterations, where limited-memory BFGS
-stalls on this problem and full-horizon multiple shooting (thousands of states) is far slower.
+derivatives cost little and IPOPT converges in 10-20 iterations (``benchmarks/bench_optimize.py``).
+On an earlier prototype of this problem, limited-memory BFGS had not converged after 200
+iterations, and full-horizon multiple shooting (1024 intervals x 4 states) ran 500 iterations in
+560 s without converging.
 """
 
 from __future__ import annotations
