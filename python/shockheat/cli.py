@@ -85,6 +85,12 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_optimize(args: argparse.Namespace) -> int:
+    from .optimize.command import run
+
+    return run(args)
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from .model import registered_effects
     from .parameters import available_parameter_sets, load_parameter_set
@@ -150,6 +156,10 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--threads", type=int, help="simulation threads (default 2)")
     rep.add_argument("--dpi", type=int, help="figure resolution (default 100)")
     rep.set_defaults(func=_cmd_reproduce)
+
+    from .optimize.command import add_parser as add_optimize_parser
+
+    add_optimize_parser(sub).set_defaults(func=_cmd_optimize)
 
     lst = sub.add_parser("list", help="list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)

@@ -45,11 +45,14 @@ Modules: :mod:`~shockheat.analysis.segments` (record checks, Welch segmentation)
 :mod:`~shockheat.analysis.correlation`, :mod:`~shockheat.analysis.statistical_errors`
 (B&P random and bias errors, the paper's error figures), :mod:`~shockheat.analysis.pair`
 (everything for one input/output pair), :mod:`~shockheat.analysis.thermal` (the damper's mean
-heat flux, eq. 9; steady temperature rise, eq. 10; Churchill-Bernstein convection).
+heat flux, eq. 9; steady temperature rise, eq. 10; Churchill-Bernstein convection),
+:mod:`~shockheat.analysis.comfort` (ISO 2631-1 Wk weighting as a state-space filter, ride
+comfort, road holding and suspension travel of a simulation).
 Every public name is importable from :mod:`shockheat.analysis`.
 """
 
-from . import thermal
+from . import comfort, thermal
+from .comfort import RideMetrics, ride_metrics, tyre_load_ratio, weighted_rms, wk_gain, wk_state_space
 from .correlation import Correlation, cross_correlation_coefficient
 from .pair import PairAnalysis, analyse_pair
 from .segments import effective_averages, number_of_segments
@@ -86,6 +89,13 @@ from .thermal import (
 )
 
 __all__ = [
+    "RideMetrics",
+    "comfort",
+    "ride_metrics",
+    "tyre_load_ratio",
+    "weighted_rms",
+    "wk_gain",
+    "wk_state_space",
     "AIR_CONDUCTIVITY",
     "AIR_KINEMATIC_VISCOSITY",
     "AIR_PRANDTL",

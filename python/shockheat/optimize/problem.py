@@ -1,0 +1,391 @@
+"""Damper design for least heat: an NLP over a few damper coefficients, solved by IPOPT.
+
+Minimise the mean damper heat flux ``Psr = A(T)/T`` (eqs. 7-9 of M. Demić, Đ. Diligenski,
+M. Milovanović, Journal of Applied Engineering Science, Vol. 11, No. 1, article 246) over the
+drive of a :class:`~shockheat.Scenario`, subject to limits on the ISO 2631-1 weighted RMS body
+acceleration, the RMS dynamic tyre load and the suspension travel (:class:`DesignLimits`).
+
+Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
+decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
+constraints scaled by their limits squared, exact Hessian of the Lagrangian by CasADi's AD. With
+two or three decisions the Hessian is a few sweeps through the rollout, so exact second
+derivatives cost little and IPOPT converges in 10-20 iterations (``benchmarks/bench_optimize.py``).
+On an earlier prototype of this problem, limited-memory BFGS had not converged after 200
+iterations, and full-horizon multiple shooting (1024 intervals x 4 states) ran 500 iterations in
+560 s without converging.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from .. import Scenario, simulate
+from ..analysis.comfort import WK_F2
+from ..errors import InputError
+from .limits import CONSTRAINT_UNITS, DesignLimits
+from .result import DesignResult, InfeasibleDesignError
+from .transcription import Metrics, ShootingTranscription
+from .variables import DesignVariable, design_variables
+
+#: Relative violation of a limit above which a solver's point counts as infeasible.
+FEASIBILITY_TOLERANCE = 1e-6
+#: Largest product of the RK4 step and the damper's relaxation rate accepted (stability ends at 2.78).
+RK4_STEP_LIMIT = 2.0
+#: Starts of the search for the least value of a limit that cannot be met.
+LEAST_STARTS = 3
+
+
+@dataclass(frozen=True)
+class DamperDesign:
+    """A damper design problem on one drive.
+
+    ``scenario``: the drive (vehicle, speed, road, duration) and the warm start (the vehicle's
+    damper); ``variables``: names from :data:`~shockheat.optimize.variables.STANDARD_VARIABLES`
+    or :class:`DesignVariable` objects; ``limits``: :class:`DesignLimits`; ``step`` [s]: the
+    RK4 step of the optimiser's model; ``dv_smooth`` [m/s]: the velocity over which the
+    rebound/compression switch is smoothed inside the problem; ``max_iterations``,
+    ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled problem); ``grid_points``:
+    points per variable of the coarse grid that seeds a second start (see :meth:`solve`).
+    """
+
+    scenario: Scenario
+    variables: tuple[str | DesignVariable, ...] = ("k_rebound", "k_compression")
+    limits: DesignLimits = field(default_factory=DesignLimits)
+    step: float = 0.002
+    dv_smooth: float = 0.005
+    max_iterations: int = 200
+    tolerance: float = 1e-8
+    grid_points: int = 5
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "variables", design_variables(tuple(self.variables)))
+        for name in ("step", "dv_smooth", "tolerance"):
+            value = getattr(self, name)
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not (math.isfinite(value) and value > 0)
+            ):
+                raise InputError(f"{name} must be a number > 0, got {value!r}", key=name)
+        if isinstance(self.grid_points, bool) or not isinstance(self.grid_points, int) or self.grid_points < 2:
+            raise InputError(f"grid_points must be an integer >= 2, got {self.grid_points!r}", key="grid_points")
+        n = self.scenario.duration / self.step
+        if abs(n - round(n)) > 1e-6 * n:
+            raise InputError(
+                f"the duration {self.scenario.duration} s must be a whole number of RK4 steps of {self.step} s",
+                key="step",
+            )
+        self._check_step_stability()
+        values = self.scenario.parameter_set().model_values()
+        if values["k5"] - abs(values["k6"]) <= 0:
+            raise InputError(
+                f"the damper's position factor k5 + k6*tanh(...) of {self.scenario.parameter_set().name!r} is not "
+                f"positive (k5 = {values['k5']:g}, k6 = {values['k6']:g}): positive slopes would not dissipate",
+                key="k5",
+            )
+        if self.scenario.effects:
+            raise InputError(
+                "damper design is built for the base model; the scenario's effects "
+                f"{[str(e) for e in self.scenario.effects]} are not supported",
+                key="effects",
+            )
+
+    def _check_step_stability(self) -> None:
+        """Refuse an RK4 step that the stiffest damper within the bounds, or the Wk filter, would
+        make unstable or inaccurate.
+
+        The damper's fastest mode relaxes at about ``c / μ`` [1/s], c the largest slope and
+        ``μ = m1 m2 / (m1 + m2)`` the reduced mass; the Wk band limit has poles at ``2π·100 Hz``.
+        Classic RK4 is stable for ``h |λ| < 2.78`` on the real axis; kept below 2.
+        """
+        values = self.scenario.parameter_set().model_values()
+        mu = values["m1"] * values["m2"] / (values["m1"] + values["m2"])
+        rates = {"the Wk band limit at 100 Hz": 2 * math.pi * WK_F2}
+        slopes = [v.upper for v in self.design_variables if v.velocity_power == 1]
+        if slopes:
+            rates[f"a damper slope of {max(slopes):.4g} N*s/m"] = max(slopes) / mu
+        for what, rate in rates.items():
+            if self.step * rate > RK4_STEP_LIMIT:
+                raise InputError(
+                    f"RK4 step {self.step} s is too long for {what} (rate {rate:.4g} 1/s); "
+                    f"use step <= {RK4_STEP_LIMIT / rate:.3g} s",
+                    key="step",
+                )
+
+    @property
+    def design_variables(self) -> tuple[DesignVariable, ...]:
+        """The resolved decision variables."""
+        return self.variables  # type: ignore[return-value]
+
+    # ------------------------------------------------------------------ setup
+    def transcription(self, p0: np.ndarray, x0: np.ndarray) -> ShootingTranscription:
+        """The optimiser's model of the drive about the base parameters ``p0`` (model order, SI)
+        from the initial state ``x0`` [SI] (the damper's slopes do not move the rest point)."""
+        model = self.scenario.model()
+        table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
+        n = round(self.scenario.duration / self.step)
+        zr, zr_dot = table.zr[: 2 * n + 1], table.zr_dot[: 2 * n + 1]
+        return ShootingTranscription(
+            model, x0, zr, zr_dot, self.step, self.dv_smooth,
+            lambda theta: self.parameter_expression(theta, p0), len(self.design_variables),
+        )  # fmt: skip
+
+    def parameter_expression(self, theta: ca.SX, p0: np.ndarray) -> ca.SX:
+        """The model's parameter vector with the decisions ``theta`` (scaled) put in."""
+        names = self.scenario.model().parameter_names
+        v_scale = float(p0[names.index("v_scale")])
+        entries: list[Any] = [float(v) for v in p0]
+        for i, var in enumerate(self.design_variables):
+            entries[names.index(var.name)] = var.to_model(1.0, v_scale) * var.scale * theta[i]
+        p: ca.SX = ca.vertcat(*entries)
+        return p
+
+    # ------------------------------------------------------------------ the NLP
+    @cached_property
+    def _nlp(self) -> _Nlp:
+        """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz`` and the
+        initial state."""
+        warm = simulate(dataclasses.replace(self.scenario, output_step=self.step))
+        names = self.scenario.model().parameter_names
+        p0 = np.array([warm.parameters[n] for n in names], dtype=float)  # sigma_dz as iterated
+        v_scale = float(p0[names.index("v_scale")])
+        variables = self.design_variables
+        theta = ca.MX.sym("theta", len(variables))
+        static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
+        # the state the core started from: at rest on the road where the drive starts
+        x0 = np.array([warm[q.name][0] for q in self.scenario.model().states], dtype=float)
+        squares = _squared_metrics(self.transcription(p0, x0).metrics(theta), static_load)
+        return _Nlp(
+            theta=theta,
+            theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
+            lower=np.array([var.lower / var.scale for var in variables]),
+            upper=np.array([var.upper / var.scale for var in variables]),
+            squares=squares,
+            evaluate=ca.Function("evaluate", [theta], [ca.mmax(e) for e in squares.values()]),
+        )
+
+    def evaluate(self, values: Mapping[str, float]) -> dict[str, float]:
+        """Heat [W] and ride metrics (units: :data:`CONSTRAINT_UNITS`) of the optimiser's model
+        for the design variables ``values`` [SI] (RK4 step :attr:`step`, smoothed switch)."""
+        missing = [v.name for v in self.design_variables if v.name not in values]
+        if missing:
+            raise InputError(f"no values for the design variables {missing}", key=missing[0])
+        theta = np.array([values[v.name] / v.scale for v in self.design_variables])
+        return _values(self._nlp.evaluate, theta)
+
+    # ------------------------------------------------------------------ solving
+    def solve(self) -> DesignResult:
+        """Solve the design problem; see :class:`DesignResult`.
+
+        The heat is not convex in the slopes (it falls both towards an open and towards a
+        locked valve), so IPOPT starts from the vehicle's damper and, where a coarse grid of
+        :attr:`grid_points` per variable (log-spaced over the bounds) holds a feasible point with
+        less heat than that first optimum, once more from that point; the better optimum wins.
+
+        Raises :class:`~shockheat.optimize.result.InfeasibleDesignError` when no damper within the
+        bounds meets the limits, naming the binding limit and the best value reachable.
+        """
+        nlp = self._nlp
+        initial = _values(nlp.evaluate, nlp.theta0)
+        grid = self._grid()
+        if not any(self._worst_violation(values) is None for _, values in grid):
+            self._check_reachable(grid)
+        best = self._local_solve(np.clip(nlp.theta0, nlp.lower, nlp.upper), initial["heat"])
+        feasible = [(theta, v) for theta, v in grid if self._worst_violation(v) is None]
+        if feasible:
+            theta, values = min(feasible, key=lambda item: item[1]["heat"])
+            if values["heat"] < best.values["heat"] or self._worst_violation(best.values) is not None:
+                second = self._local_solve(theta, initial["heat"])
+                best = min(
+                    (best, second), key=lambda s: (self._worst_violation(s.values) is not None, s.values["heat"])
+                )
+        violated = self._worst_violation(best.values)
+        if violated is not None:
+            self._raise_infeasible(violated, best.theta)
+        variables = self.design_variables
+        return DesignResult(
+            variables=variables,
+            values={var.name: float(best.theta[i] * var.scale) for i, var in enumerate(variables)},
+            objective=best.values["heat"],
+            constraints={k: best.values[k] for k in CONSTRAINT_UNITS},
+            limits=self.limits,
+            initial_values={var.name: float(nlp.theta0[i] * var.scale) for i, var in enumerate(variables)},
+            initial_objective=initial["heat"],
+            initial_constraints={k: initial[k] for k in CONSTRAINT_UNITS},
+            status=best.status,
+            converged=best.converged,
+            iterations=best.iterations,
+            solve_time=best.solve_time,
+            base=self.scenario.parameter_set().at_mileage(0.0),
+            mileage_km=self.scenario.mileage_km,
+            step=self.step,
+            dv_smooth=self.dv_smooth,
+        )
+
+    @cached_property
+    def _solver(self) -> ca.Function:
+        nlp = self._nlp
+        limits = self.limits.active()
+        g = ca.vertcat(*[ca.vec(nlp.squares[k]) / limits[k] ** 2 - 1 for k in limits])
+        heat_scale = ca.MX.sym("heat_scale")  # the warm start's heat, passed as a parameter
+        problem: dict[str, Any] = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
+        return ca.nlpsol("damper_design", "ipopt", problem, self._ipopt_options())
+
+    def _local_solve(self, start: np.ndarray, heat0: float) -> _LocalSolution:
+        nlp = self._nlp
+        began = time.perf_counter()
+        sol = self._solver(x0=start, p=max(abs(heat0), 1e-3), lbx=nlp.lower, ubx=nlp.upper, ubg=0)
+        elapsed = time.perf_counter() - began
+        stats = self._solver.stats()
+        theta = np.asarray(sol["x"], dtype=float).ravel()
+        return _LocalSolution(
+            theta, _values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
+            int(stats["iter_count"]), elapsed,
+        )  # fmt: skip
+
+    def _grid(self) -> list[tuple[np.ndarray, dict[str, float]]]:
+        """Every point of a log-spaced grid over the bounds (linear from a zero bound) and its metrics."""
+        nlp = self._nlp
+        axes = []
+        for lo, hi in zip(nlp.lower, nlp.upper):
+            axes.append(np.geomspace(lo, hi, self.grid_points) if lo > 0 else np.linspace(lo, hi, self.grid_points))
+        points = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(axes), -1)
+        columns = [np.asarray(out, dtype=float).ravel() for out in nlp.evaluate.map(points.shape[1])(points)]
+        keys = ("heat", *CONSTRAINT_UNITS)
+        return [
+            (points[:, j], _metrics_from_squares({k: c[j] for k, c in zip(keys, columns)}))
+            for j in range(points.shape[1])
+        ]
+
+    def _check_reachable(self, grid: list[tuple[np.ndarray, dict[str, float]]]) -> None:
+        """No grid point is feasible: for the limit the grid misses most, find its least value."""
+        limits = self.limits.active()
+        key = max(limits, key=lambda k: min(v[k] for _, v in grid) / limits[k])
+        best, at = self._least(key, grid)
+        if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
+            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+
+    def _ipopt_options(self) -> dict[str, Any]:
+        return {
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.sb": "yes",
+            "ipopt.max_iter": self.max_iterations,
+            "ipopt.tol": self.tolerance,
+        }
+
+    def _worst_violation(self, values: dict[str, float]) -> str | None:
+        """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
+        worst, name = FEASIBILITY_TOLERANCE, None
+        for key, limit in self.limits.active().items():
+            excess = values[key] / limit - 1.0
+            if excess > worst:
+                worst, name = excess, key
+        return name
+
+    def _least(self, key: str, grid: list[tuple[np.ndarray, dict[str, float]]]) -> tuple[float, np.ndarray]:
+        """Least value of the metric ``key`` (its unit) within the bounds alone, and where.
+
+        The metric is not convex in the slopes either: IPOPT starts from the :data:`LEAST_STARTS`
+        grid points where it is least, and the best of those local minima is taken.
+        """
+        nlp = self._nlp
+        limit = self.limits.active()[key]
+        level = ca.MX.sym("level")  # epigraph: least level with every squared value below it
+        problem: dict[str, Any] = {
+            "x": ca.vertcat(nlp.theta, level),
+            "f": level,
+            "g": ca.vec(nlp.squares[key]) / limit**2 - level,
+        }
+        solver = ca.nlpsol("least_" + key, "ipopt", problem, self._ipopt_options())
+        lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
+        best, where = math.inf, nlp.theta0
+        for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
+            level0 = (values[key] / limit) ** 2
+            x = np.asarray(solver(x0=np.append(theta, level0), lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
+            value = _values(nlp.evaluate, x[:-1])[key]
+            if value < best:
+                best, where = value, x[:-1]
+        return best, where
+
+    def _describe_point(self, theta: np.ndarray) -> str:
+        return ", ".join(f"{v.name} = {theta[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(self.design_variables))
+
+    def _alone_message(self, key: str, best: float, theta: np.ndarray) -> str:
+        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
+        return (
+            f"no damper within the bounds meets {key} <= {limit:.4g} {unit}: the best reachable is "
+            f"{best:.4g} {unit} (at {self._describe_point(theta)})"
+        )
+
+    def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
+        """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
+        best, at = self._least(key, [(start, _values(self._nlp.evaluate, start)), *self._grid()])
+        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
+        if best > limit * (1 + FEASIBILITY_TOLERANCE):
+            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+        others = ", ".join(k for k in self.limits.active() if k != key)
+        raise InfeasibleDesignError(
+            f"the limits cannot be met together: {key} <= {limit:.4g} {unit} is reachable alone "
+            f"(best {best:.4g} {unit} at {self._describe_point(at)}) but not together with {others}",
+            key=key,
+            best=best,
+        )
+
+
+@dataclass(frozen=True)
+class _LocalSolution:
+    """One IPOPT run: the scaled point, its metrics, IPOPT's status, iterations, wall time [s]."""
+
+    theta: np.ndarray
+    values: dict[str, float]
+    status: str
+    converged: bool
+    iterations: int
+    solve_time: float
+
+
+@dataclass(frozen=True)
+class _Nlp:
+    """Scaled decisions ``theta`` (start, bounds) and the drive's metrics as their expressions."""
+
+    theta: ca.MX
+    theta0: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    squares: dict[str, ca.MX]
+    evaluate: ca.Function
+
+
+def _squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
+    """Heat [W] and the squares of the ride metrics (the peak travel as a row of squares)."""
+    return {
+        "heat": metrics.heat,
+        "weighted_acceleration_rms": metrics.aw_ms,
+        "tyre_load_ratio": metrics.ft_ms / static_load**2,
+        "travel_rms": metrics.dz_ms,
+        "travel_peak": metrics.dz**2,
+    }
+
+
+def _metrics_from_squares(squares: Mapping[str, float]) -> dict[str, float]:
+    """Heat [W] and every ride metric in its unit from the heat and the metrics' squares."""
+    values = {"heat": float(squares["heat"])}
+    for key in CONSTRAINT_UNITS:
+        values[key] = math.sqrt(max(float(squares[key]), 0.0))
+    return values
+
+
+def _values(evaluate: ca.Function, theta: np.ndarray) -> dict[str, float]:
+    """Heat [W] and every ride metric in its unit at ``theta``."""
+    out = [float(v) for v in evaluate(theta)]
+    return _metrics_from_squares(dict(zip(("heat", *CONSTRAINT_UNITS), out)))
