@@ -27,10 +27,15 @@ from shockheat.optimize import (
     verify_design,
 )
 from shockheat.parameters import ParameterSet, load_parameter_set
-from shockheat.road import HarmonicRoad
+from shockheat.road import road_from_name
 
-SCENARIO = Scenario(vehicle="zastava1100-consistent", speed=10.0, road=HarmonicRoad.iso8608("B", seed=1), duration=1.28)
-LIMITS = DesignLimits(weighted_acceleration_rms=0.38, tyre_load_ratio=0.1)
+# The road by the name the command line uses for it, so the CLI drive below is the same drive.
+SCENARIO = Scenario(
+    vehicle="zastava1100-consistent", speed=10.0, road=road_from_name("iso-B", 10.0, 1.28, seed=1), duration=1.28
+)
+#: Between the best comfort any damper in the bounds reaches on this record (0.3525 m/s^2) and the
+#: vehicle's own (0.369 m/s^2), so the limit binds at the optimum.
+LIMITS = DesignLimits(weighted_acceleration_rms=0.36, tyre_load_ratio=0.1)
 #: What separates the two paths besides the optimiser's step and smoothing: the core's CVODES
 #: tolerances (rtol 1e-6) and, for comfort, the Wk filter run over 1 kHz samples (input linear
 #: between samples) instead of inside the integration. Relative.
@@ -56,7 +61,7 @@ def test_the_optimum_converges_on_the_comfort_limit(optimum: DesignResult) -> No
     assert optimum.converged, optimum.status
     # the vehicle's damper exceeds the limit, so the limit binds at the optimum
     assert optimum.initial_constraints["weighted_acceleration_rms"] > LIMITS.weighted_acceleration_rms
-    assert optimum.constraints["weighted_acceleration_rms"] == pytest.approx(0.38, rel=1e-6)
+    assert optimum.constraints["weighted_acceleration_rms"] == pytest.approx(0.36, rel=1e-6)
 
 
 @pytest.fixture(scope="module")
