@@ -56,7 +56,7 @@ class SimulationResult:
 
     def to_csv(self, path: str | Path, channels: Sequence[str] | None = None) -> Path:
         """Write the result in the measurement format (CSV with a JSON sidecar)."""
-        from ..measure.files import write_measurement
+        from ..io import write_measurement
 
         names = list(channels) if channels is not None else list(self.channels)
         pset = self.scenario.parameter_set()
