@@ -89,7 +89,7 @@ def test_simulate_options_run_or_end_in_an_error_message(argv):
         try:
             check([a.replace("{tmp}", tmp) for a in argv])
         finally:
-            plt.close("all")  # a failed --plot leaves its figure open (tested on its own below)
+            plt.close("all")  # every example starts without open figures (a failed --plot is tested below)
 
 
 @given(tokens=st.lists(st.one_of(st.sampled_from(["simulate", "list", "export-c", "reproduce-paper", "demo", "--help",
@@ -123,7 +123,6 @@ def test_vehicle_naming_a_directory_is_an_error_message(tmp_path, vehicle):
     assert status == 2 and "error:" in stderr
 
 
-@pytest.mark.xfail(strict=True, reason="a --plot that cannot be saved leaves its matplotlib figure open")
 def test_failed_plot_closes_its_figure(tmp_path):
     plt.close("all")
     argv = ["simulate", "--duration", "0.05", "--road", "flat", "--plot", str(tmp_path / "run.unknown-format")]

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
-from shockheat.measure.files import read_measurement
+from shockheat.io import read_measurement
 from shockheat.parameters import load_parameter_set
 from shockheat.road import MeasuredProfile
 
@@ -128,17 +128,19 @@ def test_parameter_file_on_arbitrary_bytes(content):
 
 
 # ------------------------------------------------------------------------- messages
+_NOT_UTF8_PARAMETERS = pytest.mark.xfail(
+    strict=True, reason="a parameter file that is not UTF-8 raises a bare UnicodeDecodeError without the file's name"
+)
+
+
 @pytest.mark.parametrize(
     ("reader", "name", "content"),
     [
         (read_measurement, "m.csv", b"t [s],zr [m]\n0,\xff\n"),
         (MeasuredProfile.from_file, "road.csv", b"x [m],z [m]\n0,\xff\n"),
-        (load_parameter_set, "car.toml", b"name = '\xff'\n"),
+        pytest.param(load_parameter_set, "car.toml", b"name = '\xff'\n", marks=_NOT_UTF8_PARAMETERS),
     ],
     ids=["measurement", "road-profile", "parameters"],
-)
-@pytest.mark.xfail(
-    strict=True, reason="a file that is not UTF-8 raises a bare UnicodeDecodeError without the file's name"
 )
 def test_undecodable_file_error_names_the_file(tmp_path, reader, name, content):
     path = tmp_path / name
@@ -149,10 +151,8 @@ def test_undecodable_file_error_names_the_file(tmp_path, reader, name, content):
 
 
 # ------------------------------------------------------------------------- found by the fuzzer
+# (the sidecar and decoding cases were fixed by the io/ package; the tests stay as regressions)
 @pytest.mark.parametrize("sidecar", ["3", "null", '[["x"]]', '["vehicle"]'])
-@pytest.mark.xfail(
-    strict=True, reason="a JSON sidecar that is not an object escapes as TypeError or is returned as metadata"
-)
 def test_sidecar_that_is_not_a_json_object_is_refused(tmp_path, sidecar):
     path = tmp_path / "m.csv"
     path.write_text("t [s],zr [m]\n0,0\n1,1\n", encoding="utf-8")
@@ -173,7 +173,6 @@ def test_parameter_section_that_is_not_a_table_is_refused(tmp_path, section):
 
 
 # ------------------------------------------------------------------------- the package's own errors
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="the measurement reader raises its own MeasurementFileError")
 def test_measurement_error_is_an_input_error_with_its_position(tmp_path):
     from shockheat.errors import MeasurementFileError
 
@@ -184,7 +183,6 @@ def test_measurement_error_is_an_input_error_with_its_position(tmp_path):
     assert (info.value.source, info.value.line, info.value.column) == (str(path), 3, 2)
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="the road-profile reader raises a plain ValueError")
 def test_road_profile_error_is_an_input_error_with_its_line(tmp_path):
     from shockheat.errors import RoadProfileError
 

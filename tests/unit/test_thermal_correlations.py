@@ -3,7 +3,7 @@
 import math
 
 import pytest
-from shockheat import thermal
+from shockheat.analysis import thermal
 
 
 def churchill_bernstein(re: float, pr: float) -> float:
