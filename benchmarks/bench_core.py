@@ -1,7 +1,10 @@
 """Speed of the simulation core against baselines, all run in this one script.
 
-The paper scenario: case D (10 m/s, new, Table 1 literally), 10.24 s of the polyharmonic
-good-asphalt road (400 harmonics), outputs every 0.01 s. Every path is checked against a tight
+The paper scenario: case D (10 m/s, new), 10.24 s of the polyharmonic good-asphalt road
+(400 harmonics), outputs every 0.01 s, for both shipped parameter sets: Table 1 read literally
+(``zastava1100-paper``, whose wheel falls into the tyre cubic's far rest point: a regime no user
+simulates, kept because it is the paper's own reading) and the physically consistent set
+(``zastava1100-consistent``, free-radius tyre: the headline figure). Every path is checked against a tight
 reference (scipy Radau, rtol 1e-10, on the NumPy oracle with the analytic road), so speed is
 compared at stated accuracy. Prints absolute times (best of several repeats), ratios, RHS
 evaluation counts and errors.
@@ -41,9 +44,20 @@ def best_time(fn, repeats=7):
     return best, out
 
 
+VEHICLES = ("zastava1100-consistent", "zastava1100-paper")
+
+
 def main() -> None:
+    for vehicle in VEHICLES:
+        print(f"\n================ {vehicle} ================")
+        bench_paths(vehicle)
+    bench_road_and_batch(VEHICLES[0])
+
+
+def bench_paths(vehicle: str) -> None:
+    """Every path on the paper scenario for ``vehicle``, against a tight scipy reference."""
     road = polyharmonic_good_asphalt(seed=0)
-    scenario = Scenario(vehicle="zastava1100-paper", speed=SPEED, duration=DURATION, road=road,
+    scenario = Scenario(vehicle=vehicle, speed=SPEED, duration=DURATION, road=road,
                         parameters={"sigma_dz": 0.005}, rtol=RTOL, atol=ATOL)  # fmt: skip
     model, request = core_request(scenario)
     p = request.p
@@ -117,7 +131,7 @@ def main() -> None:
         rows.append((f"scipy solve_ivp {method}, NumPy RHS", t_sp, n_per_run, *errors(sol.y[1], sol.y[4, -1])))
 
     # ---------------------------------------------------------------- hand-written C RK4
-    t_c, (z2_c, A_c) = hand_written_rk4(road, pdict, x0, t_out)
+    t_c, (z2_c, A_c) = hand_written_rk4(road, pdict, x0, t_out, model.tyre_reference, ref_model)
     rows.append(("hand-written C RK4 1 kHz (limit)", t_c, 4 * int(DURATION / 1e-3), *errors(z2_c, A_c)))
 
     print(f"\n{'path':<38}{'time [ms]':>10}{'RHS evals':>11}{'z2 err':>10}{'Psr err':>10}")
@@ -138,11 +152,27 @@ def main() -> None:
     print(f"  RK4 core vs scipy LSODA           {scipy_lsoda / t_rk:8.1f}x")
     print(f"  RK4 core / hand-written C RK4     {t_rk / t_c:8.2f}    (target <= 2)")
 
-    # ---------------------------------------------------------------- road cost
-    flat_req = core_request(Scenario(vehicle="zastava1100-paper", speed=SPEED, duration=DURATION, road=FlatRoad(),
+
+def bench_road_and_batch(vehicle: str) -> None:
+    """What the road's harmonics cost, and the batch speed-up on threads, for ``vehicle``."""
+    road = polyharmonic_good_asphalt(seed=0)
+    model, request = core_request(
+        Scenario(vehicle=vehicle, speed=SPEED, duration=DURATION, road=road, parameters={"sigma_dz": 0.005},
+                 rtol=RTOL, atol=ATOL)
+    )  # fmt: skip
+    handle = engine.load_core_model(model)
+
+    def core_run(method, req=request, **kw):
+        r = engine.CoreRequest(**{**req.__dict__, "method": method, **kw})
+        return engine.run(handle, [r])[0]
+
+    t_rk, _ = best_time(lambda: core_run("rk4", fixed_step=1e-3))
+    t_cv, _ = best_time(lambda: core_run("cvodes"))
+    print(f"\n================ road cost and batches ({vehicle}) ================")
+    flat_req = core_request(Scenario(vehicle=vehicle, speed=SPEED, duration=DURATION, road=FlatRoad(),
                                      parameters={"sigma_dz": 0.005}))[1]  # fmt: skip
     few = HarmonicRoad(road.spatial_frequencies[::100], road.amplitudes[::100] * 10, road.phases[::100])
-    few_req = core_request(Scenario(vehicle="zastava1100-paper", speed=SPEED, duration=DURATION, road=few,
+    few_req = core_request(Scenario(vehicle=vehicle, speed=SPEED, duration=DURATION, road=few,
                                     parameters={"sigma_dz": 0.005}))[1]  # fmt: skip
     t_rk_flat, _ = best_time(lambda: core_run("rk4", req=flat_req, fixed_step=1e-3))
     t_cv_few, o_few = best_time(lambda: core_run("cvodes", req=few_req))
@@ -154,7 +184,7 @@ def main() -> None:
     print(f"  CVODES time per RHS evaluation, 400 / 4 harmonics {per_rhs_400 / per_rhs_few:6.3f}")
 
     # ---------------------------------------------------------------- batch throughput
-    scen = [Scenario(vehicle="zastava1100-paper", speed=v, duration=DURATION, road=polyharmonic_good_asphalt(seed=k),
+    scen = [Scenario(vehicle=vehicle, speed=v, duration=DURATION, road=polyharmonic_good_asphalt(seed=k),
                      parameters={"sigma_dz": 0.005}) for k in range(16) for v in (10.0, 35.0)]  # fmt: skip
     reqs = [core_request(sc)[1] for sc in scen]
     t1, _ = best_time(lambda: engine.run(handle, reqs, threads=1), repeats=3)
@@ -165,13 +195,15 @@ def main() -> None:
 
 C_RK4 = r"""
 #include <math.h>
-typedef struct { double m1, m2, c1, c2, k1, kr, kc, k4, k5, k6, sig, vs, c3, c4, c5; } P;
+typedef struct { double m1, m2, c1, c2, k1, kr, kc, k4, k5, k6, sig, vs, c3, c4, c5, delta0; long free_radius; } P;
+static double cubic(const P* p, double d) { return p->c3 * d + p->c4 * d * d + p->c5 * d * d * d; }
 static void f(const P* p, double zr, double zrd, const double* x, double* d) {
   double dz = x[1] - x[0], dv = x[3] - x[2], D = x[0] - zr;
   double Fs = p->c1 * dz + p->c2 * dz * dz * dz;
   double w = p->vs * dv, k23 = dv > 0 ? p->kr : p->kc;
   double Fsh = (p->k1 + k23 * w + p->k4 * w * fabs(w)) * (p->k5 + p->k6 * tanh(dz / (3 * p->sig)));
-  double Ft = p->c3 * D + p->c4 * D * D + p->c5 * D * D * D;
+  /* eq. 4 from equilibrium, or from the free radius with the static compression delta0 computed once */
+  double Ft = p->free_radius ? cubic(p, p->delta0) - cubic(p, p->delta0 - D) : cubic(p, D);
   d[0] = x[2]; d[1] = x[3]; d[2] = (Fs + Fsh - Ft) / p->m1; d[3] = (-Fs - Fsh) / p->m2; d[4] = Fsh * dv;
 }
 /* road tables at h/2: zr[2i], zr[2i+1], zr[2i+2] are the values at t_i, t_i + h/2, t_i + h */
@@ -195,16 +227,25 @@ void rk4(const P* p, const double* zr, const double* zrd, long n_steps, double h
 """
 
 
-def hand_written_rk4(road, p, x0, t_out):
-    """The practical limit: a plain C RK4 at 1 kHz on a road pre-tabulated at 0.5 ms."""
+class _CParameters(ctypes.Structure):
+    _fields_ = [(name, ctypes.c_double) for name in ("m1", "m2", "c1", "c2", "k1", "kr", "kc", "k4", "k5", "k6",
+                                                     "sig", "vs", "c3", "c4", "c5", "delta0")] + [
+        ("free_radius", ctypes.c_long)]  # fmt: skip
+
+
+def hand_written_rk4(road, p, x0, t_out, tyre_reference, oracle):
+    """The practical limit: a plain C RK4 at 1 kHz on a road pre-tabulated at 0.5 ms (for the
+    free-radius tyre the static compression comes from the oracle, computed once per run)."""
     tmp = Path(tempfile.mkdtemp(prefix="shockheat-bench-"))
     (tmp / "rk4.c").write_text(C_RK4)
     subprocess.run(["cc", "-O2", "-fPIC", "-shared", "-o", str(tmp / "rk4.so"), str(tmp / "rk4.c"), "-lm"], check=True)
     lib = ctypes.CDLL(str(tmp / "rk4.so"))
     h, n_steps = 1e-3, int(round(DURATION / 1e-3))
     table = road.time_table(SPEED, DURATION, dt=h / 2)
-    params = (ctypes.c_double * 15)(*[p[k] for k in ("m1", "m2", "c1", "c2", "k1", "k_rebound", "k_compression", "k4",
-                                                      "k5", "k6", "sigma_dz", "v_scale", "c3", "c4", "c5")])  # fmt: skip
+    values = [p[k] for k in ("m1", "m2", "c1", "c2", "k1", "k_rebound", "k_compression", "k4", "k5", "k6", "sigma_dz",
+                             "v_scale", "c3", "c4", "c5")]  # fmt: skip
+    free_radius = tyre_reference == "free_radius"
+    params = _CParameters(*values, getattr(oracle, "delta0", 0.0) if free_radius else 0.0, int(free_radius))
     dbl = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
     lib.rk4.argtypes = [ctypes.c_void_p, dbl, dbl, ctypes.c_long, ctypes.c_double, ctypes.c_long, dbl, dbl]
     every = int(round((t_out[1] - t_out[0]) / h))
