@@ -19,7 +19,7 @@ from shockheat.road import HarmonicRoad
 
 EFFECTS = sorted(registered_effects())
 VEHICLE = "zastava1100-consistent"
-RNG = np.random.default_rng(11)
+SEED = 11  # each effect draws its own points: adding an effect to the registry changes no other test
 
 
 def _scenario(effects=(), method="cvodes", **parameters):
@@ -60,6 +60,7 @@ def test_generated_jacobians_match_finite_differences(name):
     model = QuarterCar("free_radius", "tanh", (effect_by_name(name),))
     handle = load_core_model(model)
     p0 = _scenario((name,)).parameter_vector(model)
+    RNG = np.random.default_rng(SEED)
     for _ in range(3):
         x = model.rest_point(p0) + np.r_[RNG.normal(0, 0.005, 2), RNG.normal(0, 0.3, 2), RNG.normal(0, 5, 3),
                                         RNG.normal(0, 5, len(model.states) - 7)]  # fmt: skip
@@ -68,19 +69,24 @@ def test_generated_jacobians_match_finite_differences(name):
         for f, jx, jp in (("rhs", "jac_x", "jac_p"), ("outputs", "out_jac_x", "out_jac_p")):
             for jac, point, where in ((jx, x, "x"), (jp, p, "p")):
                 J = np.asarray(handle.evaluate(jac, 0.0, x, u, p))
-                fd = np.empty_like(J)
-                for k in range(point.size):
-                    h = 1e-6 * max(abs(point[k]), 1e-3)
-                    hi, lo = point.copy(), point.copy()
-                    hi[k] += h
-                    lo[k] -= h
-                    args = {"x": (hi, lo)} if where == "x" else {"p": (hi, lo)}
-                    xs = args.get("x", (x, x))
-                    ps = args.get("p", (p, p))
-                    fd[:, k] = (np.asarray(handle.evaluate(f, 0.0, xs[0], u, ps[0])).ravel()
-                                - np.asarray(handle.evaluate(f, 0.0, xs[1], u, ps[1])).ravel()) / (2 * h)  # fmt: skip
+                # Central differences at two relative steps, each entry judged by the better one:
+                # 1e-6 keeps the truncation error small where the law curves fast (1/C_mount),
+                # 1e-5 the rounding error where a parameter sits at 0 and its step floor is tiny.
+                error = np.full_like(J, np.inf)
+                for relative_step in (1e-6, 1e-5):
+                    fd = np.empty_like(J)
+                    for k in range(point.size):
+                        h = relative_step * max(abs(point[k]), 1e-3)
+                        hi, lo = point.copy(), point.copy()
+                        hi[k] += h
+                        lo[k] -= h
+                        xs = (hi, lo) if where == "x" else (x, x)
+                        ps = (hi, lo) if where == "p" else (p, p)
+                        fd[:, k] = (np.asarray(handle.evaluate(f, 0.0, xs[0], u, ps[0])).ravel()
+                                    - np.asarray(handle.evaluate(f, 0.0, xs[1], u, ps[1])).ravel()) / (2 * h)  # fmt: skip
+                    error = np.minimum(error, np.abs(J - fd))
                 scale = np.max(np.abs(J), axis=1, keepdims=True) + 1e-12
-                np.testing.assert_array_less(np.abs(J - fd) / scale, 1e-5, err_msg=f"{name}: {jac}")
+                np.testing.assert_array_less(error / scale, 1e-5, err_msg=f"{name}: {jac}")
 
 
 def test_the_damper_heat_balance_closes():

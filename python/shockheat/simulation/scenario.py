@@ -99,6 +99,8 @@ class Scenario:
         values.update(pset.model_values())
         for table in pset.effects.values():
             values.update(table)
+        if "vehicle_speed" in values:  # an effect that reads the speed (the damper's cooling)
+            values["vehicle_speed"] = float(self.speed)
         unknown = sorted(set(self.parameters) - set(values))
         if unknown:
             raise ParameterError(

@@ -6,7 +6,12 @@ here.
 
 from .base import Effect, ModelContext
 from .coulomb_friction import CoulombFriction
+from .damper_asymmetry import DamperAsymmetry
+from .damper_compliance import DamperCompliance
 from .damper_temperature import DamperTemperature
+from .digressive_valve import DigressiveValve
+from .end_stops import BumpStop, ReboundStop
+from .gas_preload import GasPreload
 from .registry import (
     ENTRY_POINT_GROUP,
     effect_by_name,
@@ -16,8 +21,11 @@ from .registry import (
     unregister_effect,
 )
 from .tyre_damping import TyreDamping
+from .tyre_lift_off import TyreLiftOff
 
 __all__ = [
-    "ENTRY_POINT_GROUP", "CoulombFriction", "DamperTemperature", "Effect", "ModelContext", "TyreDamping",
+    "ENTRY_POINT_GROUP", "BumpStop", "CoulombFriction", "DamperAsymmetry", "DamperCompliance", "DamperTemperature",
+    "DigressiveValve",
+    "Effect", "GasPreload", "ModelContext", "ReboundStop", "TyreDamping", "TyreLiftOff",
     "effect_by_name", "effect_class", "register_effect", "registered_effects", "unregister_effect",
 ]  # fmt: skip

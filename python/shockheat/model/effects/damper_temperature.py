@@ -6,6 +6,7 @@ import casadi as ca
 
 from ..quantities import Quantity
 from .base import Effect, ModelContext
+from .convection import forced_convection_increase
 from .registry import register_effect
 
 
@@ -14,21 +15,39 @@ class DamperTemperature(Effect):
     """Lumped thermal capacity of the damper: ``C dT/dt = P - h*S*(T - T_amb)``.
 
     ``P = F_sh * dv`` [W] is the damper's mechanical power (eq. 8) after every force effect;
-    ``h`` [W/(m^2 K)] a constant heat-transfer coefficient, ``S`` [m^2] the cooled surface, ``C``
-    [J/K] the heat capacity of the damper with its oil. With ``beta`` [1/K] > 0 the damping fades
+    ``S`` [m^2] the cooled surface, ``C`` [J/K] the heat capacity of the damper with its oil.
+    The heat-transfer coefficient [W/(m^2 K)] is ``h = h_conv + h_forced``: ``h_conv`` the
+    still-air value (natural convection and radiation), ``h_forced`` what the air flow adds, by
+    the Churchill–Bernstein correlation for a cylinder in cross flow
+    (:func:`~shockheat.model.effects.convection.forced_convection_increase`) at the air speed
+    ``air_speed_ratio * vehicle_speed`` across a body of diameter ``D_damper``. The vehicle speed
+    reaches the model as the parameter ``vehicle_speed`` [m/s], which a
+    :class:`~shockheat.simulation.Scenario` sets to its own ``speed`` unless the parameters give
+    it; ``air_speed_ratio`` [-] is the fraction of the vehicle speed that flows past the damper in
+    the wheel house (0.2-0.5; 0, the default, keeps the paper's constant coefficient). Source of
+    the cooling law: the paper's eq. 10 (``P = alpha S dT``) with alpha from Churchill & Bernstein,
+    J. Heat Transfer 99 (1977); Dixon, The Shock Absorber Handbook, 2nd ed. (2007), ch. 9
+    (damper temperature, cooling with speed). With ``beta`` [1/K] > 0 the damping fades
     as the oil heats: the damper force is multiplied by ``1 - beta*(T - T_ref)`` (a linear law
     for the viscosity-driven loss of damping; ``beta = 0`` turns the fading off). The thermal
     state starts at ``T_sh(0) = T_amb``, whatever value ``T_amb`` is given.
+
+    Signature in the residual views: a slowly growing residual of the damper force over a long
+    run (windowed error rising with time, not with the road), the dv × T bins moving with T;
+    a temperature residual that scales with the vehicle speed when the cooling is wrong.
     """
 
     name = "damper_temperature"
     parameters = (
         Quantity("C_th", "J/K", "heat capacity of the damper and its oil", 1500.0, 100.0, 20000.0),
-        Quantity("h_conv", "W/(m^2*K)", "convective heat-transfer coefficient", 50.0, 1.0, 500.0),
+        Quantity("h_conv", "W/(m^2*K)", "heat-transfer coefficient in still air", 50.0, 1.0, 500.0),
         Quantity("S_cool", "m^2", "cooled outer surface of the damper", 0.05, 0.001, 1.0),
         Quantity("T_amb", "K", "ambient air temperature", 293.15, 200.0, 350.0),
         Quantity("T_ref", "K", "oil temperature at which the damping law holds", 293.15, 200.0, 450.0),
         Quantity("beta", "1/K", "relative loss of damping force per kelvin", 0.0, 0.0, 0.01, off=0.0),
+        Quantity("air_speed_ratio", "-", "air speed past the damper / vehicle speed", 0.0, 0.0, 1.0),
+        Quantity("D_damper", "m", "outer diameter of the damper body (cross flow)", 0.05, 0.01, 0.2),
+        Quantity("vehicle_speed", "m/s", "vehicle speed (set from the scenario's speed)", 10.0, 0.0, 100.0),
     )
     states = (Quantity("T_sh", "K", "damper temperature (starts at T_amb)", 293.15),)
 
@@ -38,8 +57,12 @@ class DamperTemperature(Effect):
 
     def state_equations(self, ctx: ModelContext) -> dict[str, ca.SX]:
         power = ctx.forces["F_sh"] * ctx.kinematics["dv"]
-        cooling = ctx.p["h_conv"] * ctx.p["S_cool"] * (ctx.x["T_sh"] - ctx.p["T_amb"])
+        p = ctx.p
+        air_speed = p["air_speed_ratio"] * p["vehicle_speed"]
+        h = p["h_conv"] + forced_convection_increase(air_speed, p["D_damper"])
+        cooling = h * p["S_cool"] * (ctx.x["T_sh"] - p["T_amb"])
         ctx.outputs["P_cool"] = (cooling, "W")
+        ctx.outputs["h_cool"] = (h, "W/(m^2*K)")
         return {"T_sh": (power - cooling) / ctx.p["C_th"]}
 
     def initial_state(self, p: dict[str, ca.SX]) -> dict[str, ca.SX]:
