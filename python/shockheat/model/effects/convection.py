@@ -21,9 +21,10 @@ AIR_CONDUCTIVITY = 0.0263  # W/(m K)
 AIR_PRANDTL = 0.707
 
 #: Reynolds number below which the powers Re^(1/2), Re^(5/8) are regularised: their derivative
-#: is infinite at Re = 0 (still air). The regularisation changes Nu by < 1e-3 relative for
-#: Re > 100 (air speeds above 3 cm/s on a 50 mm body).
-REYNOLDS_REGULARISATION = 1e-2
+#: is infinite at Re = 0 (still air); ``(Re + eps)^a - eps^a`` keeps it finite (large: the
+#: physical one is infinite) and changes the laminar term by < 1e-4 relative for Re > 100 (air
+#: speeds above 3 cm/s across a 50 mm body).
+REYNOLDS_REGULARISATION = 1e-6
 
 
 def _power(reynolds: ca.SX, exponent: float) -> ca.SX:
@@ -43,7 +44,7 @@ def churchill_bernstein_nusselt(reynolds: ca.SX, prandtl: float = AIR_PRANDTL) -
 
 def forced_convection_increase(air_speed: ca.SX, diameter: ca.SX) -> ca.SX:
     """``(Nu(Re) - Nu(0)) k_air / d`` [W/(m^2 K)]: the heat-transfer coefficient the air flow
-    adds to the still-air one, ``Re = air_speed * d / nu_air``; air_speed [m/s] (>= 0),
-    diameter d [m]. Zero at zero air speed."""
-    reynolds = air_speed * diameter / AIR_KINEMATIC_VISCOSITY
+    adds to the still-air one, ``Re = |air_speed| d / nu_air``; air_speed [m/s], diameter d [m].
+    Zero at zero air speed."""
+    reynolds = ca.fabs(air_speed) * diameter / AIR_KINEMATIC_VISCOSITY
     return (churchill_bernstein_nusselt(reynolds) - 0.3) * AIR_CONDUCTIVITY / diameter
