@@ -32,6 +32,13 @@ class TyreLiftOff(Effect):
     (the correction is a function of D alone when no velocity-dependent tyre force precedes it,
     and then ``W_lift`` is a potential: it returns to 0 when D does).
 
+    Scope: the law clips the *force*, whatever the tyre element. With eq. 4 read from the
+    equilibrium the base force grows without bound as the wheel rises, and the clip is the whole
+    lift-off; the cubic read from the free radius is tensile only by at most ``c3^2/(4 c4)``
+    (12.5 N with Table 1) for small negative compressions and turns compressive again beyond
+    ``c3/c4`` of clearance (10 mm), a branch of the cubic outside its data this force clip does
+    not remove.
+
     Signature in the residual views: with the base law, the residual of a1 and the tyre force
     spikes in the windows where ``F_t`` would exceed ``W`` (the measured contact force clips at
     zero, the model's goes negative); wheel-hop band energy; bins of tyre deflection D beyond
