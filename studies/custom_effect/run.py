@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""A custom effect from start to finish: write it, register it, simulate it, check it.
+
+    python studies/custom_effect/run.py            # writes results/ beside this script
+
+The effect is :class:`seal_friction.WarmingSealFriction` (seal friction falling as the damper
+warms). The script runs the consistent Zastava 1100 set on the paper's good-asphalt road, with
+the damper's temperature and with and without the new friction, then checks what the effect
+must do: the friction level follows its law in the simulated temperature, the energy balance
+closes with it, its work heats the damper, and at its off value the run is the base run.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from seal_friction import WarmingSealFriction  # noqa: E402  (registers the effect)
+from shockheat import Scenario, simulate  # noqa: E402
+from shockheat.road import polyharmonic_good_asphalt  # noqa: E402
+
+#: A small heat capacity (a thirtieth of a damper's) so a one-minute run warms the damper by a few
+#: kelvin; the physics is the same with a real capacity over a longer drive.
+THERMAL = {"C_th": 50.0, "h_conv": 30.0, "S_cool": 0.05, "T_amb": 293.15}
+FRICTION = {"F_c_cold": 80.0, "T_cold": 293.15, "T_fric": 5.0, "v_fric": 0.005}
+
+
+def scenario(effects: tuple[str, ...], parameters: dict[str, float]) -> Scenario:
+    return Scenario(vehicle="zastava1100-consistent", speed=25.0, duration=60.0, output_step=0.01,
+                    road=polyharmonic_good_asphalt(seed=1), effects=effects, parameters={**THERMAL, **parameters},
+                    rtol=1e-8, atol=1e-10)  # fmt: skip
+
+
+def main() -> int:
+    out = HERE / "results"
+    out.mkdir(exist_ok=True)
+    with_friction = simulate(scenario(("damper_temperature", WarmingSealFriction.name), FRICTION))
+    base = simulate(scenario(("damper_temperature",), {}))
+    off = simulate(scenario(("damper_temperature", WarmingSealFriction.name), {**FRICTION, "F_c_cold": 0.0}))
+
+    r = with_friction
+    law = FRICTION["F_c_cold"] * np.exp(-(r["T_sh"] - FRICTION["T_cold"]) / FRICTION["T_fric"])
+    checks = {
+        "friction level follows its law in T_sh (max error, N)": float(np.max(np.abs(r["F_seal_level"] - law))),
+        "energy balance W_road - (A + A_other + E - E0) (max, J)": float(
+            np.max(np.abs(r["W_road"] - (r["A"] + r["A_other"] + r["E"] - r["E"][0])))
+        ),
+        "off value against the base run, max |dT_sh| (K)": float(np.max(np.abs(off["T_sh"] - base["T_sh"]))),
+    }
+    rows = [
+        ("damper work A at 60 s [J]", base["A"][-1], r["A"][-1]),
+        ("damper temperature rise at 60 s [K]", base["T_sh"][-1] - base["T_sh"][0], r["T_sh"][-1] - r["T_sh"][0]),
+        ("seal friction level at 60 s [N]", math.nan, r["F_seal_level"][-1]),
+        ("rms body acceleration a2 [m/s^2]", float(np.sqrt(np.mean(base["a2"] ** 2))),
+         float(np.sqrt(np.mean(r["a2"] ** 2)))),
+    ]  # fmt: skip
+    with open(out / "summary.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["quantity", "damper_temperature only", "with warming_seal_friction"])
+        writer.writerows([(name, f"{a:.6g}", f"{b:.6g}") for name, a, b in rows])
+        writer.writerows([(name, f"{value:.3g}", "") for name, value in checks.items()])
+    for name, a, b in rows:
+        print(f"{name:45s} {a:12.5g} {b:12.5g}")
+    for name, value in checks.items():
+        print(f"{name:60s} {value:.3g}")
+    _plot(base, r, out / "seal_friction.png")
+    ok = (checks["friction level follows its law in T_sh (max error, N)"] < 1e-9
+          and checks["energy balance W_road - (A + A_other + E - E0) (max, J)"] < 1e-5 * r["A"][-1]
+          and checks["off value against the base run, max |dT_sh| (K)"] == 0.0
+          and r["A"][-1] > base["A"][-1])  # fmt: skip
+    print("checks passed" if ok else "CHECKS FAILED")
+    return 0 if ok else 1
+
+
+def _plot(base, r, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_T, ax_F) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
+    ax_T.plot(base.t, base["T_sh"] - 273.15, label="damper_temperature only")
+    ax_T.plot(r.t, r["T_sh"] - 273.15, label="with warming_seal_friction")
+    ax_T.set(xlabel="t [s]", ylabel="damper temperature T_sh [°C]")
+    ax_T.legend()
+    ax_F.plot(r["T_sh"] - 273.15, r["F_seal_level"])
+    ax_F.set(xlabel="damper temperature T_sh [°C]", ylabel="seal friction level F_c(T) [N]")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
