@@ -185,3 +185,21 @@ def test_compliance_lags_as_a_dashpot_in_series_with_a_spring(frequency):
     a, b = np.linalg.lstsq(basis, sol.sol(t)[0], rcond=None)[0]
     assert math.hypot(a, b) == pytest.approx(c * V / math.sqrt(1 + (w * tau) ** 2), rel=1e-3)
     assert math.atan2(-b, a) == pytest.approx(math.atan(w * tau), abs=1e-3)  # lag of F behind dv
+
+
+def test_compliance_reads_a_measured_stroke_like_the_quarter_car_one():
+    # A model driven by a measured stroke has dz, dv as symbols; the rate must be the one the
+    # quarter car's (z1, z2, v1, v2) give at the same stroke.
+    def rate(kinematics, x, point):
+        ctx = ModelContext(t=ca.SX.sym("t"), x=x, p={"C_mount": ca.SX(4e-6), "c_mount_min": ca.SX(50.0)},
+                           kinematics=kinematics, forces={"F_sh": 1500 * kinematics["dv"] * (1 + 20 * kinematics["dz"])})  # fmt: skip
+        effect = DamperCompliance()
+        effect.modify_forces(ctx)
+        f = ca.Function("f", list(point), [effect.state_equations(ctx)["F_mount"]])
+        return float(f(*point.values()))
+
+    z1, z2, v1, v2, F, dz, dv = (ca.SX.sym(n) for n in ("z1", "z2", "v1", "v2", "F", "dz", "dv"))
+    quarter_car = rate({"dz": z2 - z1, "dv": v2 - v1}, {"z1": z1, "z2": z2, "v1": v1, "v2": v2, "F_mount": F},
+                       {z1: 0.01, z2: 0.03, v1: -0.1, v2: 0.2, F: 150.0})  # fmt: skip
+    dyno = rate({"dz": dz, "dv": dv}, {"F_mount": F}, {dz: 0.02, dv: 0.3, F: 150.0})
+    assert dyno == pytest.approx(quarter_car, rel=1e-12)

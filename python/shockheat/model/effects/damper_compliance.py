@@ -67,9 +67,9 @@ class DamperCompliance(Effect):
         p, x = ctx.p, ctx.x
         compliance, transmitted = p["C_mount"], x["F_mount"]
         rigid = ctx.forces["F_sh"]
-        # dz enters every force through z2 - z1: shifting z2 alone moves the piston by -e.
-        at_piston = ca.substitute(rigid, x["z2"], x["z2"] - compliance * transmitted)
-        tangent = ca.jacobian(rigid, x["v2"])  # dF_d/d(dv): dv = v2 - v1
+        deflection, velocity = _stroke_symbols(ctx)
+        at_piston = ca.substitute(rigid, deflection, deflection - compliance * transmitted)
+        tangent = ca.jacobian(rigid, velocity)  # dF_d/d(dv)
         c_eff = smooth_max(tangent, p["c_mount_min"], p["c_mount_min"])
         rate = (at_piston - transmitted) / (compliance * c_eff)
         stiff = compliance > 0
@@ -80,3 +80,13 @@ class DamperCompliance(Effect):
 
     def state_equations(self, ctx: ModelContext) -> dict[str, ca.SX]:
         return {"F_mount": ctx.outputs["dF_mount_dt"][0]}
+
+
+def _stroke_symbols(ctx: ModelContext) -> tuple[ca.SX, ca.SX]:
+    """The symbols through which the damper force reads its stroke: ``dz`` and ``dv`` when they
+    are symbols (a model driven by a measured stroke), else ``z2`` and ``v2`` (the quarter car,
+    where ``dz = z2 - z1``: shifting z2 alone moves the piston by ``-e``, and ``d/dv2 = d/d(dv)``)."""
+    dz, dv = ctx.kinematics["dz"], ctx.kinematics["dv"]
+    if dz.is_symbolic() and dv.is_symbolic():
+        return dz, dv
+    return ctx.x["z2"], ctx.x["v2"]
