@@ -14,6 +14,7 @@ effect, so a model must list both. ``F_c_cold = 0`` removes the effect exactly.
 from __future__ import annotations
 
 import casadi as ca
+from shockheat.errors import InputError
 from shockheat.model import Effect, ModelContext, Quantity, register_effect
 
 
@@ -31,7 +32,7 @@ class WarmingSealFriction(Effect):
 
     def modify_forces(self, ctx: ModelContext) -> None:
         if "T_sh" not in ctx.x:
-            raise ValueError("warming_seal_friction reads T_sh: add the damper_temperature effect to the model")
+            raise InputError("warming_seal_friction reads T_sh: add the damper_temperature effect", key=self.name)
         p, T = ctx.p, ctx.x["T_sh"]
         level = p["F_c_cold"] * ca.exp(-(T - p["T_cold"]) / p["T_fric"])
         friction = level * ca.tanh(ctx.kinematics["dv"] / p["v_fric"])

@@ -94,3 +94,18 @@ def _best_lag(reference, lagged, dt):
     lags = np.arange(0, 200)
     scores = [np.dot(a[: a.size - k], b[k:]) for k in lags]
     return lags[int(np.argmax(scores))] * dt
+
+
+@pytest.mark.parametrize("speed", [5.0, 30.0])
+def test_the_scenario_speed_reaches_the_damper_cooling(speed):
+    # vehicle_speed is set from Scenario.speed; the cooling coefficient is then the still-air
+    # one plus Churchill-Bernstein's increase at the air speed (analysis.thermal, numeric).
+    from shockheat.analysis.thermal import AIR_CONDUCTIVITY, convection_coefficient
+
+    params = {"air_speed_ratio": 0.3, "D_damper": 0.05, "h_conv": 10.0}
+    r = simulate(Scenario(vehicle=VEHICLE, speed=speed, duration=0.2, effects=("damper_temperature",),
+                          parameters=params))  # fmt: skip
+    assert r.parameters["vehicle_speed"] == speed
+    expected = 10.0 + convection_coefficient(0.3 * speed, 0.05) - 0.3 * AIR_CONDUCTIVITY / 0.05
+    np.testing.assert_allclose(r["h_cool"], expected, rtol=1e-4)
+    assert r["T_sh"][0] == r.parameters["T_amb"]  # the thermal state starts at the ambient air
