@@ -83,8 +83,20 @@ def check(argv: list[str]) -> None:
         assert "error:" in stderr and "Traceback" not in stderr, (argv, stderr)
 
 
+@pytest.fixture(scope="module")
+def compiled_models() -> None:
+    """Compile, before the clock runs, every model the fuzzed options can ask for (each vehicle's
+    structure with each named effect): a first compilation takes seconds, which is no hang."""
+    from shockheat import Scenario
+    from shockheat.codegen import compile_model
+
+    for vehicle in ("zastava1100-paper", "zastava1100-consistent"):
+        for effect in ("coulomb_friction", "tyre_damping", "damper_temperature"):
+            compile_model(Scenario(vehicle=vehicle, effects=(effect,)).model())
+
+
 @given(argv=simulate_argv())
-def test_simulate_options_run_or_end_in_an_error_message(argv):
+def test_simulate_options_run_or_end_in_an_error_message(argv, compiled_models):
     with tempfile.TemporaryDirectory() as tmp:
         try:
             check([a.replace("{tmp}", tmp) for a in argv])
