@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
+    from ..analysis.comfort import RideMetrics
     from .scenario import Scenario
 
 
@@ -19,7 +20,8 @@ class SimulationResult:
 
     ``t`` [s]; ``channels`` by name; ``units`` by name; ``sensitivities[name]`` an array
     (time, parameter) of d channel / d parameter [channel unit per parameter unit] when
-    requested, for the parameters ``sensitivity_parameters``; ``sigma_dz`` [m] the value used.
+    requested, for the parameters ``sensitivity_parameters``; ``sigma_dz`` [m] the value used
+    (``None`` for a damper without the position factor of eq. 3).
     """
 
     scenario: Scenario
@@ -27,7 +29,7 @@ class SimulationResult:
     channels: dict[str, np.ndarray]
     units: dict[str, str]
     parameters: dict[str, float]
-    sigma_dz: float
+    sigma_dz: float | None
     stats: dict[str, Any]
     sensitivities: dict[str, np.ndarray] = field(default_factory=dict)
     sensitivity_parameters: tuple[str, ...] = ()
@@ -53,6 +55,20 @@ class SimulationResult:
         quadrature state A of eq. 7."""
         A = self.channels["A"]
         return float((A[-1] - A[0]) / self.duration)
+
+    def ride_metrics(self) -> RideMetrics:
+        """Comfort, road holding and travel of this drive
+        (:func:`shockheat.analysis.comfort.ride_metrics`): ISO 2631-1 Wk-weighted RMS body
+        acceleration [m/s^2], RMS dynamic tyre load over the static load [-], RMS and peak
+        suspension travel [m]."""
+        from ..analysis.comfort import ride_metrics
+
+        return ride_metrics(self)
+
+    @property
+    def weighted_acceleration_rms(self) -> float:
+        """ISO 2631-1 Wk-weighted RMS body acceleration [m/s^2] of the whole record."""
+        return self.ride_metrics().weighted_acceleration_rms
 
     def to_csv(self, path: str | Path, channels: Sequence[str] | None = None) -> Path:
         """Write the result in the measurement format (CSV with a JSON sidecar)."""
