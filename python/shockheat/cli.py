@@ -36,8 +36,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         plot_channels([result], ["zr", "z1", "z2", "F_sh", "P"], args.plot, title=f"{args.vehicle}, {args.speed:g} m/s",
                       scale={"zr": mm, "z1": mm, "z2": mm})  # fmt: skip
         print(f"wrote {args.plot}")
-    print(f"mean heat flux Psr = {result.mean_heat_flux:.3f} W  (sigma_dz = {result.sigma_dz * 1e3:.3f} mm, "
-          f"{elapsed * 1e3:.0f} ms)")  # fmt: skip
+    sigma = f"sigma_dz = {result.sigma_dz * 1e3:.3f} mm, " if result.sigma_dz is not None else ""
+    print(f"mean heat flux Psr = {result.mean_heat_flux:.3f} W  ({sigma}{elapsed * 1e3:.0f} ms)")
     return 0
 
 

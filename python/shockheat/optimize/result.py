@@ -108,7 +108,9 @@ class DesignResult:
         return "\n".join(lines)
 
 
-def _toml_value(value: float | str) -> str:
+def _toml_value(value: float | str | list[float]) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, str):
         return json.dumps(value, ensure_ascii=False)  # a JSON string is a TOML basic string
     if not math.isfinite(value):
@@ -119,17 +121,23 @@ def _toml_value(value: float | str) -> str:
 def parameter_set_toml(pset: ParameterSet) -> str:
     """A parameter set in the layout of the shipped sets (``parameters/sets/*.toml``)."""
     d = pset.degradation
-    sections: list[tuple[str, Mapping[str, float | str]]] = [
-        ("model", {"tyre_reference": pset.tyre_reference, "damper_shape": pset.damper_shape}),
-        (
-            "damper",
-            {
-                "rebound_coefficient": pset.rebound_coefficient,
-                "velocity_unit": pset.velocity_unit,
-                "sigma_dz": pset.sigma_dz,
-                "degradation": pset.damper_degradation,
-            },
-        ),
+    damper: Mapping[str, float | str | list[float]]
+    if pset.piecewise_damper is not None:
+        model: Mapping[str, float | str | list[float]] = {
+            "damper": "piecewise_linear", "tyre_reference": pset.tyre_reference,
+        }  # fmt: skip
+        damper = pset.piecewise_damper.toml_entries()
+    else:
+        model = {"tyre_reference": pset.tyre_reference, "damper_shape": pset.damper_shape}
+        damper = {
+            "rebound_coefficient": pset.rebound_coefficient,
+            "velocity_unit": pset.velocity_unit,
+            "sigma_dz": pset.sigma_dz,
+            "degradation": pset.damper_degradation,
+        }
+    sections: list[tuple[str, Mapping[str, float | str | list[float]]]] = [
+        ("model", model),
+        ("damper", damper),
         ("values", dict(pset.values)),
         ("degradation", {"reference_km": d.reference_km, "spring": d.spring, "damper": d.damper, "tyre": d.tyre}),
     ]

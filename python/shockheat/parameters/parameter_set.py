@@ -10,12 +10,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES
+from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES, Element
+from .damper_tables import DAMPER_LAWS, PiecewiseDamperTable
 from .degradation import DegradationFactors
 from .effect_tables import check_effect_tables
 
 #: Keys a parameter file gives under [values] (SI; damper k's per damper velocity unit).
 FILE_VALUES = ("m1", "m2", "c1", "c2", "k1", "k2", "k3", "k4", "k5", "k6", "c3", "c4", "c5", "g")
+#: The [values] keys of the Demić–Belingardi damper, absent when the set has another damper.
+DEMIC_BELINGARDI_VALUES = ("k1", "k2", "k3", "k4", "k5", "k6")
 REBOUND_CHOICES = ("k2", "k3")
 DAMPER_DEGRADATION_CHOICES = ("force", "all_coefficients")
 
@@ -29,7 +32,9 @@ class ParameterSet:
     unit of dv the damper coefficients are read in; ``sigma_dz`` is a length [m] or
     ``"iterate"``; ``mileage_km`` the mileage the values are degraded to; ``effects`` maps the
     name of each effect the vehicle's model carries to its parameter values (SI), the file's
-    ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model).
+    ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model);
+    ``piecewise_damper``: the general damper replacing eq. 3 (``[model] damper =
+    "piecewise_linear"``, see :mod:`shockheat.parameters.damper_tables`), ``None`` for eq. 3.
     """
 
     name: str
@@ -45,16 +50,18 @@ class ParameterSet:
     description: str = ""
     source: str = ""
     effects: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    piecewise_damper: PiecewiseDamperTable | None = None
 
     def __post_init__(self) -> None:
         where = f"parameter set {self.name!r}"
         object.__setattr__(self, "effects", check_effect_tables(self.effects))
-        missing = [k for k in FILE_VALUES if k not in self.values]
+        expected = self.value_keys()
+        missing = [k for k in expected if k not in self.values]
         if missing:
             raise ValueError(f"{where}: missing values {missing}")
-        unknown = sorted(set(self.values) - set(FILE_VALUES))
+        unknown = sorted(set(self.values) - set(expected))
         if unknown:
-            raise ValueError(f"{where}: unknown values {unknown}; known: {list(FILE_VALUES)}")
+            raise ValueError(f"{where}: unknown values {unknown}; known: {list(expected)}")
         for key, value in self.values.items():
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"{where}: value {key} must be a finite number, got {value!r}")
@@ -99,6 +106,13 @@ class ParameterSet:
     def _from_mapping(cls, data: Mapping[str, Any], default_name: str) -> ParameterSet:
         model, damper = data.get("model", {}), data.get("damper", {})
         degradation = dict(data.get("degradation", {}))
+        law = model.get("damper", DAMPER_LAWS[0])
+        if law not in DAMPER_LAWS:
+            raise ValueError(f"model.damper must be one of {list(DAMPER_LAWS)}, got {law!r}")
+        if law == "piecewise_linear":
+            damper, piecewise = {}, PiecewiseDamperTable.from_table(data.get("damper"))
+        else:
+            piecewise = None
         return cls(
             name=data.get("name", default_name),
             values={k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
@@ -113,6 +127,7 @@ class ParameterSet:
             description=data.get("description", ""),
             source=data.get("source", ""),
             effects=data.get("effects", {}),
+            piecewise_damper=piecewise,
         )  # fmt: skip
 
     # ---------------------------------------------------------------- deriving
@@ -127,6 +142,16 @@ class ParameterSet:
         """The set after ``mileage_km`` [km] of service (eq. 11; degrades from this set's values)."""
         return dataclasses.replace(self, mileage_km=float(mileage_km))
 
+    def value_keys(self) -> tuple[str, ...]:
+        """The keys this set's ``[values]`` holds (no ``k1``..``k6`` with a piecewise damper)."""
+        if self.piecewise_damper is None:
+            return FILE_VALUES
+        return tuple(k for k in FILE_VALUES if k not in DEMIC_BELINGARDI_VALUES)
+
+    def damper_element(self) -> Element | None:
+        """The damper element of a set with another damper than eq. 3 (``None``: eq. 3)."""
+        return None if self.piecewise_damper is None else self.piecewise_damper.element()
+
     def model_values(self) -> dict[str, float]:
         """Values of the base model's parameters (``shockheat.model.BASE_PARAMETERS``), SI.
 
@@ -135,6 +160,11 @@ class ParameterSet:
         """
         xi = self.degradation.at(self.mileage_km)
         v = dict(self.values)
+        if self.piecewise_damper is not None:
+            common = {k: v[k] * xi[e] for k, e in (("c1", "spring"), ("c2", "spring"), ("c3", "tyre"), ("c4", "tyre"),
+                                                     ("c5", "tyre"))}  # fmt: skip
+            return {"m1": v["m1"], "m2": v["m2"], "g": v["g"], **common,
+                    **self.piecewise_damper.model_values(xi["damper"])}  # fmt: skip
         rebound, compression = ("k2", "k3") if self.rebound_coefficient == "k2" else ("k3", "k2")
         damper_xi = xi["damper"]
         velocity_factor_scale = damper_xi  # F * xi: scale the velocity factor k1, k23, k4

@@ -232,7 +232,8 @@ def summarise(letter: str, result: SimulationResult | BaseException, case: Paper
     i0 = int(round(config.settle / config.dt))
     n = int(round(duration / config.dt))
     failure, flags, fell = physical_check(result, i0)
-    out.failure, out.flags, out.fell_at, out.sigma_dz = failure, flags, fell, result.sigma_dz
+    out.failure, out.flags, out.fell_at = failure, flags, fell
+    out.sigma_dz = math.nan if result.sigma_dz is None else result.sigma_dz  # None: a damper without eq. 3
     out.runaway = any(f.startswith("runaway") for f in flags)
     if failure:
         return out

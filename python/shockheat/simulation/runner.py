@@ -101,7 +101,10 @@ class _Job:
         unknown = [s for s in sensitivities if s not in names]
         if unknown:
             raise ParameterError(f"no parameters {unknown} for sensitivities; this model has {names}", key=unknown[0])
-        iterate = scenario.parameter_set().sigma_dz == "iterate" and "sigma_dz" not in scenario.parameters
+        iterate = (
+            scenario.parameter_set().sigma_dz == "iterate" and "sigma_dz" not in scenario.parameters
+            and "sigma_dz" in names  # a damper without a position factor has none
+        )  # fmt: skip
         if iterate:
             p[names.index("sigma_dz")] = SIGMA_DZ_START
         return cls(scenario, model, p, scenario.road_table(), scenario.output_times(),
@@ -123,13 +126,13 @@ class _Job:
         names = self.model.output_names
         y = np.asarray(out["y"])
         channels = {n: y[:, j].copy() for j, n in enumerate(names)}
-        i_sigma = self.model.parameter_names.index("sigma_dz")
-        sigma_used = float(self.p[i_sigma])
-        if self.iterate_sigma:
+        names_p = self.model.parameter_names
+        sigma_used = float(self.p[names_p.index("sigma_dz")]) if "sigma_dz" in names_p else None
+        if self.iterate_sigma and sigma_used is not None:
             sigma_new = float(np.std(channels["dz"]))
             self.iterations += 1
             if sigma_new > 1e-9 and abs(sigma_new - sigma_used) > SIGMA_DZ_TOLERANCE * sigma_new:
-                self.p[i_sigma] = sigma_new
+                self.p[names_p.index("sigma_dz")] = sigma_new
                 return None
         sens = {}
         if self.sens_indices:

@@ -88,7 +88,7 @@ class Scenario:
             effect = effect_by_name(e) if isinstance(e, str) else e
             if effect.name not in pset.effects:  # a set's effect named again is the same effect
                 effects.append(effect)
-        return QuarterCar(pset.tyre_reference, pset.damper_shape, effects)
+        return QuarterCar(pset.tyre_reference, pset.damper_shape, effects, damper=pset.damper_element())
 
     def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
         """Model parameter values [SI]: the effects' defaults, the set's values (base and
