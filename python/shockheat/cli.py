@@ -159,11 +159,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .optimize.command import add_parser as add_optimize_parser
 
-    add_optimize_parser(sub).set_defaults(func=_cmd_optimize)
+    add_optimize_parser(sub, _defaults(sim)).set_defaults(func=_cmd_optimize)
 
     lst = sub.add_parser("list", help="list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)
     return parser
+
+
+def _defaults(parser: argparse.ArgumentParser) -> dict[str, object]:
+    """The default of every option of ``parser``, by destination name."""
+    return {action.dest: action.default for action in parser._actions if action.dest != "help"}
 
 
 def main(argv: list[str] | None = None) -> int:

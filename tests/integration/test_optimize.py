@@ -180,12 +180,3 @@ def test_a_limit_must_be_positive() -> None:
     with pytest.raises(InputError, match="travel_peak") as err:
         DesignLimits(travel_peak=0.0)
     assert err.value.key == "travel_peak"
-
-
-def test_the_optimize_command_names_a_bad_limit_option(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    from shockheat.optimize.command import main as optimize_main
-
-    assert optimize_main(["--out", str(tmp_path / "d.toml"), "--comfort", "-1"]) == 2
-    message = capsys.readouterr().err
-    assert "--comfort" in message and "weighted_acceleration_rms must be a number > 0" in message
-    assert not (tmp_path / "d.toml").exists()

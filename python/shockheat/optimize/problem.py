@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -31,9 +31,13 @@ import numpy as np
 from .. import Scenario, simulate
 from ..analysis.comfort import WK_F2
 from ..errors import InputError
+from ..model import QuarterCar
+from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
 from .limits import CONSTRAINT_UNITS, DesignLimits
+from .nlp import LocalSolution, Nlp, metric_values, metrics_from_squares, squared_metrics
+from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
-from .transcription import Metrics, ShootingTranscription
+from .transcription import ShootingTranscription
 from .variables import DesignVariable, design_variables
 
 #: Relative violation of a limit above which a solver's point counts as infeasible.
@@ -52,9 +56,11 @@ class DamperDesign:
     damper); ``variables``: names from :data:`~shockheat.optimize.variables.STANDARD_VARIABLES`
     or :class:`DesignVariable` objects; ``limits``: :class:`DesignLimits`; ``step`` [s]: the
     RK4 step of the optimiser's model; ``dv_smooth`` [m/s]: the velocity over which the
-    rebound/compression switch is smoothed inside the problem; ``max_iterations``,
-    ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled problem); ``grid_points``:
-    points per variable of the coarse grid that seeds a second start (see :meth:`solve`).
+    rebound/compression switch (and, for a piecewise-linear damper, each knot) is smoothed inside
+    the problem; ``max_iterations``, ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled
+    problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
+    start (see :meth:`solve`). :meth:`piecewise` designs the slopes of a piecewise-linear
+    characteristic instead of the coefficients of eq. 3.
     """
 
     scenario: Scenario
@@ -86,7 +92,13 @@ class DamperDesign:
             )
         self._check_step_stability()
         values = self.scenario.parameter_set().model_values()
-        if values["k5"] - abs(values["k6"]) <= 0:
+        names = self.scenario.model().parameter_names
+        unknown = [v.name for v in self.design_variables if v.name not in names]
+        if unknown:
+            raise InputError(
+                f"design variables {unknown} are no parameters of the vehicle's model; it has {names}", key=unknown[0]
+            )
+        if "k5" in values and values["k5"] - abs(values["k6"]) <= 0:
             raise InputError(
                 f"the damper's position factor k5 + k6*tanh(...) of {self.scenario.parameter_set().name!r} is not "
                 f"positive (k5 = {values['k5']:g}, k6 = {values['k6']:g}): positive slopes would not dissipate",
@@ -121,6 +133,25 @@ class DamperDesign:
                     key="step",
                 )
 
+    @classmethod
+    def piecewise(cls, scenario: Scenario, knots_m_s: Sequence[float] = DEFAULT_KNOTS, **options: Any) -> DamperDesign:
+        """Design every slope of a piecewise-linear characteristic over ``knots_m_s`` [m/s],
+        warm-started from the fit of the scenario's vehicle damper (:func:`fit_piecewise`);
+        ``options``: the other fields (``limits``, ``step``, ...)."""
+        vehicle = scenario.parameter_set()
+        table = fit_piecewise(vehicle, knots_m_s)
+        drive = dataclasses.replace(scenario, vehicle=piecewise_vehicle(vehicle.at_mileage(0.0), table))
+        return cls(drive, variables=piecewise_variables(len(table.knots_m_s) + 1), **options)
+
+    def optimiser_model(self) -> QuarterCar:
+        """The scenario's model with a piecewise-linear damper's knots smoothed over
+        :attr:`dv_smooth` (the same element and parameters; eq. 3 is blended in the transcription)."""
+        model = self.scenario.model()
+        if isinstance(model.damper, PiecewiseLinearDamper):
+            smooth = PiecewiseLinearDamper(model.damper.knots, smoothing=self.dv_smooth)
+            return QuarterCar(model.tyre_reference, effects=model.effects, damper=smooth, tyre=model.tyre)
+        return model
+
     @property
     def design_variables(self) -> tuple[DesignVariable, ...]:
         """The resolved decision variables."""
@@ -130,19 +161,20 @@ class DamperDesign:
     def transcription(self, p0: np.ndarray, x0: np.ndarray) -> ShootingTranscription:
         """The optimiser's model of the drive about the base parameters ``p0`` (model order, SI)
         from the initial state ``x0`` [SI] (the damper's slopes do not move the rest point)."""
-        model = self.scenario.model()
+        model = self.optimiser_model()
         table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
         n = round(self.scenario.duration / self.step)
         zr, zr_dot = table.zr[: 2 * n + 1], table.zr_dot[: 2 * n + 1]
         return ShootingTranscription(
             model, x0, zr, zr_dot, self.step, self.dv_smooth,
             lambda theta: self.parameter_expression(theta, p0), len(self.design_variables),
+            blend_switch=isinstance(model.damper, DemicBelingardiDamper),
         )  # fmt: skip
 
     def parameter_expression(self, theta: ca.SX, p0: np.ndarray) -> ca.SX:
         """The model's parameter vector with the decisions ``theta`` (scaled) put in."""
         names = self.scenario.model().parameter_names
-        v_scale = float(p0[names.index("v_scale")])
+        v_scale = float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
         entries: list[Any] = [float(v) for v in p0]
         for i, var in enumerate(self.design_variables):
             entries[names.index(var.name)] = var.to_model(1.0, v_scale) * var.scale * theta[i]
@@ -151,20 +183,27 @@ class DamperDesign:
 
     # ------------------------------------------------------------------ the NLP
     @cached_property
-    def _nlp(self) -> _Nlp:
+    def base_point(self) -> tuple[np.ndarray, np.ndarray]:
+        """The model's parameter vector ``p0`` [SI] (``sigma_dz`` as iterated) and the initial
+        state ``x0`` [SI] of the warm start's run on the core (at rest on the road where the
+        drive starts)."""
+        warm = simulate(dataclasses.replace(self.scenario, output_step=self.step))
+        p0 = np.array([warm.parameters[n] for n in self.scenario.model().parameter_names], dtype=float)
+        x0 = np.array([warm[q.name][0] for q in self.scenario.model().states], dtype=float)
+        return p0, x0
+
+    @cached_property
+    def _nlp(self) -> Nlp:
         """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz`` and the
         initial state."""
-        warm = simulate(dataclasses.replace(self.scenario, output_step=self.step))
+        p0, x0 = self.base_point
         names = self.scenario.model().parameter_names
-        p0 = np.array([warm.parameters[n] for n in names], dtype=float)  # sigma_dz as iterated
-        v_scale = float(p0[names.index("v_scale")])
+        v_scale = float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
         variables = self.design_variables
         theta = ca.MX.sym("theta", len(variables))
         static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
-        # the state the core started from: at rest on the road where the drive starts
-        x0 = np.array([warm[q.name][0] for q in self.scenario.model().states], dtype=float)
-        squares = _squared_metrics(self.transcription(p0, x0).metrics(theta), static_load)
-        return _Nlp(
+        squares = squared_metrics(self.transcription(p0, x0).metrics(theta), static_load)
+        return Nlp(
             theta=theta,
             theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
             lower=np.array([var.lower / var.scale for var in variables]),
@@ -180,7 +219,7 @@ class DamperDesign:
         if missing:
             raise InputError(f"no values for the design variables {missing}", key=missing[0])
         theta = np.array([values[v.name] / v.scale for v in self.design_variables])
-        return _values(self._nlp.evaluate, theta)
+        return metric_values(self._nlp.evaluate, theta)
 
     # ------------------------------------------------------------------ solving
     def solve(self) -> DesignResult:
@@ -195,7 +234,7 @@ class DamperDesign:
         bounds meets the limits, naming the binding limit and the best value reachable.
         """
         nlp = self._nlp
-        initial = _values(nlp.evaluate, nlp.theta0)
+        initial = metric_values(nlp.evaluate, nlp.theta0)
         grid = self._grid()
         if not any(self._worst_violation(values) is None for _, values in grid):
             self._check_reachable(grid)
@@ -240,29 +279,34 @@ class DamperDesign:
         problem: dict[str, Any] = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
         return ca.nlpsol("damper_design", "ipopt", problem, self._ipopt_options())
 
-    def _local_solve(self, start: np.ndarray, heat0: float) -> _LocalSolution:
+    def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
         began = time.perf_counter()
         sol = self._solver(x0=start, p=max(abs(heat0), 1e-3), lbx=nlp.lower, ubx=nlp.upper, ubg=0)
         elapsed = time.perf_counter() - began
         stats = self._solver.stats()
         theta = np.asarray(sol["x"], dtype=float).ravel()
-        return _LocalSolution(
-            theta, _values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
+        return LocalSolution(
+            theta, metric_values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
             int(stats["iter_count"]), elapsed,
         )  # fmt: skip
 
     def _grid(self) -> list[tuple[np.ndarray, dict[str, float]]]:
-        """Every point of a log-spaced grid over the bounds (linear from a zero bound) and its metrics."""
+        """Every point of a log-spaced grid over the bounds and its metrics; the variables of one
+        group share the grid's value (from a zero lower bound, the grid starts at 1 % of the upper)."""
         nlp = self._nlp
+        groups = list(dict.fromkeys(v.group or v.name for v in self.design_variables))
+        member = [groups.index(v.group or v.name) for v in self.design_variables]
         axes = []
-        for lo, hi in zip(nlp.lower, nlp.upper):
-            axes.append(np.geomspace(lo, hi, self.grid_points) if lo > 0 else np.linspace(lo, hi, self.grid_points))
-        points = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(axes), -1)
+        for g in range(len(groups)):
+            lo = max(nlp.lower[i] for i in range(len(member)) if member[i] == g)
+            hi = min(nlp.upper[i] for i in range(len(member)) if member[i] == g)
+            axes.append(np.geomspace(lo if lo > 0 else hi / 100, hi, self.grid_points))
+        points = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(axes), -1)[member, :]
         columns = [np.asarray(out, dtype=float).ravel() for out in nlp.evaluate.map(points.shape[1])(points)]
         keys = ("heat", *CONSTRAINT_UNITS)
         return [
-            (points[:, j], _metrics_from_squares({k: c[j] for k, c in zip(keys, columns)}))
+            (points[:, j], metrics_from_squares({k: c[j] for k, c in zip(keys, columns)}))
             for j in range(points.shape[1])
         ]
 
@@ -312,7 +356,7 @@ class DamperDesign:
         for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
             level0 = (values[key] / limit) ** 2
             x = np.asarray(solver(x0=np.append(theta, level0), lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
-            value = _values(nlp.evaluate, x[:-1])[key]
+            value = metric_values(nlp.evaluate, x[:-1])[key]
             if value < best:
                 best, where = value, x[:-1]
         return best, where
@@ -329,7 +373,7 @@ class DamperDesign:
 
     def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
         """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
-        best, at = self._least(key, [(start, _values(self._nlp.evaluate, start)), *self._grid()])
+        best, at = self._least(key, [(start, metric_values(self._nlp.evaluate, start)), *self._grid()])
         limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
         if best > limit * (1 + FEASIBILITY_TOLERANCE):
             raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
@@ -340,52 +384,3 @@ class DamperDesign:
             key=key,
             best=best,
         )
-
-
-@dataclass(frozen=True)
-class _LocalSolution:
-    """One IPOPT run: the scaled point, its metrics, IPOPT's status, iterations, wall time [s]."""
-
-    theta: np.ndarray
-    values: dict[str, float]
-    status: str
-    converged: bool
-    iterations: int
-    solve_time: float
-
-
-@dataclass(frozen=True)
-class _Nlp:
-    """Scaled decisions ``theta`` (start, bounds) and the drive's metrics as their expressions."""
-
-    theta: ca.MX
-    theta0: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
-    squares: dict[str, ca.MX]
-    evaluate: ca.Function
-
-
-def _squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
-    """Heat [W] and the squares of the ride metrics (the peak travel as a row of squares)."""
-    return {
-        "heat": metrics.heat,
-        "weighted_acceleration_rms": metrics.aw_ms,
-        "tyre_load_ratio": metrics.ft_ms / static_load**2,
-        "travel_rms": metrics.dz_ms,
-        "travel_peak": metrics.dz**2,
-    }
-
-
-def _metrics_from_squares(squares: Mapping[str, float]) -> dict[str, float]:
-    """Heat [W] and every ride metric in its unit from the heat and the metrics' squares."""
-    values = {"heat": float(squares["heat"])}
-    for key in CONSTRAINT_UNITS:
-        values[key] = math.sqrt(max(float(squares[key]), 0.0))
-    return values
-
-
-def _values(evaluate: ca.Function, theta: np.ndarray) -> dict[str, float]:
-    """Heat [W] and every ride metric in its unit at ``theta``."""
-    out = [float(v) for v in evaluate(theta)]
-    return _metrics_from_squares(dict(zip(("heat", *CONSTRAINT_UNITS), out)))

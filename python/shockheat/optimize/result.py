@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from collections.abc import Mapping
@@ -9,7 +10,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError, OutputPathError
+from ..model.elements import slope_names
 from ..parameters import ParameterSet
+from ..parameters.damper_tables import PiecewiseDamperTable
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .variables import DesignVariable
 
@@ -61,23 +64,35 @@ class DesignResult:
         :attr:`mileage_km`, so the set degraded to that mileage has the designed damper)."""
         base = self.base
         xi_damper = base.degradation.at(self.mileage_km)["damper"]
+        chosen = ", ".join(f"{v.name} = {self.values[v.name]:.6g} {v.unit}" for v in self.variables)
+        description = f"{base.name} with a damper designed for least heat: {chosen}."
+        if base.piecewise_damper is not None:
+            table = base.piecewise_damper
+            slopes = {**table.model_values(), **{k: v / xi_damper for k, v in self.values.items()}}
+            rebound, compression = slope_names(len(table.knots_m_s) + 1)
+            designed = PiecewiseDamperTable(
+                table.knots_m_s, tuple(slopes[n] for n in rebound), tuple(slopes[n] for n in compression)
+            )
+            return dataclasses.replace(
+                base, name=name or f"{base.name}-design", description=description, source=self._source(base),
+                piecewise_damper=designed, mileage_km=0.0,
+            )  # fmt: skip
         v_scale = base.model_values()["v_scale"]
         compression_key = "k3" if base.rebound_coefficient == "k2" else "k2"
         file_key = {"k_rebound": base.rebound_coefficient, "k_compression": compression_key, "k4": "k4"}
         changes: dict[str, float] = {}
         for v in self.variables:
             changes[file_key[v.name]] = v.to_model(self.values[v.name], v_scale) / xi_damper
-        chosen = ", ".join(f"{v.name} = {self.values[v.name]:.6g} {v.unit}" for v in self.variables)
         return base.replace(
-            name=name or f"{base.name}-design",
-            description=f"{base.name} with a damper designed for least heat: {chosen}.",
-            source=(
-                f"shockheat.optimize: mean heat flux {self.objective:.4g} W under {self.limits.describe()} "
-                f"(IPOPT {self.status}, {self.iterations} iterations; RK4 step {self.step * 1e3:g} ms, "
-                f"switch smoothed over {self.dv_smooth * 1e3:g} mm/s). Base set: {base.source}"
-            ),
-            mileage_km=0.0,
+            name=name or f"{base.name}-design", description=description, source=self._source(base), mileage_km=0.0,
             **changes,
+        )  # fmt: skip
+
+    def _source(self, base: ParameterSet) -> str:
+        return (
+            f"shockheat.optimize: mean heat flux {self.objective:.4g} W under {self.limits.describe()} "
+            f"(IPOPT {self.status}, {self.iterations} iterations; RK4 step {self.step * 1e3:g} ms, "
+            f"switch smoothed over {self.dv_smooth * 1e3:g} mm/s). Base set: {base.source}"
         )
 
     def write_toml(self, path: str | Path, name: str | None = None) -> Path:

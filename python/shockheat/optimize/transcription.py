@@ -4,8 +4,10 @@ The design problem needs, for a damper parameter vector ``p``, the heat and the 
 whole drive, with exact first and second derivatives. :class:`ShootingTranscription` builds them
 from :meth:`QuarterCar.symbolic` (no second copy of the equations):
 
-- the damper's switch between rebound and compression, ``k23 = k_rebound if dv > 0 else
-  k_compression`` (eq. 3), is smoothed inside the problem only. The model's rhs is affine in the
+- the Demić–Belingardi damper's switch between rebound and compression, ``k23 = k_rebound if
+  dv > 0 else k_compression`` (eq. 3), is smoothed inside the problem only (``blend_switch``; a
+  damper with its own smoothing, such as :class:`~shockheat.model.elements.PiecewiseLinearDamper`
+  with ``smoothing > 0``, runs as it is). The model's rhs is affine in the
   damper force and the force is affine in ``k23``, so blending two evaluations of the model's
   own rhs, ``σ f(p | k23 = k_rebound) + (1 - σ) f(p | k23 = k_compression)`` with
   ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is the model with ``k23 = σ k_rebound + (1 - σ)
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import casadi as ca
@@ -70,6 +73,8 @@ class ShootingTranscription:
     zr, zr_dot: road elevation [m] and velocity [m/s] at ``t = i h/2``, ``i = 0 .. 2N``.
     step: the RK4 step ``h`` [s].
     dv_smooth: velocity [m/s] over which the rebound/compression switch is blended.
+    blend_switch: blend the switch of eq. 3 (``k_rebound``/``k_compression``); ``False`` runs the
+        model's rhs as it is.
     """
 
     def __init__(
@@ -82,6 +87,7 @@ class ShootingTranscription:
         dv_smooth: float,
         parameters: Callable[[ca.SX], ca.SX],
         n_decisions: int,
+        blend_switch: bool = True,
     ) -> None:
         if zr.size % 2 != 1 or zr.size < 3 or zr.shape != zr_dot.shape:
             raise ValueError("the road record needs 2N + 1 samples at half the RK4 step")
@@ -92,6 +98,7 @@ class ShootingTranscription:
         self.dv_smooth = float(dv_smooth)
         self._parameters = parameters
         self.n_decisions = int(n_decisions)
+        self.blend_switch = bool(blend_switch)
         self._sym = model.symbolic()
         self._nx = self._sym.x.numel()
         self._wk = wk_state_space()
@@ -105,9 +112,11 @@ class ShootingTranscription:
     def _smoothed(self) -> ca.Function:
         """``(x, u, p) -> (xdot, a2, F_t, dz)`` with the switch blended over ``dv_smooth``."""
         s = self._sym
+        out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
+        if not self.blend_switch:
+            return ca.Function("smoothed", [s.x, s.u, s.p], [ca.substitute(out, s.t, ca.SX(0))])
         i_r = [q.name for q in s.parameters].index("k_rebound")
         i_c = [q.name for q in s.parameters].index("k_compression")
-        out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
         f = ca.Function("model", [s.t, s.x, s.u, s.p], [out])
         p_rebound = ca.vertcat(*[s.p[i_r] if i == i_c else s.p[i] for i in range(s.p.numel())])
         p_compression = ca.vertcat(*[s.p[i_c] if i == i_r else s.p[i] for i in range(s.p.numel())])
@@ -130,7 +139,11 @@ class ShootingTranscription:
         rhs = ca.vertcat(xdot, w_dot, aw**2, f_t**2, dz**2)
         return ca.Function("augmented", [xa, u, p], [rhs])
 
-    def _build_rollout(self) -> ca.Function:
+    @cached_property
+    def step_function(self) -> ca.Function:
+        """One RK4 step ``(carried, road) -> carried``: ``carried`` the augmented state (model,
+        Wk filter, quadratures) followed by the decisions, ``road`` the (zr, zr_dot) at the
+        step's start, middle and end (a column of :attr:`road`)."""
         f = self._augmented()
         n = self.x0.size
         carried = ca.SX.sym("carried", n + self.n_decisions)  # states, then the decisions
@@ -144,13 +157,19 @@ class ShootingTranscription:
         k3 = f(xa + h / 2 * k2, um, p)
         k4 = f(xa + h * k3, u1, p)
         x_next = xa + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        rk4 = ca.Function("rk4", [carried, road], [ca.vertcat(x_next, decisions)])
-        return rk4.mapaccum("rollout", self.n_steps)
+        return ca.Function("rk4", [carried, road], [ca.vertcat(x_next, decisions)])
+
+    def _build_rollout(self) -> ca.Function:
+        return self.step_function.mapaccum("rollout", self.n_steps)
 
     # ----------------------------------------------------------------- using
     def metrics(self, decisions: ca.MX) -> Metrics:
         """The drive's metrics as expressions of the decision vector."""
-        states = self._rollout(ca.vertcat(ca.DM(self.x0), decisions), ca.DM(self.road))
+        return self.metrics_of(self._rollout(ca.vertcat(ca.DM(self.x0), decisions), ca.DM(self.road)))
+
+    def metrics_of(self, states: ca.MX) -> Metrics:
+        """The drive's metrics from augmented states at the ends of steps (columns; the last at the
+        record's end): heat and mean squares from the last column, the travel from every column."""
         names = [q.name for q in self._sym.states]
         final = states[:, -1]
         base = self._nx + self._wk.order

@@ -22,7 +22,9 @@ class DesignVariable:
     ``name``: the model parameter (``k_rebound``, ``k_compression`` or ``k4``); ``lower``,
     ``upper``: physical bounds in SI (``unit``); ``scale``: the SI value that maps to 1 for the
     solver; ``velocity_power``: the power of the damper's velocity in the term (1 for the slopes,
-    2 for ``k4``), which converts SI to the model's velocity unit.
+    2 for ``k4``), which converts SI to the model's velocity unit; ``group``: variables of one
+    group (e.g. the rebound slopes of a piecewise characteristic) share a value on the coarse
+    grid that seeds a second start (default: the variable alone).
     """
 
     name: str
@@ -31,6 +33,7 @@ class DesignVariable:
     upper: float
     scale: float
     velocity_power: int
+    group: str = ""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.lower) and math.isfinite(self.upper) and self.lower < self.upper):
@@ -58,7 +61,8 @@ STANDARD_VARIABLES: dict[str, DesignVariable] = {
 
 
 def design_variables(spec: tuple[str | DesignVariable, ...]) -> tuple[DesignVariable, ...]:
-    """Resolve variable names to :data:`STANDARD_VARIABLES` and check the set.
+    """Resolve variable names to :data:`STANDARD_VARIABLES` and check the set (that each names a
+    parameter of the design's model is checked by the design).
 
     ``k1`` (a force at rest) is not offered: it moves the static rest point, so the initial
     state would depend on the decision.
@@ -76,7 +80,4 @@ def design_variables(spec: tuple[str | DesignVariable, ...]) -> tuple[DesignVari
     names = [v.name for v in resolved]
     if len(set(names)) != len(names):
         raise InputError(f"design variables named twice: {names}", key="variables")
-    unknown = [n for n in names if n not in STANDARD_VARIABLES]
-    if unknown:
-        raise InputError(f"no model parameter for design variables {unknown}", key="variables")
     return tuple(resolved)

@@ -14,8 +14,10 @@ sets, fitting and design respect), so ``F_sh`` is continuous, non-decreasing in 
 does not depend on the deflection and stores no energy; all its work is heat (paper eq. 7).
 
 ``smoothing`` [m/s] > 0 replaces each clamp by the difference of two smooth ramps
-``(s + sqrt(s² + ε²)) / 2`` (still non-decreasing): for optimisers that need smooth derivatives.
-The default 0 is the exact characteristic the simulator runs.
+``(s + sqrt(s² + ε²)) / 2`` (still non-decreasing, but with a force of order ``slope · ε`` at
+``dv = 0`` where the branches' first slopes differ): a surrogate for optimisers that need smooth
+derivatives, whose designs are then checked on the exact characteristic. The default 0 is the
+exact characteristic the simulator runs.
 """
 
 from __future__ import annotations
