@@ -9,12 +9,15 @@
 
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .problem import DamperDesign
+from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError, parameter_set_toml
+from .semi_active import SemiActiveBound, SemiActiveResult
 from .variables import STANDARD_VARIABLES, DesignVariable
 from .verify import DesignCheck, DriveCheck, verify_design
 
 __all__ = [
     "CONSTRAINT_UNITS",
+    "DEFAULT_KNOTS",
     "STANDARD_VARIABLES",
     "DamperDesign",
     "DesignCheck",
@@ -23,6 +26,11 @@ __all__ = [
     "DesignVariable",
     "DriveCheck",
     "InfeasibleDesignError",
+    "SemiActiveBound",
+    "SemiActiveResult",
+    "fit_piecewise",
     "parameter_set_toml",
+    "piecewise_variables",
+    "piecewise_vehicle",
     "verify_design",
 ]
