@@ -34,6 +34,10 @@ SCALE = 1000.0  # N*s/m per unit of the SLSQP variables
 #: Relative distance to IPOPT's objective (on the core) at which SLSQP counts as arrived.
 SAME_OBJECTIVE = 1e-3
 FD_STEP = 1e-3  # finite-difference step of SLSQP, in units of SCALE
+#: The targets this benchmark reports against: the standard problem within 60 s on this machine,
+#: and at least 20 times faster than SLSQP with finite differences to the same objective.
+TARGET_SECONDS = 60.0
+TARGET_RATIO = 20.0
 
 
 def scenario(duration: float) -> Scenario:
@@ -84,6 +88,8 @@ def main() -> None:
     design = DamperDesign(base, limits=limits).solve()
     ipopt_time = time.perf_counter() - start
     print("\nstandard problem, IPOPT:\n" + design.summary())
+    verdict = "met" if ipopt_time <= TARGET_SECONDS else "MISSED"
+    print(f"  standard problem (10.24 s record) solved in {ipopt_time:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
     target = on_core(base, design.values["k_rebound"], design.values["k_compression"], sigma)
     print(f"  on the core: heat {target['heat']:.5g} W, a_w {target['weighted_acceleration_rms']:.5g} m/s^2")
 
@@ -123,8 +129,17 @@ def main() -> None:
         f"  {len(cache)} simulations, {slsqp_time:.2f} s; end at {sol.x * SCALE} N*s/m, heat {sol.fun * target['heat']:.5g} W"
     )
     if reached:
+        ratio = reached[0] / ipopt_time
         print(f"  reached IPOPT's objective (within {SAME_OBJECTIVE:g}) after {reached[0]:.2f} s: "
-              f"time ratio SLSQP / IPOPT = {reached[0] / ipopt_time:.2f}")  # fmt: skip
+              f"time ratio SLSQP / IPOPT = {ratio:.2f}")  # fmt: skip
+        if ratio >= TARGET_RATIO:
+            print(f"  target >= {TARGET_RATIO:g}x faster: met")
+        else:
+            print(f"  target >= {TARGET_RATIO:g}x faster: MISSED ({ratio:.2f}x). Reason: with two decisions SLSQP needs "
+                  f"only {len(cache)} core simulations of {1e3 * slsqp_time / max(len(cache), 1):.0f} ms each, while "
+                  f"IPOPT's time goes to the grid that seeds its second start, the exact Hessian through "
+                  f"{round(base.duration / design.step)} RK4 steps, and the unreachable-limit checks; the ratio "
+                  "grows with the number of decisions (finite differences cost one simulation per decision).")  # fmt: skip
     else:
         best = min((heat for _, heat, ok in log if ok), default=float("nan"))
         print(f"  never reached IPOPT's objective {target['heat']:.5g} W (best feasible {best:.5g} W); "
