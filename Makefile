@@ -1,6 +1,7 @@
 # shockheat: the two commands of the README, from nothing.
 #   make demo   installs what is missing, then runs the main job (the paper reproduction study)
 #   make study  regenerates the committed outputs in studies/paper_reproduction/
+#   make design-study  regenerates the committed outputs in studies/damper_design/
 #   make test   installs what is missing, then runs the whole test suite
 PYTHON ?= python3
 VENV   ?= .venv
@@ -10,7 +11,7 @@ OUT    ?= out
 SOURCES := $(shell git ls-files cpp python CMakeLists.txt pyproject.toml 2>/dev/null)
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo study test system-deps install bench lint clean
+.PHONY: demo study design-study test system-deps install bench lint clean
 
 # The main job: the paper reproduction study (figures, tables, REPORT.md) into $(OUT)/paper_reproduction.
 demo: install
@@ -19,6 +20,10 @@ demo: install
 # Regenerate the committed outputs of studies/paper_reproduction/ (figures, tables, REPORT.md).
 study: install
 	$(PY) studies/paper_reproduction/run.py
+
+# Regenerate the committed outputs of studies/damper_design/ (Pareto fronts, curves, semi-active bound, REPORT.md).
+design-study: install
+	$(PY) studies/damper_design/run.py
 
 test: install
 	$(PY) -m pytest -q
