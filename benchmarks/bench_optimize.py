@@ -144,6 +144,12 @@ def main() -> None:
         best = min((heat for _, heat, ok in log if ok), default=float("nan"))
         print(f"  never reached IPOPT's objective {target['heat']:.5g} W (best feasible {best:.5g} W); "
               f"ran {slsqp_time / ipopt_time:.2f} times IPOPT's time")  # fmt: skip
+        print(f"  target >= {TARGET_RATIO:g}x faster to the same objective: not reached by SLSQP at all, so the "
+              f"ratio is unbounded in that sense; in wall time SLSQP stopped after {slsqp_time / ipopt_time:.2f}x "
+              "IPOPT's time, short of the 20x the target asks for: with two decisions finite differences cost only "
+              "three core simulations per iteration, so the speed target is MISSED on time while SLSQP's answer "
+              "is worse (it stops on the non-convex heat's other local minimum or on the noise of the core's "
+              "finite differences).")  # fmt: skip
 
     # ------------------------------------------------------------------ stationarity
     check = verify_design(design, base, length_factor=4.0)

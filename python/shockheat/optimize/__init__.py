@@ -8,8 +8,8 @@
 """
 
 from .limits import CONSTRAINT_UNITS, DesignLimits
-from .problem import DamperDesign
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
+from .problem import DamperDesign
 from .result import DesignResult, InfeasibleDesignError, parameter_set_toml
 from .semi_active import SemiActiveBound, SemiActiveResult
 from .variables import STANDARD_VARIABLES, DesignVariable
