@@ -235,10 +235,11 @@ class DamperDesign:
         """
         nlp = self._nlp
         initial = metric_values(nlp.evaluate, nlp.theta0)
-        grid = self._grid()
+        start = np.clip(nlp.theta0, nlp.lower, nlp.upper)
+        grid = [(start, metric_values(nlp.evaluate, start)), *self._grid()]  # the warm start is a candidate too
         if not any(self._worst_violation(values) is None for _, values in grid):
             self._check_reachable(grid)
-        best = self._local_solve(np.clip(nlp.theta0, nlp.lower, nlp.upper), initial["heat"])
+        best = self._local_solve(start, initial["heat"])
         feasible = [(theta, v) for theta, v in grid if self._worst_violation(v) is None]
         if feasible:
             theta, values = min(feasible, key=lambda item: item[1]["heat"])
