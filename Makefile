@@ -3,6 +3,8 @@
 #   make study  regenerates the committed outputs in studies/paper_reproduction/
 #   make design-study  regenerates the committed outputs in studies/damper_design/
 #   make test   installs what is missing, then runs the whole test suite
+#   make fuzz   the parser fuzz tests (tests/fuzz) with a large hypothesis budget
+#   make mutate the planted-slip check and mutation testing of the physics layer (tests/mutation)
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -11,7 +13,7 @@ OUT    ?= out
 SOURCES := $(shell git ls-files cpp python CMakeLists.txt pyproject.toml 2>/dev/null)
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo study design-study test system-deps install bench lint clean
+.PHONY: demo study design-study test fuzz mutate system-deps install bench lint clean
 
 # The main job: the paper reproduction study (figures, tables, REPORT.md) into $(OUT)/paper_reproduction.
 demo: install
@@ -27,6 +29,21 @@ design-study: install
 
 test: install
 	$(PY) -m pytest -q
+
+# The parser fuzz tests with the "fuzz" hypothesis profile (tests/fuzz/conftest.py); make test runs
+# the same tests with a budget of a few seconds per parser.
+fuzz: install
+	HYPOTHESIS_PROFILE=fuzz nice -n 10 $(PY) -m pytest -q tests/fuzz
+
+# Not part of make test (tens of minutes): re-plant the review's four slips, then mutate the
+# physics layer with cosmic-ray. MUTANTS = mutants per module (0: all of them).
+# The mutation tool is pinned in pyproject.toml's "mutate" extra and installed only here.
+MUTANTS ?= 20
+MUTATE_REQUIRES = $(shell $(PY) -c "import tomllib; print(' '.join(repr(r) for r in tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['mutate']))" 2>/dev/null)
+mutate: install
+	$(PIP) install $(MUTATE_REQUIRES)
+	nice -n 10 $(PY) tests/mutation/planted_slips.py
+	nice -n 10 $(PY) tests/mutation/run_mutation.py --sample $(MUTANTS)
 
 bench: install
 	$(PY) benchmarks/bench_core.py
