@@ -36,8 +36,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         plot_channels([result], ["zr", "z1", "z2", "F_sh", "P"], args.plot, title=f"{args.vehicle}, {args.speed:g} m/s",
                       scale={"zr": mm, "z1": mm, "z2": mm})  # fmt: skip
         print(f"wrote {args.plot}")
-    print(f"mean heat flux Psr = {result.mean_heat_flux:.3f} W  (sigma_dz = {result.sigma_dz * 1e3:.3f} mm, "
-          f"{elapsed * 1e3:.0f} ms)")  # fmt: skip
+    sigma = f"sigma_dz = {result.sigma_dz * 1e3:.3f} mm, " if result.sigma_dz is not None else ""
+    print(f"mean heat flux Psr = {result.mean_heat_flux:.3f} W  ({sigma}{elapsed * 1e3:.0f} ms)")
     return 0
 
 
@@ -159,11 +159,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .optimize.command import add_parser as add_optimize_parser
 
-    add_optimize_parser(sub).set_defaults(func=_cmd_optimize)
+    add_optimize_parser(sub, _defaults(sim)).set_defaults(func=_cmd_optimize)
 
     lst = sub.add_parser("list", help="list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)
     return parser
+
+
+def _defaults(parser: argparse.ArgumentParser) -> dict[str, object]:
+    """The default of every option of ``parser``, by destination name."""
+    return {action.dest: action.default for action in parser._actions if action.dest != "help"}
 
 
 def main(argv: list[str] | None = None) -> int:
