@@ -88,7 +88,23 @@ def test_the_design_file_holds_the_designed_slopes(optimum: DesignResult, tmp_pa
 def test_the_command_writes_a_design_that_simulate_runs(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     drive = ["--vehicle", "zastava1100-consistent", "--road", "iso-B", "--seed", "1", "--duration", "1.28"]
     out = tmp_path / "design"
-    assert main(["optimize", *drive, "--comfort-limit", "0.36", "--tyre-load", "0.1", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                *drive,
+                "--damper",
+                "piecewise",
+                "--comfort-limit",
+                "0.36",
+                "--tyre-load",
+                "0.1",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     account = json.loads((out / "result.json").read_text(encoding="utf-8"))
     for key in ("objective_W", "wk_rms_m_s2", "tyre_load_rms_rel", "travel_rms_m"):
         assert isinstance(account[key], float)

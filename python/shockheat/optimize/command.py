@@ -34,7 +34,9 @@ LIMIT_OPTIONS = {
 #: The drive's options shared with ``shockheat simulate``, whose defaults the command takes.
 DRIVE_OPTIONS = ("vehicle", "speed", "mileage", "road", "seed", "duration")
 #: ``--damper`` choices: the general characteristic's slopes, or the coefficients of eq. 3.
-DAMPERS = ("piecewise", "demic-belingardi")
+#: The default designs the two slopes of eq. 3 (a solve of seconds to a minute); the piecewise
+#: characteristic has one decision per segment and branch, and its exact Hessian costs more.
+DAMPERS = ("demic-belingardi", "piecewise")
 
 
 def add_parser(subparsers: Any, drive_defaults: Mapping[str, Any]) -> argparse.ArgumentParser:
