@@ -238,7 +238,8 @@ PYBIND11_MODULE(_core, m) {
             const auto shape = model.fn(f).out_shape(0);
             std::vector<double> out(static_cast<std::size_t>(shape.rows * shape.cols));
             auto ws = model.make_workspace();
-            if (model.eval(f, t, x.data(), u.data(), p.data(), out.data(), ws) != 0)
+            const std::vector<double> d = model.derive(p, ws);
+            if (model.eval(f, t, x.data(), u.data(), p.data(), d.data(), out.data(), ws) != 0)
               throw shockheat::SolverError("generated function '" + function + "' failed", t,
                                            shockheat::solver_flag::function_error);
             // column-major (contract) -> a C-ordered (rows, cols) array
@@ -250,7 +251,17 @@ PYBIND11_MODULE(_core, m) {
             return a;
           },
           py::arg("function"), py::arg("t"), py::arg("x"), py::arg("u"), py::arg("p"),
-          "Evaluate one of the seven functions at (t, x, u, p); returns a (rows, cols) array.")
+          "Evaluate one of the seven step functions at (t, x, u, p), with the derived parameters\n"
+          "d = derived(p) computed first; returns a (rows, cols) array.")
+      .def_property_readonly("nd", &Model::nd, "number of derived parameters d = derived(p)")
+      .def(
+          "derived",
+          [](const Model& model, const std::vector<double>& p) {
+            if (static_cast<int>(p.size()) != model.np()) throw RequestError("p must have np values");
+            auto ws = model.make_workspace();
+            return model.derive(p, ws);
+          },
+          py::arg("p"), "The derived parameters d = derived(p) (the values the core computes once per run).")
       .def("__repr__", [](const Model& model) {
         return "<shockheat._core.Model '" + model.identifier() + "' nx=" +
                std::to_string(model.nx()) + " np=" + std::to_string(model.np()) +

@@ -43,7 +43,7 @@ int rhs_cb(sun::real t, N_Vector y, N_Vector ydot, void* data) {
   try {
     c.road->eval_checked(t, c.u);
     double* out = N_VGetArrayPointer(ydot);
-    if (c.model->eval(Fn::rhs, t, N_VGetArrayPointer(y), c.u, c.p, out, *c.ws) != 0)
+    if (c.model->eval(Fn::rhs, t, N_VGetArrayPointer(y), c.u, c.p, c.d, out, *c.ws) != 0)
       return generated_failed(c, Fn::rhs, t);
     if (!all_finite(out, c.nx)) return report_nonfinite(c, t, "rhs");
     return 0;
@@ -60,7 +60,7 @@ int jac_cb(sun::real t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, N_
     c.road->eval_checked(t, c.u);
     // Dense SUNMatrix storage is column-major with leading dimension nx: the contract's layout.
     double* out = SUNDenseMatrix_Data(J);
-    if (c.model->eval(Fn::jac_x, t, N_VGetArrayPointer(y), c.u, c.p, out, *c.ws) != 0)
+    if (c.model->eval(Fn::jac_x, t, N_VGetArrayPointer(y), c.u, c.p, c.d, out, *c.ws) != 0)
       return generated_failed(c, Fn::jac_x, t);
     if (!all_finite(out, static_cast<std::size_t>(c.nx) * c.nx))
       return report_nonfinite(c, t, "jac_x");
@@ -78,9 +78,9 @@ int sens_cb(int ns, sun::real t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS, N_
   try {
     c.road->eval_checked(t, c.u);
     const double* x = N_VGetArrayPointer(y);
-    if (c.model->eval(Fn::jac_x, t, x, c.u, c.p, c.jx.data(), *c.ws) != 0)
+    if (c.model->eval(Fn::jac_x, t, x, c.u, c.p, c.d, c.jx.data(), *c.ws) != 0)
       return generated_failed(c, Fn::jac_x, t);
-    if (c.model->eval(Fn::jac_p, t, x, c.u, c.p, c.jp.data(), *c.ws) != 0)
+    if (c.model->eval(Fn::jac_p, t, x, c.u, c.p, c.d, c.jp.data(), *c.ws) != 0)
       return generated_failed(c, Fn::jac_p, t);
     Eigen::Map<const Eigen::MatrixXd> J(c.jx.data(), c.nx, c.nx);
     for (int k = 0; k < ns; ++k) {
@@ -102,7 +102,7 @@ int roots_cb(sun::real t, N_Vector y, sun::real* g, void* data) {
   auto& c = *static_cast<Callback*>(data);
   try {
     c.road->eval_checked(t, c.u);
-    if (c.model->eval(Fn::switches, t, N_VGetArrayPointer(y), c.u, c.p, g, *c.ws) != 0)
+    if (c.model->eval(Fn::switches, t, N_VGetArrayPointer(y), c.u, c.p, c.d, g, *c.ws) != 0)
       return generated_failed(c, Fn::switches, t);
     return 0;
   } catch (...) {

@@ -20,6 +20,7 @@ struct Callback {
   const Model* model = nullptr;
   const RoadTable* road = nullptr;
   const double* p = nullptr;
+  const double* d = nullptr;  // derived parameters of the run (Model::derive)
   Workspace* ws = nullptr;
   int nx = 0, np = 0;
   std::vector<int> plist;

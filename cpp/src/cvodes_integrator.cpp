@@ -30,10 +30,15 @@ namespace {
 class CvodesRun {
  public:
   CvodesRun(const Model& model, const Request& req, Workspace& ws)
-      : model_(model), req_(req), nx_(model.nx()), ns_(static_cast<int>(req.sens_params.size())) {
+      : model_(model),
+        req_(req),
+        nx_(model.nx()),
+        ns_(static_cast<int>(req.sens_params.size())),
+        d_(model.derive(req.p, ws)) {
     cb_.model = &model;
     cb_.road = &req.road;
     cb_.p = req.p.data();
+    cb_.d = d_.data();
     cb_.ws = &ws;
     cb_.nx = nx_;
     cb_.np = model.np();
@@ -64,7 +69,7 @@ class CvodesRun {
 
   // f(t, x, u(t), p) into out at an output time (cb_.u holds u(t)); throws on an error return.
   void eval_at_output(Fn f, double t, const double* x, double* out) {
-    if (model_.eval(f, t, x, cb_.u, req_.p.data(), out, *cb_.ws) != 0) {
+    if (model_.eval(f, t, x, cb_.u, req_.p.data(), d_.data(), out, *cb_.ws) != 0) {
       std::ostringstream msg;
       msg.precision(8);
       msg << "generated function '" << model_.fn(f).name() << "' returned an error at t = " << t
@@ -81,6 +86,7 @@ class CvodesRun {
   const Model& model_;
   const Request& req_;
   const int nx_, ns_;
+  const std::vector<double> d_;  // derived parameters, computed once (Model::derive)
   Callback cb_;
   std::string last_message_;
   std::map<std::string, double> stats_;

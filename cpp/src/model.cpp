@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <unordered_map>
 
 #include "shockheat/builtin_models.hpp"
@@ -53,6 +54,7 @@ std::shared_ptr<const Model> Model::from_lookup(const std::string& identifier,
   const Shape p_shape = GeneratedFunction::input_shape(rhs, lookup, where, 3);
   const Shape y_shape = GeneratedFunction::output_shape(identifier + "_outputs", lookup, where, 0);
   const Shape g_shape = GeneratedFunction::output_shape(identifier + "_switches", lookup, where, 0);
+  const Shape d_shape = GeneratedFunction::output_shape(identifier + "_derived", lookup, where, 0);
 
   auto model = std::make_shared<Model>(Private{});
   model->identifier_ = identifier;
@@ -62,8 +64,10 @@ std::shared_ptr<const Model> Model::from_lookup(const std::string& identifier,
   const int np = model->np_ = size_of(p_shape.rows, "np", who);
   const int ny = model->ny_ = size_of(y_shape.rows, "ny", who);
   const int ng = model->ng_ = size_of(g_shape.rows, "ng", who);
+  const int nd = model->nd_ = size_of(d_shape.rows, "nd", who);
 
-  const std::vector<Shape> in = {{1, 1}, {nx, 1}, {2, 1}, {np, 1}};
+  model->derived_ = GeneratedFunction(identifier + "_derived", lookup, where, {{np, 1}}, {{nd, 1}});
+  const std::vector<Shape> in = {{1, 1}, {nx, 1}, {2, 1}, {np, 1}, {nd, 1}};
   const std::array<Shape, 7> out = {
       Shape{nx, 1}, Shape{nx, nx}, Shape{nx, np}, Shape{ny, 1},
       Shape{ny, nx}, Shape{ny, np}, Shape{ng, 1}};
@@ -161,7 +165,7 @@ std::shared_ptr<const Model> Model::builtin(const std::string& identifier) {
 }
 
 Workspace Model::make_workspace() const {
-  std::size_t a = 0, r = 0, iw = 0, w = 0;
+  std::size_t a = derived_.sz_arg(), r = derived_.sz_res(), iw = derived_.sz_iw(), w = derived_.sz_w();
   for (const auto& f : functions_) {
     a = std::max(a, f.sz_arg());
     r = std::max(r, f.sz_res());
@@ -169,6 +173,16 @@ Workspace Model::make_workspace() const {
     w = std::max(w, f.sz_w());
   }
   return Workspace(a, r, iw, w);
+}
+
+std::vector<double> Model::derive(const std::vector<double>& p, Workspace& ws) const {
+  std::vector<double> d(static_cast<std::size_t>(nd_));
+  const double* arg[1] = {p.data()};
+  double* res[1] = {d.data()};
+  if (derived_(arg, res, ws) != 0)
+    throw SolverError("generated function '" + derived_.name() + "' returned an error",
+                      std::numeric_limits<double>::quiet_NaN(), solver_flag::function_error);
+  return d;
 }
 
 }  // namespace shockheat

@@ -17,6 +17,7 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
   const double t0 = req.t0, t_end = req.t_out.back(), h = req.fixed_step;
   const RoadTable& road = req.road;
   const GeneratedFunction& rhs = model.fn(Fn::rhs);
+  const std::vector<double> d = model.derive(req.p, ws);  // parameter-only terms, once per run
 
   Result res;
   res.nx = nx;
@@ -51,6 +52,7 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
     ws.arg[1] = x;
     ws.arg[2] = u;
     ws.arg[3] = req.p.data();
+    ws.arg[4] = d.data();
     ws.res[0] = out;
     if (rhs.call(ws) != 0) throw failed(rhs, t);
     ++rhs_evals;
@@ -61,7 +63,7 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
     std::copy(x, x + nx, res.x.begin() + k * nx);
     double u[2];
     road.eval(t, u);
-    if (model.eval(Fn::outputs, t, x, u, req.p.data(), res.y.data() + k * ny, ws) != 0)
+    if (model.eval(Fn::outputs, t, x, u, req.p.data(), d.data(), res.y.data() + k * ny, ws) != 0)
       throw failed(model.fn(Fn::outputs), t);
   };
   while (k_out < nt && req.t_out[k_out] <= t0) emit(k_out++, t0, xa);

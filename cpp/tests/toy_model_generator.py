@@ -39,12 +39,15 @@ import casadi as ca
 
 Manifest = dict[str, Any]  # the manifest of cpp/README.md, before the generator adds hash and inputs
 
-FUNCTIONS = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
+STEP_FUNCTIONS = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
 
 
 def _functions(
     m: str, t: ca.SX, x: ca.SX, u: ca.SX, p: ca.SX, xdot: list[ca.SX], y: list[ca.SX], g: list[ca.SX]
 ) -> list[ca.Function]:
+    """``{m}_derived(p) -> d`` and the seven step functions of ``(t, x, u, p, d)``, the
+    parameter-only subexpressions taken out by CasADi's ``extract_parametric`` (as the product's
+    generator does: e.g. ``k / m`` of the oscillator becomes a derived parameter)."""
     f_x = ca.densify(ca.vertcat(*xdot))
     f_y = ca.densify(ca.vertcat(*y))
     f_g = ca.densify(ca.vertcat(*g)) if g else ca.SX(0, 1)
@@ -57,8 +60,14 @@ def _functions(
         "out_jac_p": ca.densify(ca.jacobian(f_y, p)),
         "switches": f_g,
     }
-    names_in = ["t", "x", "u", "p"]
-    return [ca.Function(f"{m}_{f}", [t, x, u, p], [exprs[f]], names_in, [f"{f}_out"]) for f in FUNCTIONS]
+    reduced, symbols, parametric = ca.extract_parametric([exprs[f] for f in STEP_FUNCTIONS], p, {"prefix": "d_"})
+    d = ca.veccat(*symbols) if symbols else ca.SX(0, 1)
+    derived = ca.densify(ca.veccat(*parametric)) if parametric else ca.SX(0, 1)
+    names_in = ["t", "x", "u", "p", "d"]
+    return [ca.Function(f"{m}_derived", [p], [derived], ["p"], ["d"])] + [
+        ca.Function(f"{m}_{f}", [t, x, u, p, d], [ca.densify(e)], names_in, [f"{f}_out"])
+        for f, e in zip(STEP_FUNCTIONS, reduced)
+    ]
 
 
 def toy_oscillator() -> tuple[list[ca.Function], Manifest]:

@@ -27,7 +27,8 @@ class ModelError(RuntimeError):
     """A model library or symbol is missing, or the code does not fulfil the contract."""
 
 class Model:
-    """Seven CasADi-generated functions + manifest; immutable, shareable across threads."""
+    """derived(p) and seven step functions, CasADi-generated, + manifest; immutable, shareable
+    across threads."""
 
     @property
     def name(self) -> str: ...
@@ -46,6 +47,8 @@ class Model:
     @property
     def ng(self) -> int: ...
     @property
+    def nd(self) -> int: ...
+    @property
     def state_names(self) -> list[str]: ...
     @property
     def parameter_names(self) -> list[str]: ...
@@ -61,6 +64,7 @@ class Model:
         u: Sequence[float],
         p: Sequence[float],
     ) -> FloatArray: ...
+    def derived(self, p: Sequence[float]) -> list[float]: ...
 
 class Request(TypedDict, total=False):
     p: ArrayLike  # (np,) parameters, SI, manifest order            required

@@ -1,5 +1,6 @@
-// A model = the seven generated functions of the contract (cpp/README.md), their sizes, the
-// manifest, and whatever keeps the code alive (a dlopen'd library).
+// A model = the generated functions of the contract (cpp/README.md): derived(p) -> d, evaluated
+// once per run, and the seven step functions of (t, x, u, p, d); their sizes, the manifest, and
+// whatever keeps the code alive (a dlopen'd library).
 #pragma once
 
 #include <array>
@@ -21,7 +22,7 @@ class Model {
  public:
   explicit Model(Private) {}
 
-  // Resolves {identifier}_{f} for the seven functions and {identifier}_manifest through
+  // Resolves {identifier}_{f} for the eight functions and {identifier}_manifest through
   // `lookup`, checks the sizes against each other and the manifest. `where` names the source in
   // messages; `keep_alive` owns whatever the symbols live in (may be null for built-ins).
   static std::shared_ptr<const Model> from_lookup(const std::string& identifier,
@@ -52,16 +53,23 @@ class Model {
   int np() const { return np_; }
   int ny() const { return ny_; }
   int ng() const { return ng_; }
+  int nd() const { return nd_; }  // derived parameters (parameter-only subexpressions)
 
   const GeneratedFunction& fn(Fn f) const { return functions_[static_cast<int>(f)]; }
+  const GeneratedFunction& derived_fn() const { return derived_; }
 
-  // Buffers large enough for any of the seven functions.
+  // Buffers large enough for any of the eight functions.
   Workspace make_workspace() const;
 
-  // Evaluates f(t, x, u, p) into out (dense, column-major, sized rows*cols of its output).
-  int eval(Fn f, double t, const double* x, const double* u, const double* p, double* out,
-           Workspace& ws) const {
-    const double* arg[4] = {&t, x, u, p};
+  // The derived parameters d = derived(p) (nd values) of a run. Throws SolverError (flag
+  // "function_error") when the generated code returns an error. Non-finite values are passed on:
+  // a branch of the model that is not taken may hold them, as it did before the extraction.
+  std::vector<double> derive(const std::vector<double>& p, Workspace& ws) const;
+
+  // Evaluates f(t, x, u, p, d) into out (dense, column-major, sized rows*cols of its output).
+  int eval(Fn f, double t, const double* x, const double* u, const double* p, const double* d,
+           double* out, Workspace& ws) const {
+    const double* arg[5] = {&t, x, u, p, d};
     double* res[1] = {out};
     return fn(f)(arg, res, ws);
   }
@@ -69,8 +77,9 @@ class Model {
  private:
   std::string identifier_, source_, manifest_;
   std::vector<std::string> state_names_, parameter_names_, output_names_, switch_names_;
-  int nx_ = 0, np_ = 0, ny_ = 0, ng_ = 0;
+  int nx_ = 0, np_ = 0, ny_ = 0, ng_ = 0, nd_ = 0;
   std::array<GeneratedFunction, 7> functions_;
+  GeneratedFunction derived_;
   std::shared_ptr<void> keep_alive_;
 };
 

@@ -10,8 +10,10 @@ from .c_writer import generate_source, manifest_source, write_sources
 from .cache import c_compiler, cache_directory, compile_model
 from .contract import (
     FUNCTION_NAMES,
+    STEP_FUNCTION_NAMES,
     content_hash,
     contract_functions,
+    full_expressions,
     identifier,
     is_base_structure,
     manifest,
@@ -19,7 +21,7 @@ from .contract import (
 )
 
 __all__ = [
-    "FUNCTION_NAMES", "c_compiler", "cache_directory", "compile_model", "content_hash", "contract_functions",
-    "generate_source", "identifier", "is_base_structure", "manifest", "manifest_json", "manifest_source",
-    "write_sources",
+    "FUNCTION_NAMES", "STEP_FUNCTION_NAMES", "c_compiler", "cache_directory", "compile_model", "content_hash",
+    "contract_functions", "full_expressions", "generate_source", "identifier", "is_base_structure", "manifest",
+    "manifest_json", "manifest_source", "write_sources",
 ]  # fmt: skip

@@ -1,4 +1,4 @@
-"""C source and header of a model: the seven contract functions and the manifest.
+"""C source and header of a model: the eight contract functions and the manifest.
 
 Parameters are run-time inputs of every generated function: changing a value never recompiles.
 """
@@ -43,7 +43,7 @@ def _code_generator(model: QuarterCar, with_header: bool) -> ca.CodeGenerator:
 
 
 def generate_source(model: QuarterCar) -> str:
-    """The model's complete C source: the seven functions and the manifest."""
+    """The model's complete C source: the eight functions and the manifest."""
     source: str = _code_generator(model, with_header=False).dump()
     return source + manifest_source(model)
 

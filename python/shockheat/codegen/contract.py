@@ -2,9 +2,15 @@
 :meth:`~shockheat.model.QuarterCar.symbolic`, and the model's identity: content hash,
 C identifier and manifest.
 
-Every function is of ``(t, x, u, p)`` and returns one dense matrix: ``rhs`` (nx), ``jac_x``
-(nx × nx), ``jac_p`` (nx × np), ``outputs`` (ny), ``out_jac_x`` (ny × nx), ``out_jac_p``
-(ny × np), ``switches`` (ng).
+``derived(p)`` returns the derived parameters ``d`` (nd): every subexpression of the seven
+other functions that depends on the parameters alone (e.g. the static tyre compression δ0, twelve
+Newton steps on p), found by CasADi's ``extract_parametric``. The core evaluates it once per run,
+as AMICI and acados treat fixed parameters. The seven others are of ``(t, x, u, p, d)`` and
+return one dense matrix each: ``rhs`` (nx), ``jac_x`` (nx × nx), ``jac_p`` (nx × np),
+``outputs`` (ny), ``out_jac_x`` (ny × nx), ``out_jac_p`` (ny × np), ``switches`` (ng). The
+Jacobians in p are those of the full expressions in p, taken before the extraction, so their
+parameter-only parts (e.g. dδ0/dp) are derived parameters too and the sensitivities stay the
+total derivatives.
 """
 
 from __future__ import annotations
@@ -21,15 +27,17 @@ from ..model.elements import CubicSpring, CubicTyre, DemicBelingardiDamper
 #: The CasADi version the code is generated with (part of the model's identity).
 CASADI_VERSION: str = getattr(ca, "__version__", "unknown")
 
-#: Names of the generated functions, in the order of the contract.
-FUNCTION_NAMES = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
+#: The functions of ``(t, x, u, p, d)``, in the order of the contract.
+STEP_FUNCTION_NAMES = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
+#: Names of all generated functions: ``derived(p)`` (once per run), then the seven of every step.
+FUNCTION_NAMES = ("derived", *STEP_FUNCTION_NAMES)
 
 
-def contract_functions(model: QuarterCar, prefix: str | None = None) -> dict[str, ca.Function]:
-    """The seven CasADi functions of the contract, named ``{prefix}_{f}`` (default: plain ``f``)."""
+def full_expressions(model: QuarterCar) -> dict[str, ca.SX]:
+    """The seven step functions' expressions in ``(t, x, u, p)``, before the derived parameters
+    are taken out (the reference the generated code must equal)."""
     s = model.symbolic()
-    args, arg_names = [s.t, s.x, s.u, s.p], ["t", "x", "u", "p"]
-    exprs = {
+    return {
         "rhs": s.rhs,
         "jac_x": ca.jacobian(s.rhs, s.x),
         "jac_p": ca.jacobian(s.rhs, s.p),
@@ -38,10 +46,32 @@ def contract_functions(model: QuarterCar, prefix: str | None = None) -> dict[str
         "out_jac_p": ca.jacobian(s.y, s.p),
         "switches": s.g,
     }
-    out = {}
-    for name in FUNCTION_NAMES:
-        full = f"{prefix}_{name}" if prefix else name
-        out[name] = ca.Function(full, args, [ca.densify(exprs[name])], arg_names, [name])
+
+
+def contract_functions(model: QuarterCar, prefix: str | None = None) -> dict[str, ca.Function]:
+    """The eight CasADi functions of the contract, named ``{prefix}_{f}`` (default: plain ``f``):
+    ``derived(p) -> d`` and the seven of ``(t, x, u, p, d)``."""
+    cached: dict[str, ca.Function] | None = getattr(model, "_contract_functions", {}).get(prefix)
+    if cached is not None:
+        return cached
+    s = model.symbolic()
+    full = full_expressions(model)
+    reduced, symbols, parametric = ca.extract_parametric(
+        [ca.densify(full[name]) for name in STEP_FUNCTION_NAMES], s.p, {"prefix": "d_"}
+    )
+    d = ca.veccat(*symbols) if symbols else ca.SX(0, 1)
+    derived = ca.veccat(*parametric) if parametric else ca.SX(0, 1)
+
+    def named(name: str) -> str:
+        return f"{prefix}_{name}" if prefix else name
+
+    out = {"derived": ca.Function(named("derived"), [s.p], [ca.densify(derived)], ["p"], ["d"])}
+    args, arg_names = [s.t, s.x, s.u, s.p, d], ["t", "x", "u", "p", "d"]
+    for name, expr in zip(STEP_FUNCTION_NAMES, reduced):
+        out[name] = ca.Function(named(name), args, [ca.densify(expr)], arg_names, [name])
+    memo = getattr(model, "_contract_functions", {})
+    memo[prefix] = out
+    model._contract_functions = memo  # type: ignore[attr-defined]  # memo on the immutable model
     return out
 
 
@@ -89,6 +119,7 @@ def manifest(model: QuarterCar) -> dict[str, Any]:
         "parameters": [q.as_dict() for q in model.parameters],
         "outputs": [q.as_dict() for q in model.outputs],
         "switches": [],
+        "derived": int(contract_functions(model)["derived"].size1_out(0)),
     }
 
 

@@ -47,12 +47,13 @@ def export_c(model: QuarterCar, directory: str | Path, p: Sequence[float] | None
         raise ValueError(f"p must hold {len(model.parameters)} finite values (the model's parameters)")
     c_file, h_file = write_sources(model, directory)
     m = identifier(model)
-    rhs = contract_functions(model, m)["rhs"]
+    functions = contract_functions(model, m)
+    rhs, derived = functions["rhs"], functions["derived"]
     fields = {
-        "M": m, "NX": str(len(model.states)), "NP": str(len(values)),
+        "M": m, "NX": str(len(model.states)), "NP": str(len(values)), "ND": str(derived.size1_out(0)),
         "P": _c_list(values), "X0": _c_list(model.rest_point(values)),
-        "SZ_ARG": str(max(rhs.sz_arg(), 4)), "SZ_RES": str(max(rhs.sz_res(), 1)),
-        "SZ_IW": str(max(rhs.sz_iw(), 1)), "SZ_W": str(max(rhs.sz_w(), 1)),
+        "SZ_ARG": str(max(rhs.sz_arg(), derived.sz_arg(), 5)), "SZ_RES": str(max(rhs.sz_res(), derived.sz_res(), 1)),
+        "SZ_IW": str(max(rhs.sz_iw(), derived.sz_iw(), 1)), "SZ_W": str(max(rhs.sz_w(), derived.sz_w(), 1)),
         "I_A": str(model.state_names.index("A")), "I_Z2": str(model.state_names.index("z2")),
         "DESCRIPTION": repr(model),
         "STATES": ", ".join(q.label for q in model.states),

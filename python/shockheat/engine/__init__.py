@@ -7,10 +7,19 @@ the package imports without the compiled core.
 
 from typing import Any
 
-from .models import core_module, load_core_model
+from .models import core_module, load_core_model, shared_model
 from .request import METHODS, CoreRequest, run
 
-__all__ = ["METHODS", "CoreRequest", "ModelError", "SolverError", "core_module", "load_core_model", "run"]
+__all__ = [
+    "METHODS",
+    "CoreRequest",
+    "ModelError",
+    "SolverError",
+    "core_module",
+    "load_core_model",
+    "run",
+    "shared_model",
+]
 
 
 def __getattr__(name: str) -> Any:

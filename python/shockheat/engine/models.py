@@ -9,6 +9,8 @@ from __future__ import annotations
 import json
 import threading
 import warnings
+from collections import OrderedDict
+from collections.abc import Hashable
 from types import ModuleType
 from typing import Any
 
@@ -17,6 +19,43 @@ from ..model import QuarterCar
 
 _models: dict[str, Any] = {}
 _models_lock = threading.Lock()
+
+#: How many model structures :func:`shared_model` keeps (least recently used dropped first).
+SHARED_MODELS = 64
+_shared: OrderedDict[Hashable, QuarterCar] = OrderedDict()
+
+
+def _part_key(part: object) -> Hashable:
+    """What identifies an element's or effect's equations: its type, ``key()`` and attributes;
+    an instance whose attributes are not hashable is identified by itself."""
+    attributes = vars(part) if hasattr(part, "__dict__") else {}
+    try:
+        state = tuple(sorted(attributes.items()))
+        hash(state)
+    except TypeError:
+        return (type(part), "instance", id(part))
+    return (type(part), part.key(), state)  # type: ignore[attr-defined]  # Element and Effect have key()
+
+
+def shared_model(model: QuarterCar) -> QuarterCar:
+    """The process's one :class:`QuarterCar` of ``model``'s structure (the first such model
+    asked for), so its equations, content hash, rest-point functions and compiled handle are built
+    once however many scenarios ask for the same vehicle.
+
+    Two models share a structure when their elements and effects are of the same types with the
+    same ``key()`` and attributes; an element or effect with unhashable attributes shares only
+    with itself. The cache keeps the :data:`SHARED_MODELS` most recently used structures.
+    """
+    key = tuple(_part_key(part) for part in (*model.elements, *model.effects))
+    with _models_lock:
+        shared = _shared.get(key)
+        if shared is None:
+            _shared[key] = shared = model
+            while len(_shared) > SHARED_MODELS:
+                _shared.popitem(last=False)
+        else:
+            _shared.move_to_end(key)
+        return shared
 
 
 def core_module() -> ModuleType:

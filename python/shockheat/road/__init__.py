@@ -14,7 +14,9 @@ Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)
 - :mod:`~shockheat.road.time_defined`: :class:`TimeDefinedRoad` (one zr(t) at every speed);
 - :mod:`~shockheat.road.envelope`: :class:`EnvelopedRoad`, :func:`enveloped` (tyre contact patch);
 - :mod:`~shockheat.road.names`: :func:`parse_road_name`, the one road-name grammar of the
-  command line and the reproduction study.
+  command line and the reproduction study;
+- :mod:`~shockheat.road.table_cache`: :func:`cached_time_table`, each road's table built once
+  per drive.
 """
 
 from .base import FlatRoad, Road, RoadTable
@@ -25,6 +27,7 @@ from .iso8608 import ISO8608_CLASSES, ISO8608_N0, ISO8608_N_MAX, ISO8608_N_MIN, 
 from .measured import MeasuredProfile
 from .names import RoadName, parse_road_name, road_from_name
 from .periodic import PeriodicHarmonicRoad
+from .table_cache import cached_time_table, clear_table_cache
 from .time_defined import TimeDefinedRoad
 
 __all__ = [
@@ -42,6 +45,8 @@ __all__ = [
     "RoadName",
     "RoadTable",
     "TimeDefinedRoad",
+    "cached_time_table",
+    "clear_table_cache",
     "enveloped",
     "iso8608_gd0",
     "iso8608_psd",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -9,11 +10,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine import METHODS
+from ..engine import METHODS, shared_model
 from ..errors import ParameterError
 from ..model import Effect, QuarterCar, effect_by_name
 from ..parameters import ParameterSet, load_parameter_set
-from ..road import Road, RoadTable, polyharmonic_good_asphalt
+from ..road import Road, RoadTable, cached_time_table, polyharmonic_good_asphalt
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
 #: against a mistyped step that would run for hours or exhaust memory).
@@ -88,7 +89,7 @@ class Scenario:
             effect = effect_by_name(e) if isinstance(e, str) else e
             if effect.name not in pset.effects:  # a set's effect named again is the same effect
                 effects.append(effect)
-        return QuarterCar(pset.tyre_reference, pset.damper_shape, effects)
+        return shared_model(QuarterCar(pset.tyre_reference, pset.damper_shape, effects))
 
     def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
         """Model parameter values [SI]: the effects' defaults, the set's values (base and
@@ -114,12 +115,19 @@ class Scenario:
         return np.array([values[n] for n in model.parameter_names], dtype=float)
 
     def road_table(self) -> RoadTable:
-        road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)
-        return road.time_table(self.speed, self.duration, dt=self.road_step)
+        """The road under the tyre over the drive, built once per road and grid (read-only arrays)."""
+        road = self.road if self.road is not None else _default_road()
+        return cached_time_table(road, self.speed, self.duration, dt=self.road_step)
 
     def output_times(self) -> np.ndarray:
         n = int(math.floor(self.duration / self.output_step + 1e-9))
         return np.arange(n + 1) * self.output_step
+
+
+@functools.cache
+def _default_road() -> Road:
+    """The road of a scenario that names none: one object, so its table is cached."""
+    return polyharmonic_good_asphalt(seed=0)
 
 
 def _positive(what: str, value: float) -> None:

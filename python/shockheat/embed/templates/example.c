@@ -10,13 +10,14 @@
 #define NP @NP@
 static const double P[NP] = {@P@};     /* parameters, SI, manifest order */
 static const double X0[NX] = {@X0@};   /* rest state */
+static double D[@ND@ + 1];             /* derived parameters D = derived(P), computed once in main */
 
 static casadi_real work_w[@SZ_W@];
 static casadi_int work_iw[@SZ_IW@];
 
 static void rhs(double t, const double* x, double a, double w, double* xdot) {
   double u[2] = {a * sin(w * t), a * w * cos(w * t)};
-  const casadi_real* arg[@SZ_ARG@] = {&t, x, u, P};
+  const casadi_real* arg[@SZ_ARG@] = {&t, x, u, P, D};
   casadi_real* res[@SZ_RES@] = {xdot};
   if (@M@_rhs(arg, res, work_iw, work_w, 0) != 0) { fprintf(stderr, "rhs failed\n"); exit(1); }
 }
@@ -26,6 +27,9 @@ int main(int argc, char** argv) {
   double T = argc > 3 ? atof(argv[3]) : 10.0, h = argc > 4 ? atof(argv[4]) : 1e-3;
   double w = 2 * M_PI * f, x[NX], k1[NX], k2[NX], k3[NX], k4[NX], y[NX];
   long n = lround(T / h);
+  const casadi_real* darg[@SZ_ARG@] = {P};
+  casadi_real* dres[@SZ_RES@] = {D};
+  if (@M@_derived(darg, dres, work_iw, work_w, 0) != 0) { fprintf(stderr, "derived failed\n"); exit(1); }
   for (int j = 0; j < NX; ++j) x[j] = X0[j];
   for (long i = 0; i < n; ++i) {
     double t = i * h;
