@@ -52,6 +52,9 @@ INPUTS: tuple[Quantity, ...] = (
     Quantity("zr_dot", "m/s", "road vertical velocity under the tyre"),
 )
 
+#: How many rest points a model remembers (:meth:`QuarterCar.rest_point`).
+_REMEMBERED_REST_POINTS = 8
+
 _BASE_OUTPUT_UNITS = {
     "z1": "m", "z2": "m", "v1": "m/s", "v2": "m/s", "a1": "m/s^2", "a2": "m/s^2",
     "dz": "m", "dv": "m/s", "zr": "m", "zr_dot": "m/s", "D": "m",
@@ -242,10 +245,25 @@ class QuarterCar:
 
     def rest_point(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
         """Rest state x0(p) on a flat road [SI]: positions where the accelerations vanish
-        (Newton from 0), velocities and quadratures 0, effect states at their initial expression."""
-        rest = self._rest_point
-        q = rest.solve(np.asarray(p, dtype=float), tol, max_iterations)
-        return np.asarray(rest.state(q, p), dtype=float).ravel()
+        (Newton from 0), velocities and quadratures 0, effect states at their initial expression.
+
+        The last few rest points are remembered by ``(p, tol, max_iterations)``: a run repeated
+        with the same parameters does not solve again (a fresh copy is returned each time)."""
+        p = np.asarray(p, dtype=float)
+        key = (p.tobytes(), float(tol), int(max_iterations))
+        x0 = self._rest_points.get(key)
+        if x0 is None:
+            rest = self._rest_point
+            q = rest.solve(p, tol, max_iterations)
+            x0 = np.asarray(rest.state(q, p), dtype=float).ravel()
+            if len(self._rest_points) >= _REMEMBERED_REST_POINTS:
+                self._rest_points.pop(next(iter(self._rest_points)))
+            self._rest_points[key] = x0
+        return x0.copy()
+
+    @cached_property
+    def _rest_points(self) -> dict[tuple[bytes, float, int], np.ndarray]:
+        return {}
 
     def rest_point_sensitivity(self, p: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
         """``dx0/dp`` (nx × np) at the rest point ``x0`` of ``p`` (computed when not given), by the

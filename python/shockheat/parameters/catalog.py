@@ -11,6 +11,7 @@ An installed package offers parameter sets through the entry-point group
 from __future__ import annotations
 
 import difflib
+import functools
 from collections.abc import Callable
 from importlib import metadata, resources
 from importlib.resources.abc import Traversable
@@ -23,7 +24,9 @@ from .parameter_set import ParameterSet
 ENTRY_POINT_GROUP = "shockheat.parameter_sets"
 
 
+@functools.cache
 def _shipped() -> dict[str, Traversable]:
+    """The sets shipped in the package's ``sets/`` folder, by name (listed once per process)."""
     folder = resources.files(__package__) / "sets"
     return {p.name[: -len(".toml")]: p for p in folder.iterdir() if p.name.endswith(".toml")}
 
@@ -53,6 +56,23 @@ def _from_entry_point(entry: metadata.EntryPoint) -> ParameterSet:
     )  # fmt: skip
 
 
+#: Parameter files read so far, by (resolved path, modification time [ns], size [bytes]): a file
+#: is parsed again only when it changes. Sets are immutable, so one object serves every caller.
+_read_files: dict[tuple[str, int, int], ParameterSet] = {}
+
+
+def _read_file(path: Path) -> ParameterSet:
+    try:
+        stat = path.stat()
+        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        return ParameterSet.from_file(path)  # says what is wrong with the path
+    cached = _read_files.get(key)
+    if cached is None:
+        cached = _read_files[key] = ParameterSet.from_file(path)
+    return cached
+
+
 def load_parameter_set(name_or_path: str | Path | ParameterSet) -> ParameterSet:
     """A parameter set by name (shipped, e.g. ``"zastava1100-paper"``, or from an installed
     package's entry point) or a TOML file by path."""
@@ -62,13 +82,13 @@ def load_parameter_set(name_or_path: str | Path | ParameterSet) -> ParameterSet:
     key = str(name_or_path)
     if key in shipped:
         with resources.as_file(shipped[key]) as path:
-            return ParameterSet.from_file(path)
+            return _read_file(path)
     installed = _entry_points()
     if key in installed:
         return _from_entry_point(installed[key])
     path = Path(key)
     if path.suffix == ".toml" or path.exists():
-        return ParameterSet.from_file(path)
+        return _read_file(path)
     known = available_parameter_sets()
     nearest = difflib.get_close_matches(key, known, n=1)
     hint = f" (did you mean {nearest[0]!r}?)" if nearest else ""

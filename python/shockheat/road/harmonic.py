@@ -182,29 +182,40 @@ class HarmonicRoad(Road):
         return out.reshape(x_arr.shape)
 
     def sample(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
-        """Elevation [m] and slope [-] on x_j = x0 + j*dx, by exact phase rotation.
+        """Elevation [m] and slope [-] on x_j = x0 + j*dx, as one matrix product.
 
-        In blocks of B points starting at x_b, with E[j, k] = exp(i 2 pi n_k j dx) tabulated once
-        and c_k = a_k exp(i (2 pi n_k x_b + phi_k)):  z = Im(E c),  dz/dx = Re(E (2 pi n c)).
-        Every factor is evaluated directly (no recurrence), so no round-off accumulates, and
-        the work is one complex matrix-vector product per block instead of N*K sines.
+        With j = a*B + b (blocks of B points starting at X_a = x0 + a*B*dx), theta_ak =
+        2 pi n_k X_a + phi_k and beta_bk = 2 pi n_k b dx, the angle sum gives
+
+            z[a, b]     = sum_k a_k (sin theta_ak cos beta_bk + cos theta_ak sin beta_bk),
+            dz/dx[a, b] = sum_k omega_k a_k (cos theta_ak cos beta_bk - sin theta_ak sin beta_bk),
+
+        a product of an (A x 2K) and a (2K x B) matrix (B about sqrt(N), at most 1024): the N*K work runs in BLAS at full speed
+        rather than as N*K sines (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about a
+        second). Every sine and cosine is evaluated directly (no recurrence), so no round-off
+        accumulates along the road.
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
             raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")
         n_points = int(n_points)
         omega = 2.0 * np.pi * self.spatial_frequencies
-        block = max(1, min(n_points, (_CHUNK_ELEMENTS // 2) // max(1, omega.size)))
-        rot = np.exp(1j * np.multiply.outer(dx * np.arange(block), omega))  # (block, K)
-        z = np.empty(n_points)
-        dz = np.empty(n_points)
-        for start in range(0, n_points, block):
-            m = min(block, n_points - start)
-            xb = x0 + dx * start
-            c = self.amplitudes * np.exp(1j * (omega * xb + self.phases))
-            prod = rot[:m] @ np.stack([c, omega * c], axis=1)  # (m, 2)
-            z[start : start + m] = prod[:, 0].imag
-            dz[start : start + m] = prod[:, 1].real
-        return z, dz
+        block = min(n_points, 1024, max(64, math.isqrt(n_points)))  # A ~ B: fewest sines and cosines
+        beta = np.multiply.outer(dx * np.arange(block), omega).T  # (K, B)
+        basis = np.concatenate([np.cos(beta), np.sin(beta)])  # (2K, B)
+        n_blocks = -(-n_points // block)
+        rows = max(1, _CHUNK_ELEMENTS // (4 * omega.size))  # blocks per product (bounded memory)
+        z = np.empty(n_blocks * block)
+        dz = np.empty(n_blocks * block)
+        for first in range(0, n_blocks, rows):
+            starts = x0 + dx * block * np.arange(first, min(first + rows, n_blocks))
+            theta = np.multiply.outer(starts, omega) + self.phases  # (A, K)
+            a_sin, a_cos = self.amplitudes * np.sin(theta), self.amplitudes * np.cos(theta)
+            coefficients = np.block([[a_sin, a_cos], [omega * a_cos, -omega * a_sin]])  # (2A, 2K)
+            product = coefficients @ basis  # (2A, B)
+            span = slice(first * block, (first + starts.size) * block)
+            z[span] = product[: starts.size].ravel()
+            dz[span] = product[starts.size :].ravel()
+        return z[:n_points], dz[:n_points]
 
     def elevation(self, x: ArrayLike) -> FloatArray:
         """z(x) = sum_k a_k sin(2 pi n_k x + phi_k) [m]."""
