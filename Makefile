@@ -25,6 +25,7 @@ test: install
 
 bench: install
 	$(PY) benchmarks/bench_core.py
+	$(PY) benchmarks/bench_user.py
 
 # SUNDIALS (CVODES) and Eigen headers, from Debian, only when they are missing (the packages
 # are heavy: MPI and PETSc come along).

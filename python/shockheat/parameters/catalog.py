@@ -56,15 +56,15 @@ def _from_entry_point(entry: metadata.EntryPoint) -> ParameterSet:
     )  # fmt: skip
 
 
-#: Parameter files read so far, by (resolved path, modification time [ns], size [bytes]): a file
-#: is parsed again only when it changes. Sets are immutable, so one object serves every caller.
-_read_files: dict[tuple[str, int, int], ParameterSet] = {}
+#: Parameter files read so far, by (path, device, inode, modification time [ns], size [bytes]): a
+#: file is parsed again only when it changes. Sets are immutable, so one object serves every caller.
+_read_files: dict[tuple[str, int, int, int, int], ParameterSet] = {}
 
 
 def _read_file(path: Path) -> ParameterSet:
     try:
         stat = path.stat()
-        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        key = (str(path), stat.st_dev, stat.st_ino, stat.st_mtime_ns, stat.st_size)
     except OSError:
         return ParameterSet.from_file(path)  # says what is wrong with the path
     cached = _read_files.get(key)
