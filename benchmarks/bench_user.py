@@ -89,6 +89,7 @@ def long_drive(method: str, duration: float) -> dict[str, float]:
         result = simulate(scenario)
         figures[run] = time.perf_counter() - start
         figures[f"{run}_core"] = float(result.stats["wall_time_s"])
+        figures["steps"] = float(result.stats["steps"])
     figures["T_rise_K"] = float(result["T_sh"][-1] - result["T_sh"][0])
     return figures
 
@@ -125,6 +126,8 @@ def main(argv: list[str] | None = None) -> int:
               f"(core {f['warm_core']:.2f} s, end to end / core = {f['warm'] / f['warm_core']:.2f})   "
               f"T_sh rise {f['T_rise_K']:.2f} K;  cold {verdict(f['cold'] / scale, target)}, "
               f"warm {verdict(f['warm'] / scale, target)}")  # fmt: skip
+        print(f"   {'':<7} {f['steps'] / duration:,.0f} steps per simulated second, "
+              f"{1e6 * f['warm_core'] / f['steps']:.2f} us of core per step")  # fmt: skip
     if quick:
         print("\n(--quick: figures of a tenth of the work, scaled up for the verdicts; rerun without it)")
     return 0
