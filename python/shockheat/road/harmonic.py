@@ -17,6 +17,9 @@ __all__ = ["HarmonicRoad", "polyharmonic_good_asphalt"]
 #: Points x harmonics evaluated at once by :class:`HarmonicRoad` (bounds temporary memory to
 #: about 8 MB per work array).
 _CHUNK_ELEMENTS = 1 << 20
+#: Up to this many points x harmonics, :meth:`HarmonicRoad.sample` rotates phases block by block
+#: (a 10.24 s table of 400 harmonics at 1 ms is 4.1e6); beyond, one BLAS product is faster.
+_DIRECT_ELEMENTS = 1 << 24
 
 
 class HarmonicRoad(Road):
@@ -182,22 +185,45 @@ class HarmonicRoad(Road):
         return out.reshape(x_arr.shape)
 
     def sample(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
-        """Elevation [m] and slope [-] on x_j = x0 + j*dx, as one matrix product.
+        """Elevation [m] and slope [-] on x_j = x0 + j*dx, by exact phase rotation in blocks.
 
-        With j = a*B + b (blocks of B points starting at X_a = x0 + a*B*dx), theta_ak =
-        2 pi n_k X_a + phi_k and beta_bk = 2 pi n_k b dx, the angle sum gives
-
-            z[a, b]     = sum_k a_k (sin theta_ak cos beta_bk + cos theta_ak sin beta_bk),
-            dz/dx[a, b] = sum_k omega_k a_k (cos theta_ak cos beta_bk - sin theta_ak sin beta_bk),
-
-        a product of an (A x 2K) and a (2K x B) matrix (B about sqrt(N), at most 1024): the N*K work runs in BLAS at full speed
-        rather than as N*K sines (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about a
-        second). Every sine and cosine is evaluated directly (no recurrence), so no round-off
-        accumulates along the road.
+        In blocks of B points starting at X_a = x0 + a*B*dx, with omega_k = 2 pi n_k,
+        theta_ak = omega_k X_a + phi_k and beta_bk = omega_k b dx, z[a, b] = sum_k a_k
+        sin(theta_ak + beta_bk) and dz/dx[a, b] = sum_k omega_k a_k cos(theta_ak + beta_bk).
+        Every sine and cosine is evaluated directly (no recurrence), so no round-off accumulates
+        along the road. Up to :data:`_DIRECT_ELEMENTS` points x harmonics, one complex
+        matrix-vector product per block (the values of earlier versions, bit for bit); beyond,
+        the angle sum turns the whole table into one real product of an (A x 2K) and a (2K x B)
+        matrix, which BLAS runs at full speed (an hour's table at 1 ms, 3.6e6 points x 400
+        harmonics, in about a second instead of half a minute).
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
             raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")
         n_points = int(n_points)
+        if n_points * self.spatial_frequencies.size <= _DIRECT_ELEMENTS:
+            return self._sample_by_rotation(x0, dx, n_points)
+        return self._sample_by_product(x0, dx, n_points)
+
+    def _sample_by_rotation(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
+        # E[b, k] = exp(i beta_bk) once, c_k = a_k exp(i theta_ak) per block: z = Im(E c),
+        # dz/dx = Re(E (omega c)).
+        omega = 2.0 * np.pi * self.spatial_frequencies
+        block = max(1, min(n_points, (_CHUNK_ELEMENTS // 2) // max(1, omega.size)))
+        rot = np.exp(1j * np.multiply.outer(dx * np.arange(block), omega))  # (block, K)
+        z = np.empty(n_points)
+        dz = np.empty(n_points)
+        for start in range(0, n_points, block):
+            m = min(block, n_points - start)
+            xb = x0 + dx * start
+            c = self.amplitudes * np.exp(1j * (omega * xb + self.phases))
+            prod = rot[:m] @ np.stack([c, omega * c], axis=1)  # (m, 2)
+            z[start : start + m] = prod[:, 0].imag
+            dz[start : start + m] = prod[:, 1].real
+        return z, dz
+
+    def _sample_by_product(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
+        # z = [a sin(theta), a cos(theta)] @ [cos(beta); sin(beta)],
+        # dz/dx = [omega a cos(theta), -omega a sin(theta)] @ [cos(beta); sin(beta)].
         omega = 2.0 * np.pi * self.spatial_frequencies
         block = min(n_points, 1024, max(64, math.isqrt(n_points)))  # A ~ B: fewest sines and cosines
         beta = np.multiply.outer(dx * np.arange(block), omega).T  # (K, B)
