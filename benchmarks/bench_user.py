@@ -110,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"   {what:<34}{wall * 1e3:>10.2f}{core * 1e3:>10.2f}{overhead * 1e3:>15.2f}{least * 1e3:>7.2f}  "
                   f"{judged}")  # fmt: skip
             if not vary:
-                print(f"   {'':<34}call / core = {wall / core:.2f}")
+                print(f"   {'':<34}(core + overhead) / core = {(core + overhead) / core:.2f}")
 
     rows = int(1_000_000 * scale)
     t_read, t_loadtxt = reader(rows)
