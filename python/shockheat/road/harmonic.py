@@ -195,7 +195,7 @@ class HarmonicRoad(Road):
         matrix-vector product per block (the values of earlier versions, bit for bit); beyond,
         the angle sum turns the whole table into one real product of an (A x 2K) and a (2K x B)
         matrix, which BLAS runs at full speed (an hour's table at 1 ms, 3.6e6 points x 400
-        harmonics, in about a second instead of half a minute).
+        harmonics, in 1-2 s on a 2-core machine, 30 times faster than the rotation).
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
             raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")
