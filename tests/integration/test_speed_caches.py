@@ -81,12 +81,12 @@ def test_scenarios_of_one_structure_share_one_model():
 
     class Configured(DamperTemperature):
         def __init__(self, table):
-            self.table = table  # unhashable: shares only with itself
+            self.table = table  # unhashable: never shared (an id() is reused once an object is collected)
 
-    one, other = Configured([1.0]), Configured([1.0])
-    model = shared_model(QuarterCar(effects=(one,)))
-    assert shared_model(QuarterCar(effects=(one,))) is model
-    assert shared_model(QuarterCar(effects=(other,))) is not model
+    one = Configured([1.0])
+    first = QuarterCar(effects=(one,))
+    assert shared_model(first) is first
+    assert shared_model(QuarterCar(effects=(one,))) is not first
 
 
 def test_a_remembered_rest_point_is_a_copy_and_follows_p():
