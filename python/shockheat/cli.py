@@ -1,13 +1,20 @@
-"""Command line: ``shockheat simulate``, ``shockheat reproduce-paper``, ``shockheat demo`` and listings."""
+"""Command line: ``shockheat simulate``, ``shockheat reproduce-paper``, ``shockheat demo`` and listings.
+
+Every command that writes checks its output paths before any work starts
+(:mod:`shockheat.io.output`); a user's mistake ends in one line ``shockheat: error: ...`` and
+exit status 2, Ctrl-C in ``shockheat: interrupted`` and status 130, with no partial file left
+(:func:`shockheat.cli_options.report_user_errors`).
+"""
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from .cli_options import DefaultsHelpFormatter, nonnegative_int, positive_float, positive_int, report_user_errors
+from .io.output import check_output_directory, check_output_file
 from .road.names import ROAD_NAMES_HELP, road_from_name
 
 if TYPE_CHECKING:
@@ -15,25 +22,33 @@ if TYPE_CHECKING:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .io.measurement import sidecar_path
     from .simulation import Scenario, simulate
 
+    if args.out:
+        check_output_file(args.out, "--out", suffixes=(".csv",), what="measurement CSV")
+        check_output_file(sidecar_path(args.out), "--out (its sidecar)")
+    if args.plot:
+        check_output_file(args.plot, "--plot", suffixes=(".png", ".pdf", ".svg"), what="figure")
     road_step = Scenario.road_step  # the core's road-table step [s] (the Scenario default)
     road = road_from_name(args.road, speed=args.speed, duration=args.duration, road_step=road_step, seed=args.seed)
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
+        label=f"road {args.road} (seed {args.seed})",
     )  # fmt: skip
     start = time.perf_counter()
     result = simulate(scenario)
     elapsed = time.perf_counter() - start
     if args.out:
-        result.to_csv(args.out)
+        result.to_csv(args.out, metadata={"road_name": args.road, "road_seed": args.seed})
         print(f"wrote {args.out} ({len(result.t)} samples, {len(result.channels)} channels)")
     if args.plot:
         from .plots import plot_channels
 
         mm = (1e3, "mm")
-        plot_channels([result], ["zr", "z1", "z2", "F_sh", "P"], args.plot, title=f"{args.vehicle}, {args.speed:g} m/s",
+        plot_channels([result], ["zr", "z1", "z2", "F_sh", "P"], args.plot,
+                      title=f"{args.vehicle}, {args.speed:g} m/s, {args.mileage:,.0f} km, road {args.road}",
                       scale={"zr": mm, "z1": mm, "z2": mm})  # fmt: skip
         print(f"wrote {args.plot}")
     print(f"mean heat flux Psr = {result.mean_heat_flux:.3f} W  (sigma_dz = {result.sigma_dz * 1e3:.3f} mm, "
@@ -46,22 +61,36 @@ def _cmd_export_c(args: argparse.Namespace) -> int:
     from .embed import export_c
     from .simulation import Scenario
 
+    check_output_directory(args.out, "--out")
     scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect))
     model = scenario.model()
-    files = export_c(model, Path(args.out), [float(v) for v in scenario.parameter_vector(model)])
-    print(f"exported {identifier(model)} to {args.out}: " + ", ".join(p.name for p in files.values()))
+    p = [float(v) for v in scenario.parameter_vector(model)]
+    notes = []
+    if scenario.parameter_set().sigma_dz == "iterate":
+        sigma = p[model.parameter_names.index("sigma_dz")]
+        notes.append(
+            f"sigma_dz = {sigma:g} m is embedded as a fixed value: the parameter set {scenario.parameter_set().name} "
+            "says 'iterate' (the standard deviation of the deflection dz, found by iterating simulations), "
+            "which the example program does not do; edit P[] for the drive you run."
+        )
+    files = export_c(model, Path(args.out), p, notes=notes)
+    print(f"exported {identifier(model)} to {args.out}: " + ", ".join(path.name for path in files.values()))
+    for note in notes:
+        print(f"note: {note}")
     return 0
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
+    check_output_directory(args.out, "--out", subfolders=("figures", "tables"))
     run_demo(Path(args.out))
     return 0
 
 
 def study_config_from_args(args: argparse.Namespace) -> StudyConfig:
     """The :class:`~shockheat.reproduction.StudyConfig` of ``reproduce-paper``'s options."""
+    from .errors import InputError
     from .reproduction import StudyConfig
 
     changes = {}
@@ -74,20 +103,27 @@ def study_config_from_args(args: argparse.Namespace) -> StudyConfig:
     if args.readings is not None:
         changes["readings"] = tuple(r for r in args.readings.split(",") if r)
     config = StudyConfig.quick(**changes) if args.quick else StudyConfig(**changes)
-    config.validate()
+    try:
+        config.validate()
+    except InputError as err:
+        option = f"--{err.key.replace('_', '-')}" if err.key else None
+        raise InputError(err.reason, source=option, key=err.key) from None
     return config
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from .reproduction import run_study
 
-    run_study(study_config_from_args(args), Path(args.out))
+    config = study_config_from_args(args)  # every option checked before anything runs
+    check_output_directory(args.out, "--out", subfolders=("figures", "tables"))
+    run_study(config, Path(args.out))
     return 0
 
 
 def _cmd_optimize(args: argparse.Namespace) -> int:
     from .optimize.command import run
 
+    check_output_file(args.out, "--out", suffixes=(".toml",), what="parameter set")
     return run(args)
 
 
@@ -104,75 +140,89 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="shockheat", description="Thermal load of shock absorbers.")
-    sub = parser.add_subparsers(dest="command", required=True)
+def _effect_names() -> str:
+    from .model import registered_effects
 
-    sim = sub.add_parser("simulate", help="simulate one drive, write a measurement-format CSV")
+    return ", ".join(registered_effects())
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="shockheat", description="Thermal load of shock absorbers.", formatter_class=DefaultsHelpFormatter
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    effect_help = f"add an effect by name (repeatable): {_effect_names()}"
+
+    def add_command(name: str, help: str) -> argparse.ArgumentParser:
+        command: argparse.ArgumentParser = sub.add_parser(
+            name, help=help, description=help, formatter_class=DefaultsHelpFormatter
+        )
+        return command
+
+    sim = add_command("simulate", "simulate one drive, write a measurement-format CSV")
     sim.add_argument("--vehicle", default="zastava1100-paper", help="parameter-set name or TOML path")
-    sim.add_argument("--speed", type=float, default=10.0, help="vehicle speed [m/s]")
+    sim.add_argument("--speed", type=positive_float, default=10.0, help="vehicle speed [m/s]")
     sim.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
     sim.add_argument("--road", default="good-asphalt", help=f"road name: {ROAD_NAMES_HELP}")
-    sim.add_argument("--seed", type=int, default=0, help="seed of the road's random phases")
-    sim.add_argument("--duration", type=float, default=10.24, help="simulated time [s]")
-    sim.add_argument("--dt", type=float, default=0.01, help="output step [s]")
-    sim.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
+    sim.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the road's random phases")
+    sim.add_argument("--duration", type=positive_float, default=10.24, help="simulated time [s]")
+    sim.add_argument("--dt", type=positive_float, default=0.01, help="output step [s]")
+    sim.add_argument("--effect", action="append", default=[], help=effect_help)
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
-    sim.add_argument("--out", help="CSV file to write (with a JSON sidecar)")
+    sim.add_argument("--out", help="CSV file to write (with a JSON sidecar beside it, same name)")
     sim.add_argument("--plot", help="PNG file to write: road, wheel, body, damper force, heat flux against time")
     sim.set_defaults(func=_cmd_simulate)
 
-    demo = sub.add_parser("demo", help="the main job: the paper reproduction study (as reproduce-paper)")
+    demo = add_command("demo", "the main job: the paper reproduction study (as reproduce-paper)")
     demo.add_argument("--out", default="out/paper_reproduction", help="output folder")
     demo.set_defaults(func=_cmd_demo)
 
-    exp = sub.add_parser("export-c", help="write the model as standalone C with an example program")
+    exp = add_command("export-c", "write the model as standalone C with an example program")
     exp.add_argument("--out", required=True, help="output folder")
     exp.add_argument("--vehicle", default="zastava1100-paper", help="parameter-set name or TOML path")
     exp.add_argument("--mileage", type=float, default=0.0, help="mileage [km] of the embedded parameters")
-    exp.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
+    exp.add_argument("--effect", action="append", default=[], help=effect_help)
     exp.set_defaults(func=_cmd_export_c)
 
-    rep = sub.add_parser(
-        "reproduce-paper", help="the paper's cases B-E, Figures 3-9, Psr table, readings sweep, REPORT.md"
-    )
+    rep = add_command("reproduce-paper", "the paper's cases B-E, Figures 3-9, Psr table, readings sweep, REPORT.md")
     rep.add_argument("--out", default="out/paper_reproduction", help="output folder (figures/, tables/, REPORT.md)")
     rep.add_argument("--quick", action="store_true", help="short records and three readings (a smoke run, seconds)")
     rep.add_argument(
-        "--duration", type=float, help="analysed record of each main case [s] (default 2621.44 = 256 x 1024 x 0.01)"
-    )
+        "--duration", type=positive_float,
+        help="analysed record of each main case [s] (default 2621.44 = 256 x 1024 x 0.01)",
+    )  # fmt: skip
     rep.add_argument("--settle", type=float, help="simulated and discarded before each record [s] (default 40.96)")
     rep.add_argument(
-        "--sweep-duration", type=float, help="analysed record of each sweep and mileage case [s] (default 163.84)"
+        "--sweep-duration", type=positive_float, help="analysed record of each sweep and mileage case [s] (default 163.84)"
     )
-    rep.add_argument("--averages", type=int, help="segments the main spectral analysis must have (default 256)")
+    rep.add_argument("--averages", type=positive_int, help="segments the main spectral analysis must have (default 256)")
     rep.add_argument("--overlap", type=float, help="segment overlap fraction (default 0)")
     rep.add_argument("--road", help=f"road of the main cases: {ROAD_NAMES_HELP} (default iso-A)")
     rep.add_argument(
-        "--speeds", type=float, nargs=2, metavar=("HIGH", "LOW"), help="speeds of B/C and D/E [m/s] (default 35 10)"
-    )
+        "--speeds", type=positive_float, nargs=2, metavar=("HIGH", "LOW"),
+        help="speeds of B/C and D/E [m/s] (default 35 10)",
+    )  # fmt: skip
     rep.add_argument("--readings", help="comma-separated reading keys to sweep (default: all)")
-    rep.add_argument("--seed", type=int, help="seed of the road's random phases (default 1)")
-    rep.add_argument("--threads", type=int, help="simulation threads (default 2)")
-    rep.add_argument("--dpi", type=int, help="figure resolution (default 100)")
+    rep.add_argument("--seed", type=nonnegative_int, help="seed of the road's random phases (default 1)")
+    rep.add_argument("--threads", type=positive_int, help="simulation threads (default 2)")
+    rep.add_argument("--dpi", type=positive_int, help="figure resolution [dots per inch] (default 100)")
     rep.set_defaults(func=_cmd_reproduce)
 
     from .optimize.command import add_parser as add_optimize_parser
 
-    add_optimize_parser(sub).set_defaults(func=_cmd_optimize)
+    optimize = add_optimize_parser(sub)
+    optimize.formatter_class = DefaultsHelpFormatter
+    optimize.set_defaults(func=_cmd_optimize)
 
-    lst = sub.add_parser("list", help="list the available parameter sets and the registered effects")
+    lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0, 2 for a user's error, 130 after Ctrl-C)."""
     args = build_parser().parse_args(argv)
-    try:
-        return int(args.func(args))
-    except (ValueError, FileNotFoundError, RuntimeError) as err:
-        print(f"shockheat: error: {err}", file=sys.stderr)
-        return 2
+    return report_user_errors(lambda: args.func(args))
 
 
 if __name__ == "__main__":

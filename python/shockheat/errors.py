@@ -70,7 +70,15 @@ class RoadProfileNotFoundError(RoadProfileError, InputFileNotFoundError):
 
 
 class OutputPathError(ShockheatError, OSError):
-    """An output path cannot be written (checked before the work that would fill it starts)."""
+    """An output path cannot be written (checked before the work that would fill it starts).
+
+    ``path``: the path asked for; ``option``: the command-line option it came from (or ``None``).
+    The message starts with ``cannot write`` and says why.
+    """
+
+    def __init__(self, message: str, *, path: object = None, option: str | None = None) -> None:
+        super().__init__(message)
+        self.path, self.option = path, option
 
 
 __all__ = [

@@ -13,9 +13,10 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from .io.output import atomic_files
 from .simulation import SimulationResult
 
-__all__ = ["CHANNEL_LABELS", "new_figure", "plot_channels", "save_figure"]
+__all__ = ["CHANNEL_LABELS", "new_figure", "plot_channels", "run_label", "save_figure"]
 
 #: Axis labels of the result channels.
 CHANNEL_LABELS = {
@@ -33,15 +34,24 @@ def new_figure(width: float, height: float) -> Figure:
 
 
 def save_figure(figure: Figure, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``figure`` to ``path`` (format from the suffix), creating the folder; returns the path."""
+    """Write ``figure`` to ``path`` (format from the suffix, e.g. ``.png``), creating the folder;
+    the file appears only when complete (written to a temporary name, then renamed). Returns the path."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=dpi)
+    file_format = path.suffix.lstrip(".").lower() or "png"
+    with atomic_files(path) as (temporary,):
+        figure.savefig(temporary, dpi=dpi, format=file_format)
     return path
 
 
-def _label(result: SimulationResult, index: int) -> str:
-    return result.scenario.label or f"case {index + 1}"
+def run_label(result: SimulationResult) -> str:
+    """What tells one run from another in a legend: the scenario's label (else its road's
+    description), the speed [m/s], the mileage [km] and the mean heat flux Psr [W]."""
+    scenario = result.scenario
+    if scenario.label:
+        name = scenario.label
+    else:
+        name = scenario.road.describe().split(";")[0] if scenario.road is not None else "good asphalt (seed 0)"
+    return f"{name}, {scenario.speed:g} m/s, {scenario.mileage_km:,.0f} km, Psr = {result.mean_heat_flux:.4g} W"
 
 
 def plot_channels(
@@ -58,12 +68,12 @@ def plot_channels(
     axes = fig.subplots(len(channels), 1, sharex=True, squeeze=False)
     for ax, name in zip(axes[:, 0], channels):
         factor, unit = scale.get(name, (1.0, results[0].unit(name)))
-        for i, r in enumerate(results):
-            ax.plot(r.t, r[name] * factor, lw=0.9, label=_label(r, i))
+        for r in results:
+            ax.plot(r.t, r[name] * factor, lw=0.9, label=run_label(r))
         ax.set_ylabel(f"{CHANNEL_LABELS.get(name, name)} [{unit}]")
         ax.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel("time t [s]")
-    axes[0, 0].legend(loc="upper right", ncol=min(4, len(results)), fontsize=8)
+    axes[0, 0].legend(loc="upper right", ncol=min(2, len(results)), fontsize=7)
     if title:
         fig.suptitle(title)
     fig.tight_layout()

@@ -12,6 +12,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from ..io.output import check_output_directory
 from ..model import QuarterCar
 from .c_writer import generate_source
 from .contract import content_hash, identifier
@@ -39,14 +40,18 @@ def compile_model(model: QuarterCar, cache_dir: str | Path | None = None) -> Pat
 
     The file is named by the model's content hash, so a cached object is reused exactly when the
     equations are the same; it is written to a temporary name and renamed, so concurrent
-    processes never see a half-written file.
+    processes never see a half-written file. A cache folder that cannot be written raises
+    :class:`~shockheat.errors.OutputPathError` naming it (and ``SHOCKHEAT_CACHE`` when set)
+    before anything is compiled.
     """
     directory = Path(cache_dir) if cache_dir is not None else cache_directory()
-    directory.mkdir(parents=True, exist_ok=True)
     m = identifier(model)
     target = directory / f"{m}-{content_hash(model)[:16]}.so"
     if target.exists():
         return target
+    option = "SHOCKHEAT_CACHE" if cache_dir is None and os.environ.get("SHOCKHEAT_CACHE") else "model cache"
+    check_output_directory(directory, option)
+    directory.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
         c_file = Path(tmp) / f"{m}.c"
         c_file.write_text(generate_source(model), encoding="ascii")

@@ -4,12 +4,15 @@
 as ``{m}.c`` and ``{m}.h``, an example program ``{m}_example.c`` that drives the model with a
 fixed-step RK4 over a sinusoidal road and prints the mean heat flux, a ``Makefile`` and a
 ``README.md`` (from the templates in ``embed/templates``, placeholders ``@NAME@``). The example
-embeds the parameter values and rest state it was exported with.
+embeds the parameter values and rest state it was exported with; ``notes`` (e.g. that an
+iterated σdz was embedded as a fixed value) are written into the README. The files are written
+to temporary names and renamed together when all are complete.
 """
 
 from __future__ import annotations
 
 import re
+import tempfile
 from collections.abc import Iterable, Sequence
 from importlib import resources
 from pathlib import Path
@@ -17,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from ..codegen import contract_functions, identifier, write_sources
+from ..errors import InputError
+from ..io.output import atomic_files
 from ..model import QuarterCar
 
 _PLACEHOLDER = re.compile(r"@([A-Z0-9_]+)@")
@@ -35,17 +40,30 @@ def _c_list(values: Iterable[float]) -> str:
     return ", ".join(repr(float(v)) for v in values)
 
 
-def export_c(model: QuarterCar, directory: str | Path, p: Sequence[float] | None = None) -> dict[str, Path]:
+def _source_texts(model: QuarterCar) -> tuple[str, str]:
+    """The model's C source and header (generated in a scratch folder, read back)."""
+    with tempfile.TemporaryDirectory(prefix="shockheat-export-") as scratch:
+        c_file, h_file = write_sources(model, scratch)
+        return c_file.read_text(encoding="ascii"), h_file.read_text(encoding="ascii")
+
+
+def _readme_notes(notes: Sequence[str]) -> str:
+    return "".join(f"\n**Note.** {note}\n" for note in notes)
+
+
+def export_c(
+    model: QuarterCar, directory: str | Path, p: Sequence[float] | None = None, notes: Sequence[str] = ()
+) -> dict[str, Path]:
     """Write the standalone C export of ``model`` into ``directory``; return the files by role.
 
     ``p`` [SI, manifest order] is embedded in the example program (default: the model's defaults);
-    the example starts from the model's rest point for ``p``.
+    the example starts from the model's rest point for ``p``. ``notes`` are sentences stated in
+    the README (what the embedded values assume).
     """
     directory = Path(directory)
     values = np.asarray(model.default_parameters() if p is None else p, dtype=float)
     if values.shape != (len(model.parameters),) or not np.all(np.isfinite(values)):
-        raise ValueError(f"p must hold {len(model.parameters)} finite values (the model's parameters)")
-    c_file, h_file = write_sources(model, directory)
+        raise InputError(f"p must hold {len(model.parameters)} finite values (the model's parameters)", key="p")
     m = identifier(model)
     rhs = contract_functions(model, m)["rhs"]
     fields = {
@@ -57,12 +75,17 @@ def export_c(model: QuarterCar, directory: str | Path, p: Sequence[float] | None
         "DESCRIPTION": repr(model),
         "STATES": ", ".join(q.label for q in model.states),
         "PARAMETERS": ", ".join(q.label for q in model.parameters),
+        "NOTES": _readme_notes(notes),
     }  # fmt: skip
-    files = {
-        "example": (directory / f"{m}_example.c", "example.c", "ascii"),
-        "makefile": (directory / "Makefile", "Makefile", "ascii"),
-        "readme": (directory / "README.md", "README.md", "utf-8"),
+    source, header = _source_texts(model)
+    texts = {
+        "source": (directory / f"{m}.c", source, "ascii"),
+        "header": (directory / f"{m}.h", header, "ascii"),
+        "example": (directory / f"{m}_example.c", render_template("example.c", fields), "ascii"),
+        "makefile": (directory / "Makefile", render_template("Makefile", fields), "ascii"),
+        "readme": (directory / "README.md", render_template("README.md", fields), "utf-8"),
     }
-    for path, template, encoding in files.values():
-        path.write_text(render_template(template, fields), encoding=encoding)
-    return {"source": c_file, "header": h_file, **{role: path for role, (path, _, _) in files.items()}}
+    with atomic_files(*(path for path, _, _ in texts.values())) as temporaries:
+        for temporary, (_, text, encoding) in zip(temporaries, texts.values()):
+            temporary.write_text(text, encoding=encoding)
+    return {role: path for role, (path, _, _) in texts.items()}

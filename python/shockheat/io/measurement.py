@@ -12,10 +12,8 @@ where it applies, line, column or key.
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
-import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import MeasurementFileError
+from .output import atomic_files
 from .table import format_number, read_numeric_table
 from .units import UNITS, parse_header_cell
 
@@ -40,7 +39,10 @@ CHANNELS: dict[str, str] = {
 
 #: Sidecar keys with the JSON type of their value: speed_m_s [m/s], mileage_km [km],
 #: ambient_degC [degC], vehicle (parameter-set name), kind ("vehicle" or "damper_dyno"),
-#: description (free text).
+#: description (free text). A simulated file also states how it was made: road (the road's
+#: description), road_name (its name in the road-name grammar) and road_seed (the seed of its
+#: random phases), effects (names), parameters (overrides by name, SI), method (integrator),
+#: shockheat_version.
 SIDECAR_SCHEMA: dict[str, type] = {
     "speed_m_s": float,
     "mileage_km": float,
@@ -48,6 +50,13 @@ SIDECAR_SCHEMA: dict[str, type] = {
     "vehicle": str,
     "kind": str,
     "description": str,
+    "road": str,
+    "road_name": str,
+    "road_seed": int,
+    "effects": list,
+    "parameters": dict,
+    "method": str,
+    "shockheat_version": str,
 }
 _KINDS = ("vehicle", "damper_dyno")
 
@@ -93,18 +102,42 @@ def validate_sidecar(metadata: object, source: str) -> dict[str, Any]:
             raise MeasurementFileError(
                 f"unknown key {key!r}; known: {', '.join(SIDECAR_SCHEMA)}", source=source, key=str(key)
             )
-        if want is float:
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
-                raise MeasurementFileError(f"{key} must be a finite number, got {value!r}", source=source, key=key)
-            value = float(value)
-        elif not isinstance(value, str):
-            raise MeasurementFileError(f"{key} must be text, got {value!r}", source=source, key=key)
+        value = _sidecar_value(key, value, want, source)
         if key == "kind" and value not in _KINDS:
             raise MeasurementFileError(
                 f"kind must be one of {', '.join(_KINDS)}, got {value!r}", source=source, key=key
             )
         out[key] = value
     return out
+
+
+def _finite_number(value: object) -> bool:
+    return not isinstance(value, bool) and isinstance(value, (int, float)) and bool(np.isfinite(value))
+
+
+def _sidecar_value(key: str, value: object, want: type, source: str) -> Any:
+    """``value`` of sidecar key ``key`` checked against its JSON type ``want``."""
+    if want is float:
+        if not _finite_number(value):
+            raise MeasurementFileError(f"{key} must be a finite number, got {value!r}", source=source, key=key)
+        return float(value)  # type: ignore[arg-type]
+    if want is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise MeasurementFileError(f"{key} must be an integer, got {value!r}", source=source, key=key)
+        return value
+    if want is list:
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise MeasurementFileError(f"{key} must be a list of names, got {value!r}", source=source, key=key)
+        return list(value)
+    if want is dict:
+        if not isinstance(value, Mapping) or not all(isinstance(k, str) and _finite_number(v) for k, v in value.items()):
+            raise MeasurementFileError(
+                f"{key} must map names to finite numbers, got {value!r}", source=source, key=key
+            )
+        return {k: float(v) for k, v in value.items()}
+    if not isinstance(value, str):
+        raise MeasurementFileError(f"{key} must be text, got {value!r}", source=source, key=key)
+    return value
 
 
 def _read_sidecar(path: Path) -> dict[str, Any]:
@@ -220,33 +253,15 @@ def write_measurement(
             )
         columns.append(column)
         header.append(f"{name} [{unit}]")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporaries: list[Path] = []
-    try:
-        csv_tmp = _temporary(path, temporaries)
-        with csv_tmp.open("w", encoding="utf-8", newline="\n") as handle:
+    targets = (path, sidecar) if meta is not None else (path,)
+    with atomic_files(*targets) as temporaries:
+        with temporaries[0].open("w", encoding="utf-8", newline="\n") as handle:
             np.savetxt(
                 handle, np.column_stack(columns), fmt="%.17g", delimiter=",", header=",".join(header), comments=""
             )
-        json_tmp = None
         if meta is not None:
-            json_tmp = _temporary(sidecar, temporaries)
-            json_tmp.write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
-        os.replace(csv_tmp, path)
-        if json_tmp is not None:
-            os.replace(json_tmp, sidecar)
-        elif sidecar.exists():
-            sidecar.unlink()
-    finally:
-        for tmp in temporaries:
-            with contextlib.suppress(FileNotFoundError):
-                tmp.unlink()
+            temporaries[1].write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
+    if meta is None and sidecar.exists():
+        sidecar.unlink()
     return path
 
-
-def _temporary(target: Path, created: list[Path]) -> Path:
-    handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    os.close(handle)
-    created.append(Path(name))
-    os.chmod(name, 0o644)  # mkstemp's 0600 would survive the rename
-    return Path(name)

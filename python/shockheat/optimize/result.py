@@ -8,7 +8,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import InputError, OutputPathError
+from ..errors import InputError
+from ..io.output import write_text_atomic
 from ..parameters import ParameterSet
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .variables import DesignVariable
@@ -86,12 +87,7 @@ class DesignResult:
         if path.suffix != ".toml":
             raise InputError("a parameter set file must end in .toml", source=str(path))
         text = parameter_set_toml(self.to_parameter_set(name))
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(text, encoding="utf-8")
-        except OSError as err:
-            raise OutputPathError(f"cannot write {path}: {err.strerror}") from None
-        return path
+        return write_text_atomic(path, text)
 
     # ------------------------------------------------------------------ reporting
     def summary(self) -> str:

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 
 from ..analysis import thermal
 from ..parameters import load_parameter_set
-from ..plots import new_figure
+from ..plots import new_figure, save_figure
 from ..road.names import parse_road_name
 from .cases import PAPER_RATIOS, PAPER_RESONANCE_HZ, RATIOS, CaseOutcome
 from .config import CONSISTENT, LITERAL
@@ -80,9 +80,7 @@ def write_figures(results: StudyResults, out: Path) -> list[Path]:
     files: list[Path] = []
 
     def save(fig: Figure, name: str) -> None:
-        path = folder / name
-        fig.savefig(path, dpi=config.dpi)
-        files.append(path)
+        files.append(save_figure(fig, folder / name, dpi=config.dpi))
 
     road = parse_road_name(config.road).label
     low = config.speeds[1]

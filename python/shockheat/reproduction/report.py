@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
+from ..io.output import write_text_atomic
 from .report_common import ReportContext
 from .report_discussion import (
     section_absolute_level,
@@ -85,6 +86,4 @@ def render_report(results: StudyResults) -> str:
 
 def write_report(results: StudyResults, out: Path) -> Path:
     """REPORT.md from the computed numbers (the text around them is fixed; every number is filled)."""
-    path = out / "REPORT.md"
-    path.write_text(render_report(results), encoding="utf-8")
-    return path
+    return write_text_atomic(out / "REPORT.md", render_report(results))

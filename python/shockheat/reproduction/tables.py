@@ -8,14 +8,15 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..io.output import atomic_files, write_text_atomic
 from .cases import PAPER_PSR, PAPER_RATIOS, RATIOS, RUNAWAY_TRAVEL, CaseOutcome
 from .config import CONSISTENT, LITERAL
 from .results import StudyResults
 
 
 def _write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]]) -> Path:
-    """Write ``header`` and ``rows`` to the CSV file ``path``; return ``path``."""
-    with path.open("w", newline="") as fh:
+    """Write ``header`` and ``rows`` to the CSV file ``path`` (whole or not at all); return ``path``."""
+    with atomic_files(path) as (temporary,), temporary.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(header)
         w.writerows(rows)
@@ -47,9 +48,7 @@ def write_tables(results: StudyResults, out: Path) -> list[Path]:
     files = []
     files.append(_write_csv(tables / "psr_table.csv", ["quantity", "paper", "literal", "consistent"],
                             ([q] + [repr(float(v)) for v in values] for q, *values in psr_table_rows(results))))  # fmt: skip
-    path = tables / "psr_table.md"
-    path.write_text(psr_table_markdown(results) + "\n", encoding="utf-8")
-    files.append(path)
+    files.append(write_text_atomic(tables / "psr_table.md", psr_table_markdown(results) + "\n"))
 
     header = ["vehicle", "case", "speed_m_s", "mileage_km", "status", "Psr_W", "Psr_se_W", "Psr_first_half_W",
               "Psr_second_half_W", "sigma_dz_m", "dv_rms_m_s", "zr_rms_m", "f_peak_Hz", "coherence_max", "rho_max",
@@ -77,9 +76,7 @@ def write_tables(results: StudyResults, out: Path) -> list[Path]:
              "; ".join(s.flags)]
             for s in results.sweep)  # fmt: skip
     files.append(_write_csv(tables / "sweep.csv", header, rows))
-    path = tables / "sweep.md"
-    path.write_text(sweep_markdown(results) + "\n", encoding="utf-8")
-    files.append(path)
+    files.append(write_text_atomic(tables / "sweep.md", sweep_markdown(results) + "\n"))
 
     rows = ([vehicle, speed, km, c.failure or "ok", c.psr, c.psr_se]
             for vehicle, by_speed in results.mileage.items() for speed, by_km in by_speed.items()

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from ..road import polyharmonic_good_asphalt
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -54,20 +56,36 @@ class SimulationResult:
         A = self.channels["A"]
         return float((A[-1] - A[0]) / self.duration)
 
-    def to_csv(self, path: str | Path, channels: Sequence[str] | None = None) -> Path:
-        """Write the result in the measurement format (CSV with a JSON sidecar)."""
+    def to_csv(
+        self, path: str | Path, channels: Sequence[str] | None = None, metadata: Mapping[str, Any] | None = None
+    ) -> Path:
+        """Write the result in the measurement format (CSV with a JSON sidecar).
+
+        The sidecar states how the run was made: vehicle, speed, mileage, road (its description),
+        effects, parameter overrides, method and the shockheat version; ``metadata`` adds or
+        replaces sidecar keys (e.g. ``road_name`` and ``road_seed``, which only the caller knows).
+        """
+        from .. import __version__
         from ..measure.files import write_measurement
 
         names = list(channels) if channels is not None else list(self.channels)
-        pset = self.scenario.parameter_set()
-        metadata = {
-            "speed_m_s": self.scenario.speed,
-            "mileage_km": self.scenario.mileage_km,
+        scenario = self.scenario
+        pset = scenario.parameter_set()
+        road = scenario.road if scenario.road is not None else polyharmonic_good_asphalt(seed=0)
+        sidecar: dict[str, Any] = {
+            "speed_m_s": scenario.speed,
+            "mileage_km": scenario.mileage_km,
             "vehicle": pset.name,
             "kind": "vehicle",
-            "description": f"shockheat simulation ({self.scenario.method}); mean heat flux {self.mean_heat_flux:.6g} W",
+            "description": f"shockheat simulation ({scenario.method}); mean heat flux {self.mean_heat_flux:.6g} W",
+            "road": road.describe(),
+            "effects": [effect.name for effect in scenario.model().effects],
+            "parameters": {name: float(value) for name, value in scenario.parameters.items()},
+            "method": scenario.method,
+            "shockheat_version": __version__,
         }
+        sidecar.update(metadata or {})
         written: Path = write_measurement(
-            path, self.t, {n: self[n] for n in names}, {n: self.units[n] for n in names}, metadata
+            path, self.t, {n: self[n] for n in names}, {n: self.units[n] for n in names}, sidecar
         )
         return written

@@ -24,6 +24,9 @@ static void rhs(double t, const double* x, double a, double w, double* xdot) {
 int main(int argc, char** argv) {
   double a = argc > 1 ? atof(argv[1]) : 0.001, f = argc > 2 ? atof(argv[2]) : 2.0;
   double T = argc > 3 ? atof(argv[3]) : 10.0, h = argc > 4 ? atof(argv[4]) : 1e-3;
+  if (!(isfinite(a) && isfinite(f))) { fprintf(stderr, "a_m and f_Hz must be finite numbers\n"); return 2; }
+  if (!(h > 0 && isfinite(h))) { fprintf(stderr, "h_s must be a step > 0 s, got %g\n", h); return 2; }
+  if (!(T >= h && isfinite(T))) { fprintf(stderr, "T_s must be a duration >= h_s = %g s, got %g\n", h, T); return 2; }
   double w = 2 * M_PI * f, x[NX], k1[NX], k2[NX], k3[NX], k4[NX], y[NX];
   long n = lround(T / h);
   for (int j = 0; j < NX; ++j) x[j] = X0[j];

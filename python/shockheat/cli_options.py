@@ -1,0 +1,107 @@
+"""Pieces the command-line parsers share: a help formatter that shows defaults, value types whose
+messages name the option, and the one handler that turns a user's mistake into one line.
+
+A value type raises :class:`argparse.ArgumentTypeError`; argparse then prints
+``shockheat simulate: error: argument --seed: must be an integer >= 0, got '-1'`` and exits with
+status 2. :func:`report_user_errors` runs a command and gives the same status, 2, with one line
+``shockheat: error: ...`` for the package's own errors (and an OSError from writing); status 130
+after Ctrl-C. Anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+
+from .errors import ShockheatError
+
+__all__ = [
+    "EXIT_INTERRUPTED",
+    "EXIT_USER_ERROR",
+    "DefaultsHelpFormatter",
+    "nonnegative_int",
+    "positive_float",
+    "positive_int",
+    "report_user_errors",
+]
+
+#: Exit status of a user's mistake (argparse's own convention for a bad option).
+EXIT_USER_ERROR = 2
+#: Exit status after Ctrl-C (128 + SIGINT, as a shell reports it).
+EXIT_INTERRUPTED = 130
+
+
+class DefaultsHelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """``--help`` states each option's default, except where there is none to state (``None``,
+    an off switch) or the help text states it already."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if action.default is None or action.default is False or action.default == [] or "default" in text:
+            return text
+        return super()._get_help_string(action)
+
+
+def _integer(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+
+
+def nonnegative_int(text: str) -> int:
+    """An integer >= 0 (a seed, a count that may be zero)."""
+    value = _integer(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1 (threads, a resolution in dots per inch)."""
+    value = _integer(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """A finite number > 0 (a duration, a step, a speed)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return value
+
+
+def _is_user_error(err: BaseException) -> bool:
+    """The package's own errors, the core's SolverError and ModelError (RuntimeError), values
+    refused by a ValueError (the package's validation convention), and OSError (a file that cannot
+    be written or read). Not a bug's RecursionError or NotImplementedError."""
+    if isinstance(err, (RecursionError, NotImplementedError)):
+        return False
+    return isinstance(err, (ShockheatError, ValueError, OSError, RuntimeError))
+
+
+def _one_line(err: BaseException) -> str:
+    if isinstance(err, OSError) and not isinstance(err, ShockheatError) and err.filename is not None:
+        return f"{err.filename}: {err.strerror or err}"
+    return str(err)
+
+
+def report_user_errors(command: Callable[[], int], prog: str = "shockheat") -> int:
+    """Run ``command``; a user's error prints ``{prog}: error: ...`` on stderr and returns 2,
+    Ctrl-C prints ``{prog}: interrupted`` and returns 130; other exceptions propagate."""
+    try:
+        return int(command())
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted (no partial output was left)", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as err:
+        if not _is_user_error(err):
+            raise
+        print(f"{prog}: error: {_one_line(err)}", file=sys.stderr)
+        return EXIT_USER_ERROR
