@@ -193,9 +193,13 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     rep.add_argument("--settle", type=float, help="simulated and discarded before each record [s] (default 40.96)")
     rep.add_argument(
-        "--sweep-duration", type=positive_float, help="analysed record of each sweep and mileage case [s] (default 163.84)"
+        "--sweep-duration",
+        type=positive_float,
+        help="analysed record of each sweep and mileage case [s] (default 163.84)",
     )
-    rep.add_argument("--averages", type=positive_int, help="segments the main spectral analysis must have (default 256)")
+    rep.add_argument(
+        "--averages", type=positive_int, help="segments the main spectral analysis must have (default 256)"
+    )
     rep.add_argument("--overlap", type=float, help="segment overlap fraction (default 0)")
     rep.add_argument("--road", help=f"road of the main cases: {ROAD_NAMES_HELP} (default iso-A)")
     rep.add_argument(

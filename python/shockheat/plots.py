@@ -14,6 +14,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .io.output import atomic_files
+from .road import Road
 from .simulation import SimulationResult
 
 __all__ = ["CHANNEL_LABELS", "new_figure", "plot_channels", "run_label", "save_figure"]
@@ -50,7 +51,8 @@ def run_label(result: SimulationResult) -> str:
     if scenario.label:
         name = scenario.label
     else:
-        name = scenario.road.describe().split(";")[0] if scenario.road is not None else "good asphalt (seed 0)"
+        road = scenario.road
+        name = road.describe().split(";")[0] if isinstance(road, Road) else "good asphalt (seed 0)"
     return f"{name}, {scenario.speed:g} m/s, {scenario.mileage_km:,.0f} km, Psr = {result.mean_heat_flux:.4g} W"
 
 

@@ -130,10 +130,10 @@ def _sidecar_value(key: str, value: object, want: type, source: str) -> Any:
             raise MeasurementFileError(f"{key} must be a list of names, got {value!r}", source=source, key=key)
         return list(value)
     if want is dict:
-        if not isinstance(value, Mapping) or not all(isinstance(k, str) and _finite_number(v) for k, v in value.items()):
-            raise MeasurementFileError(
-                f"{key} must map names to finite numbers, got {value!r}", source=source, key=key
-            )
+        if not isinstance(value, Mapping) or not all(
+            isinstance(k, str) and _finite_number(v) for k, v in value.items()
+        ):
+            raise MeasurementFileError(f"{key} must map names to finite numbers, got {value!r}", source=source, key=key)
         return {k: float(v) for k, v in value.items()}
     if not isinstance(value, str):
         raise MeasurementFileError(f"{key} must be text, got {value!r}", source=source, key=key)
@@ -264,4 +264,3 @@ def write_measurement(
     if meta is None and sidecar.exists():
         sidecar.unlink()
     return path
-

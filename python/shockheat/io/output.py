@@ -79,13 +79,13 @@ def check_output_file(
     Nothing is created. Raises :class:`~shockheat.errors.OutputPathError`.
     """
     path = Path(path)
-    if suffixes is not None and path.suffix.lower() not in suffixes:
-        raise OutputPathError(
-            f"cannot write {_where(path, option)}: a {what} ends in {' or '.join(suffixes)}", path=path, option=option
-        )
     if path.is_dir():
         raise OutputPathError(
             f"cannot write {_where(path, option)}: it is an existing folder; give a file name", path=path, option=option
+        )
+    if suffixes is not None and path.suffix.lower() not in suffixes:
+        raise OutputPathError(
+            f"cannot write {_where(path, option)}: a {what} ends in {' or '.join(suffixes)}", path=path, option=option
         )
     _probe_writable(_check_ancestors(path, option), path, option)
     return path

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..errors import ParameterError
 from .symbolic import SymbolicModel
 
 #: Indices of the position states z1, z2 and of their accelerations (dv1/dt, dv2/dt) in x.
@@ -58,8 +59,28 @@ class RestPointFunctions:
         step = np.full(len(POSITIONS), np.inf)
         for _ in range(max_iterations):
             r, J = self.residual(q, p)
-            step = np.linalg.solve(np.asarray(J, dtype=float), -np.asarray(r, dtype=float).ravel())
+            jacobian = np.asarray(J, dtype=float)
+            try:
+                step = np.linalg.solve(jacobian, -np.asarray(r, dtype=float).ravel())
+            except np.linalg.LinAlgError:
+                raise _no_stiffness(q, jacobian) from None
             q = np.asarray(q + step, dtype=float)
             if np.max(np.abs(step)) < tol:
                 return q
-        raise RuntimeError(f"no rest point found in {max_iterations} Newton steps (last step {step} m)")
+        raise ParameterError(
+            f"no rest point: Newton's method on the static equilibrium did not settle in {max_iterations} "
+            f"steps (last step {np.max(np.abs(step)):.3g} m); the spring and tyre parameters give no equilibrium "
+            "near z1 = z2 = 0"
+        )
+
+
+def _no_stiffness(q: np.ndarray, jacobian: np.ndarray) -> ParameterError:
+    """The error for a singular rest-point Jacobian, naming the element with no stiffness:
+    the body's row (d a2/d z2) vanishes when the suspension has none, else the tyre has none."""
+    suspension = abs(jacobian[1, 1]) <= 1e-12 * max(1.0, float(np.max(np.abs(jacobian))))
+    what, names = ("suspension spring", "c1 (and c2)") if suspension else ("tyre", "c3 (and c4, c5)")
+    return ParameterError(
+        f"no rest point: the {what} has no stiffness at z1 = {q[0]:.4g} m, z2 = {q[1]:.4g} m "
+        f"(a singular static equilibrium); give {names} values that hold the car up (c1 > 0, c3 > 0)",
+        key=names.split()[0],
+    )

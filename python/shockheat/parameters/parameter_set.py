@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import tomllib
 from collections.abc import Mapping
@@ -10,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..errors import ParameterError
 from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES
 from .degradation import DegradationFactors
 from .effect_tables import check_effect_tables
@@ -84,11 +86,31 @@ class ParameterSet:
         """Read a parameter TOML file (the layout of the shipped sets)."""
         path = Path(path)
         try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
+            data = tomllib.loads(path.read_bytes().decode("utf-8"))
         except FileNotFoundError:
             raise FileNotFoundError(f"parameter file {path} does not exist") from None
+        except UnicodeDecodeError as err:
+            raise ParameterError(
+                f"is not UTF-8 text (byte {err.start + 1}); a parameter file is TOML", source=str(path)
+            ) from None
         except tomllib.TOMLDecodeError as err:
             raise ValueError(f"parameter file {path}: {err}") from None
+        if not isinstance(data.get("values"), Mapping):
+            raise ParameterError(
+                f"has no [values] table; a parameter file gives {', '.join(FILE_VALUES)} there (SI)",
+                source=str(path),
+                key="values",
+            )
+        unknown = sorted(set(data.get("degradation", {})) - {f.name for f in dataclasses.fields(DegradationFactors)})
+        if unknown:
+            known = [f.name for f in dataclasses.fields(DegradationFactors)]
+            near = difflib.get_close_matches(unknown[0], known, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ParameterError(
+                f"unknown key {unknown[0]!r} under [degradation]{hint}; known: {', '.join(known)}",
+                source=str(path),
+                key=f"degradation.{unknown[0]}",
+            )
         check_effect_tables(data.get("effects", {}), source=str(path))  # errors naming the file and key
         try:
             return cls._from_mapping(data, default_name=path.stem)

@@ -76,7 +76,8 @@ def _confirm_with_cvodes(scenario: Scenario, err: BaseException, max_steps: int 
 
     match = re.search(r"t = ([0-9.eE+-]+) s", str(err))
     t_fail = float(match.group(1)) if match else scenario.duration
-    duration = min(scenario.duration, t_fail + 2.0)
+    steps = math.ceil((t_fail + 2.0) / scenario.output_step - 1e-9)  # a whole number of output steps
+    duration = min(scenario.duration, steps * scenario.output_step)
     trial = replace(scenario, method="cvodes", duration=duration, max_steps=max_steps)
     try:
         simulate(trial)

@@ -157,33 +157,41 @@ class StudyConfig:
         for name in ("duration", "settle", "sweep_duration", "dt", "max_lag", "air_speed_fraction", "damper_diameter"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-                raise InputError(f"{name} must be a finite number >= 0, got {value!r}")
+                raise InputError(f"{name} must be a finite number >= 0, got {value!r}", key=name)
         for name in ("duration", "sweep_duration", "dt", "damper_diameter", "air_speed_fraction"):
             if getattr(self, name) <= 0:
-                raise InputError(f"{name} must be > 0, got {getattr(self, name)!r}")
+                raise InputError(f"{name} must be > 0, got {getattr(self, name)!r}", key=name)
         if len(self.speeds) != 2:
-            raise InputError(f"speeds must be two values (speed of B/C, speed of D/E) in m/s, got {self.speeds!r}")
+            raise InputError(
+                f"speeds must be two values (speed of B/C, speed of D/E) in m/s, got {self.speeds!r}", key="speeds"
+            )
         for v in self.speeds:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise InputError(f"speed [m/s] must be a finite number > 0, got {v!r}")
+                raise InputError(f"speed [m/s] must be a finite number > 0, got {v!r}", key="speeds")
         for km in self.mileages:
             load_parameter_set(LITERAL).degradation.at(km)  # ValueError for negative or too large
         if not self.mileages:
-            raise InputError("mileages must list at least one mileage [km]")
+            raise InputError("mileages must list at least one mileage [km]", key="mileages")
         if int(self.threads) != self.threads or self.threads < 1:
-            raise InputError(f"threads must be an integer >= 1, got {self.threads!r}")
+            raise InputError(f"threads must be an integer >= 1, got {self.threads!r}", key="threads")
         for name, values in (("alphas", self.alphas), ("areas", self.areas)):
             if not values or any(not (math.isfinite(x) and x > 0) for x in values):
-                raise InputError(f"{name} must be finite numbers > 0, got {values!r}")
+                raise InputError(f"{name} must be finite numbers > 0, got {values!r}", key=name)
         known = {r.key for r in default_readings()}
         unknown = sorted(set(self.readings or ()) - known)
         if unknown:
-            raise InputError(f"unknown readings {unknown}; known: {sorted(known)}")
+            raise InputError(f"unknown readings {unknown}; known: {sorted(known)}", key="readings")
         # Spectral analysis: the records must give the requested averaging (B&P segments).
         if int(self.nperseg) != self.nperseg or self.nperseg < 2:
-            raise InputError(f"nperseg must be an integer >= 2, got {self.nperseg!r}")
+            raise InputError(f"nperseg must be an integer >= 2, got {self.nperseg!r}", key="nperseg")
         if int(self.averages) != self.averages or self.averages < 1:
-            raise InputError(f"averages must be an integer >= 1, got {self.averages!r}")
+            raise InputError(f"averages must be an integer >= 1, got {self.averages!r}", key="averages")
+        if not (isinstance(self.overlap, (int, float)) and 0.0 <= self.overlap < 1.0):
+            raise InputError(f"overlap must be a fraction in [0, 1), got {self.overlap!r}", key="overlap")
+        if isinstance(self.dpi, bool) or not isinstance(self.dpi, int) or self.dpi < 1:
+            raise InputError(f"dpi must be an integer >= 1 (dots per inch), got {self.dpi!r}", key="dpi")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError(f"seed must be an integer >= 0, got {self.seed!r}", key="seed")
         for what, length, wanted in (
             ("duration", self.duration, self.averages),
             ("sweep_duration", self.sweep_duration, 1),
@@ -196,7 +204,8 @@ class StudyConfig:
                 raise InputError(
                     f"record too short for the requested averaging: {what} = {length:g} s at dt = {self.dt:g} s is {n_points} "
                     f"points, {have} segment(s) of {self.nperseg} (overlap {self.overlap:g}); {wanted} average(s) need at least "
-                    f"{need} points = {need * self.dt:g} s"
+                    f"{need} points = {need * self.dt:g} s",
+                    key=what,
                 )
         road_name = parse_road_name(self.road)
         for r in self.selected_readings():

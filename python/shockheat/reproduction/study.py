@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis import thermal
+from ..io.output import check_output_directory
 from ..paper import PaperCase
 from ..road import Road
 from ..road.names import parse_road_name
@@ -74,11 +75,14 @@ def plan(config: StudyConfig) -> str:
 
 def run_study(config: StudyConfig | None = None, out: str | Path = "out/paper_reproduction",
               progress: Callable[[str], None] | None = None) -> StudyResults:  # fmt: skip
-    """Run the whole study and write figures, tables and REPORT.md into ``out``."""
+    """Run the whole study and write figures, tables and REPORT.md into ``out``.
+
+    The configuration and the output folder are checked before anything runs; every file is
+    written whole (temporary name, renamed when complete)."""
     config = config or StudyConfig()
     progress = progress or Progress()
     config.validate()
-    out = Path(out)
+    out = check_output_directory(out, subfolders=("figures", "tables"))  # before hours of simulation
     (out / "figures").mkdir(parents=True, exist_ok=True)
     (out / "tables").mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()

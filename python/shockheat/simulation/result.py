@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..road import polyharmonic_good_asphalt
+from ..road import Road, polyharmonic_good_asphalt
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -71,7 +71,7 @@ class SimulationResult:
         names = list(channels) if channels is not None else list(self.channels)
         scenario = self.scenario
         pset = scenario.parameter_set()
-        road = scenario.road if scenario.road is not None else polyharmonic_good_asphalt(seed=0)
+        road = scenario.road if isinstance(scenario.road, Road) else polyharmonic_good_asphalt(seed=0)
         sidecar: dict[str, Any] = {
             "speed_m_s": scenario.speed,
             "mileage_km": scenario.mileage_km,

@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 
 from ..engine import METHODS
-from ..errors import ParameterError
+from ..errors import InputError, ParameterError
 from ..model import Effect, QuarterCar, effect_by_name
 from ..parameters import ParameterSet, load_parameter_set
 from ..road import Road, RoadTable, polyharmonic_good_asphalt
+from ..road.names import ROAD_NAMES_HELP, road_from_name
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
 #: against a mistyped step that would run for hours or exhaust memory).
@@ -25,9 +26,10 @@ class Scenario:
     """A drive to simulate.
 
     ``vehicle``: parameter-set name, TOML path or :class:`ParameterSet`; ``mileage_km`` [km];
-    ``speed`` [m/s]; ``road``: a :class:`~shockheat.road.Road` (default: the polyharmonic
-    good-asphalt road with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points
-    at 0.01 s); ``output_step`` [s]; ``effects``: effect instances or registered names, added to
+    ``speed`` [m/s]; ``road``: a :class:`~shockheat.road.Road` or a road name
+    (:func:`shockheat.road.road_from_name`, seed 0) (default: the polyharmonic good-asphalt road
+    with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points at 0.01 s), a whole
+    number of ``output_step`` [s]; ``effects``: effect instances or registered names (or one), added to
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
     model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
     ``atol`` (cvodes); ``fixed_step`` [s] (rk4); ``road_step`` [s], the step of the road table
@@ -37,7 +39,7 @@ class Scenario:
     vehicle: str | Path | ParameterSet = "zastava1100-paper"
     mileage_km: float = 0.0
     speed: float = 10.0
-    road: Road | None = None
+    road: Road | str | None = None
     duration: float = 10.24
     output_step: float = 0.01
     effects: tuple[Effect | str, ...] = ()
@@ -60,6 +62,15 @@ class Scenario:
         _positive("atol", self.atol)
         if self.output_step > self.duration:
             raise ValueError(f"output_step {self.output_step} s is longer than the duration {self.duration} s")
+        steps = self.duration / self.output_step
+        if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+            shorter, longer = math.floor(steps) * self.output_step, math.ceil(steps) * self.output_step
+            raise InputError(
+                f"duration {self.duration:g} s is not a whole number of output steps of {self.output_step:g} s "
+                f"({steps:.6g}); the last sample would fall at {shorter:.6g} s. Choose duration {shorter:.6g} s "
+                f"or {longer:.6g} s, or an output_step that divides it",
+                key="output_step",
+            )
         if not math.isfinite(self.mileage_km) or self.mileage_km < 0:
             raise ValueError(f"mileage_km must be a finite number >= 0, got {self.mileage_km!r}")
         for what, step in (
@@ -73,7 +84,14 @@ class Scenario:
             raise ValueError(f"max_steps must be an integer >= 1, got {self.max_steps!r}")
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; choose one of {METHODS}")
-        object.__setattr__(self, "effects", tuple(self.effects))
+        # A single effect name is that one effect (a str is not split into letters).
+        effects = (self.effects,) if isinstance(self.effects, (str, Effect)) else self.effects
+        object.__setattr__(self, "effects", tuple(effects))
+        if isinstance(self.road, str):  # a road name of the package's one grammar
+            road = road_from_name(self.road, self.speed, self.duration, self.road_step, seed=0)
+            object.__setattr__(self, "road", road)
+        elif self.road is not None and not isinstance(self.road, Road):
+            raise InputError(f"road must be a Road or a road name ({ROAD_NAMES_HELP}), got {self.road!r}", key="road")
 
     # ------------------------------------------------------------------ resolution
     def parameter_set(self) -> ParameterSet:
@@ -114,7 +132,7 @@ class Scenario:
         return np.array([values[n] for n in model.parameter_names], dtype=float)
 
     def road_table(self) -> RoadTable:
-        road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)
+        road = self.road if isinstance(self.road, Road) else polyharmonic_good_asphalt(seed=0)
         return road.time_table(self.speed, self.duration, dt=self.road_step)
 
     def output_times(self) -> np.ndarray:
