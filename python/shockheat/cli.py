@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .cli_options import DefaultsHelpFormatter, nonnegative_int, positive_float, positive_int, report_user_errors
+from .cli_options import DefaultsHelpFormatter, nonnegative_int, positive_float, report_user_errors
 from .io.output import check_output_directory, check_output_file
 from .road.names import ROAD_NAMES_HELP, road_from_name
 
@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
     sim.add_argument("--road", default="good-asphalt", help=f"road name: {ROAD_NAMES_HELP}")
     sim.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the road's random phases")
-    sim.add_argument("--duration", type=positive_float, default=10.24, help="simulated time [s]")
+    sim.add_argument("--duration", type=float, default=10.24, help="simulated time [s]")
     sim.add_argument("--dt", type=positive_float, default=0.01, help="output step [s]")
     sim.add_argument("--effect", action="append", default=[], help=effect_help)
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
@@ -184,32 +184,32 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--effect", action="append", default=[], help=effect_help)
     exp.set_defaults(func=_cmd_export_c)
 
+    # The study's options are judged by StudyConfig.validate (one place for the CLI and Python),
+    # before anything runs; its messages name the option.
     rep = add_command("reproduce-paper", "the paper's cases B-E, Figures 3-9, Psr table, readings sweep, REPORT.md")
     rep.add_argument("--out", default="out/paper_reproduction", help="output folder (figures/, tables/, REPORT.md)")
     rep.add_argument("--quick", action="store_true", help="short records and three readings (a smoke run, seconds)")
     rep.add_argument(
-        "--duration", type=positive_float,
+        "--duration", type=float,
         help="analysed record of each main case [s] (default 2621.44 = 256 x 1024 x 0.01)",
     )  # fmt: skip
     rep.add_argument("--settle", type=float, help="simulated and discarded before each record [s] (default 40.96)")
     rep.add_argument(
         "--sweep-duration",
-        type=positive_float,
+        type=float,
         help="analysed record of each sweep and mileage case [s] (default 163.84)",
     )
-    rep.add_argument(
-        "--averages", type=positive_int, help="segments the main spectral analysis must have (default 256)"
-    )
+    rep.add_argument("--averages", type=int, help="segments the main spectral analysis must have (default 256)")
     rep.add_argument("--overlap", type=float, help="segment overlap fraction (default 0)")
     rep.add_argument("--road", help=f"road of the main cases: {ROAD_NAMES_HELP} (default iso-A)")
     rep.add_argument(
-        "--speeds", type=positive_float, nargs=2, metavar=("HIGH", "LOW"),
+        "--speeds", type=float, nargs=2, metavar=("HIGH", "LOW"),
         help="speeds of B/C and D/E [m/s] (default 35 10)",
     )  # fmt: skip
     rep.add_argument("--readings", help="comma-separated reading keys to sweep (default: all)")
-    rep.add_argument("--seed", type=nonnegative_int, help="seed of the road's random phases (default 1)")
-    rep.add_argument("--threads", type=positive_int, help="simulation threads (default 2)")
-    rep.add_argument("--dpi", type=positive_int, help="figure resolution [dots per inch] (default 100)")
+    rep.add_argument("--seed", type=int, help="seed of the road's random phases (default 1)")
+    rep.add_argument("--threads", type=int, help="simulation threads (default 2)")
+    rep.add_argument("--dpi", type=int, help="figure resolution [dots per inch] (default 100)")
     rep.set_defaults(func=_cmd_reproduce)
 
     from .optimize.command import add_parser as add_optimize_parser

@@ -22,7 +22,6 @@ __all__ = [
     "DefaultsHelpFormatter",
     "nonnegative_int",
     "positive_float",
-    "positive_int",
     "report_user_errors",
 ]
 
@@ -55,14 +54,6 @@ def nonnegative_int(text: str) -> int:
     value = _integer(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
-    return value
-
-
-def positive_int(text: str) -> int:
-    """An integer >= 1 (threads, a resolution in dots per inch)."""
-    value = _integer(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
     return value
 
 

@@ -11,29 +11,47 @@ import time
 import pytest
 import shockheat.simulation
 from shockheat.cli import main
+from shockheat.io import read_measurement
 
 
-def test_ctrl_c_while_simulate_writes_leaves_no_file(tmp_path):
-    out = tmp_path / "long.csv"
-    # 120 s at a 1 ms output step: 120 001 rows of 19 channels, seconds of writing to interrupt.
-    argv = ["simulate", "--method", "rk4", "--duration", "120", "--dt", "0.001", "--out", str(out)]
+def _interrupt_while_writing(folder, duration: float) -> tuple[int, str]:
+    """Run ``simulate --out`` in a subprocess, send SIGINT as soon as its writer's temporary
+    appears beside the target; return the exit status and stderr."""
+    argv = ["simulate", "--method", "rk4", "--duration", f"{duration:g}", "--dt", "0.001",
+            "--out", str(folder / "long.csv")]  # fmt: skip
     process = subprocess.Popen([sys.executable, "-m", "shockheat.cli", *argv],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
     deadline = time.monotonic() + 300
     try:
-        # The writer's temporary beside the target shows that writing has started.
-        while not list(tmp_path.glob(".long.csv.*")):
-            assert process.poll() is None, f"finished before it was interrupted: {process.communicate()}"
+        while not list(folder.glob(".long.csv.*")) and process.poll() is None:
             assert time.monotonic() < deadline, "never started writing"
-            time.sleep(0.002)
-        process.send_signal(signal.SIGINT)
-        _, err = process.communicate(timeout=120)
+            time.sleep(0.001)
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=300)
     finally:
         if process.poll() is None:
             process.kill()
-    assert process.returncode == 130, err
-    assert err.strip() == "shockheat: interrupted (no partial output was left)", err
-    assert sorted(p.name for p in tmp_path.iterdir()) == []
+    return process.returncode, err
+
+
+def test_ctrl_c_while_simulate_writes_leaves_no_file(tmp_path):
+    # A 1 ms output step gives 1000 rows of 19 channels per simulated second: seconds of writing.
+    # On a loaded machine the writer may finish before the signal lands; then the same run is
+    # tried longer (the files it left must be complete), up to three times.
+    for attempt, duration in enumerate((120.0, 360.0, 1080.0)):
+        folder = tmp_path / f"attempt{attempt}"
+        folder.mkdir()
+        status, err = _interrupt_while_writing(folder, duration)
+        if status == 0:  # not interrupted: the CSV and its sidecar are both whole
+            assert sorted(p.name for p in folder.iterdir()) == ["long.csv", "long.json"], err
+            assert read_measurement(folder / "long.csv").t[-1] == pytest.approx(duration)
+            continue
+        assert status == 130, err
+        assert err.strip() == "shockheat: interrupted (no partial output was left)", err
+        assert sorted(p.name for p in folder.iterdir()) == []
+        return
+    pytest.fail("the writer finished before SIGINT in every attempt")
 
 
 def test_ctrl_c_during_the_run_exits_130_with_one_line(tmp_path, monkeypatch, capsys):

@@ -4,7 +4,7 @@ one line ``shockheat: error: cannot write ...`` naming the option, exit status 2
 The kinds of bad path: a folder the process may not create files in, the wrong kind of thing
 already there (a folder where a file is wanted, a file where a folder is wanted), and a path
 under a regular file. Root ignores permission bits, so the read-only case is skipped when the
-folder is still writable for this process and no folder of a read-only file system (``/sys``)
+folder is still writable for this process and no folder the kernel refuses new files in (``/sys``)
 stands in for it; the other kinds hold for root too.
 """
 
@@ -62,7 +62,7 @@ def bad_path(tmp_path: Path, kind: str, want: str, suffix: str) -> Path:
         folder = tmp_path / "read-only"
         folder.mkdir()
         folder.chmod(stat.S_IRUSR | stat.S_IXUSR)
-        if _writable(folder):  # root: permission bits do not stop it; a folder of a read-only file system does
+        if _writable(folder):  # root: permission bits do not stop it; a folder the kernel refuses files in does
             system = Path("/sys")
             if not (system.is_dir() and not _writable(system)):
                 pytest.skip("running as root without a read-only folder: the mode-0500 folder is still writable")
@@ -130,15 +130,16 @@ def test_a_json_data_path_is_refused_before_it_could_overwrite_the_sidecar(tmp_p
 def test_reproduce_paper_checks_its_options_before_running(tmp_path, monkeypatch, capsys):
     ran = []
     monkeypatch.setattr(shockheat.reproduction, "run_study", lambda *a, **k: ran.append(1))
-    with pytest.raises(SystemExit) as exit_:
-        main(["reproduce-paper", "--quick", "--dpi", "0", "--out", str(tmp_path / "study")])
-    assert exit_.value.code == 2 and ran == []
-    assert "argument --dpi: must be an integer >= 1" in capsys.readouterr().err
-    # A value only the study's configuration can judge is named by its option too.
-    assert main(["reproduce-paper", "--quick", "--overlap", "1.5", "--out", str(tmp_path / "study")]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("shockheat: error: --overlap") and ran == [], err
-    assert not (tmp_path / "study").exists()
+    for option, value, reason in (
+        ("--dpi", "0", "dpi must be an integer >= 1"),
+        ("--overlap", "1.5", "overlap must be a fraction in [0, 1)"),
+        ("--seed", "-1", "seed must be an integer >= 0"),
+        ("--threads", "0", "threads must be an integer >= 1"),
+    ):
+        assert main(["reproduce-paper", "--quick", option, value, "--out", str(tmp_path / "study")]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"shockheat: error: {option}: {reason}") and err.count("\n") == 1, err
+    assert ran == [] and not (tmp_path / "study").exists()
 
 
 def test_a_bug_keeps_its_traceback(monkeypatch):

@@ -8,10 +8,11 @@ it alone (``python -m shockheat.optimize.command --out design.toml``). The writt
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
+from ..cli_options import nonnegative_int, report_user_errors
 from ..errors import InputError
+from ..io.output import check_output_file
 from .limits import DesignLimits
 
 DESCRIPTION = (
@@ -41,7 +42,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=float, default=10.0, help="vehicle speed [m/s]")
     parser.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
     parser.add_argument("--road", default="iso-B", help="good-asphalt, flat, iso-A..iso-H, or a profile CSV")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the road's random phases")
+    parser.add_argument("--seed", type=nonnegative_int, default=1, help="seed of the road's random phases")
     parser.add_argument("--duration", type=float, default=10.24, help="record of the drive [s]")
     parser.add_argument(
         "--variables", default="k_rebound,k_compression", help="comma-separated: k_rebound, k_compression, k4"
@@ -93,15 +94,16 @@ def _road(spec: str, speed: float, duration: float, seed: int) -> Any:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command alone; user errors print one line and return 2."""
+    """Run the command alone; user errors print one line and return 2 (130 after Ctrl-C)."""
     parser = argparse.ArgumentParser(prog="shockheat optimize", description=DESCRIPTION)
     configure(parser)
     args = parser.parse_args(argv)
-    try:
+
+    def checked_run() -> int:
+        check_output_file(args.out, "--out", suffixes=(".toml",), what="parameter set")
         return run(args)
-    except (ValueError, FileNotFoundError, RuntimeError) as err:
-        print(f"shockheat optimize: error: {err}", file=sys.stderr)
-        return 2
+
+    return report_user_errors(checked_run, prog="shockheat optimize")
 
 
 if __name__ == "__main__":
