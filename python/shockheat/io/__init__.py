@@ -3,10 +3,13 @@
 - :mod:`~shockheat.io.table`: the one reader of numeric text tables (measurements and road
   profiles), vectorised, with errors naming file, line and column;
 - :mod:`~shockheat.io.units`: ``name [unit]`` header cells and their conversion to SI;
-- :mod:`~shockheat.io.measurement`: :func:`read_measurement`, :func:`write_measurement`.
+- :mod:`~shockheat.io.measurement`: :func:`read_measurement`, :func:`write_measurement`;
+- :mod:`~shockheat.io.output`: output paths checked before the work that fills them, and
+  :func:`atomic_files` (every file shockheat writes appears whole or not at all).
 """
 
 from .measurement import CHANNELS, SIDECAR_SCHEMA, Measurement, read_measurement, write_measurement
+from .output import atomic_files, check_output_directory, check_output_file, write_text_atomic
 from .table import NumericTable, read_numeric_table
 from .units import UNITS, parse_header_cell
 
@@ -16,8 +19,12 @@ __all__ = [
     "UNITS",
     "Measurement",
     "NumericTable",
+    "atomic_files",
+    "check_output_directory",
+    "check_output_file",
     "parse_header_cell",
     "read_measurement",
     "read_numeric_table",
     "write_measurement",
+    "write_text_atomic",
 ]
