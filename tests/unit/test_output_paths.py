@@ -6,10 +6,22 @@ from __future__ import annotations
 
 import os
 import stat
+import tempfile
+from pathlib import Path
 
 import pytest
 from shockheat.errors import OutputPathError
 from shockheat.io.output import atomic_files, check_output_directory, check_output_file, write_text_atomic
+
+
+def _accepts_files(folder):
+    try:
+        handle, name = tempfile.mkstemp(dir=folder)
+    except OSError:
+        return False
+    os.close(handle)
+    os.unlink(name)
+    return True
 
 
 def _listing(root):
@@ -67,8 +79,10 @@ def test_a_folder_without_write_permission_is_refused(tmp_path):
     folder.mkdir()
     folder.chmod(stat.S_IRUSR | stat.S_IXUSR)
     try:
-        if os.access(folder, os.W_OK):
-            pytest.skip("running as root: permission bits do not stop root, the folder is writable")
+        if _accepts_files(folder):  # root: permission bits do not stop it; /sys refuses new files to root too
+            if not (os.path.isdir("/sys") and not _accepts_files(Path("/sys"))):
+                pytest.skip("running as root without a folder that refuses new files: the mode-0500 folder is writable")
+            folder = Path("/sys")
         with pytest.raises(OutputPathError, match="does not accept new files"):
             check_output_file(folder / "x.csv", "--out")
         with pytest.raises(OutputPathError, match="does not accept new files"):

@@ -13,6 +13,7 @@ from typing import Any
 from ..cli_options import nonnegative_int, report_user_errors
 from ..errors import InputError
 from ..io.output import check_output_file
+from ..road.names import ROAD_NAMES_HELP
 from .limits import DesignLimits
 
 DESCRIPTION = (
@@ -41,7 +42,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--vehicle", default="zastava1100-consistent", help="parameter-set name or TOML path")
     parser.add_argument("--speed", type=float, default=10.0, help="vehicle speed [m/s]")
     parser.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
-    parser.add_argument("--road", default="iso-B", help="good-asphalt, flat, iso-A..iso-H, or a profile CSV")
+    parser.add_argument("--road", default="iso-B", help=f"road name: {ROAD_NAMES_HELP}")
     parser.add_argument("--seed", type=nonnegative_int, default=1, help="seed of the road's random phases")
     parser.add_argument("--duration", type=float, default=10.24, help="record of the drive [s]")
     parser.add_argument(
