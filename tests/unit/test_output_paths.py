@@ -109,3 +109,40 @@ def test_write_text_atomic_replaces_a_file_whole(tmp_path):
     path.write_text("old\n")
     assert write_text_atomic(path, "new\n") == path
     assert path.read_text() == "new\n" and _listing(tmp_path) == ["REPORT.md"]
+
+
+def _fail_on_second_call(real, failure=KeyboardInterrupt, after=True):
+    calls = []
+
+    def wrapped(*args, **kwargs):
+        calls.append(args)
+        if len(calls) == 2 and not after:
+            raise failure()
+        result = real(*args, **kwargs)
+        if len(calls) == 2:
+            raise failure()
+        return result
+
+    return wrapped
+
+
+def test_an_interrupt_just_after_a_temporary_is_created_leaves_nothing(tmp_path, monkeypatch):
+    # Ctrl-C landing between creating the sidecar's temporary and remembering it.
+    import shockheat.io.output as output
+
+    monkeypatch.setattr(output.os, "open", _fail_on_second_call(os.open))
+    with pytest.raises(KeyboardInterrupt), atomic_files(tmp_path / "run.csv", tmp_path / "run.json"):
+        pass
+    assert _listing(tmp_path) == []
+
+
+def test_an_interrupt_between_the_renames_leaves_no_part_of_the_group(tmp_path, monkeypatch):
+    # The CSV is renamed, Ctrl-C lands before the sidecar is: neither is left (a CSV without its
+    # sidecar would read as a complete measurement).
+    import shockheat.io.output as output
+
+    monkeypatch.setattr(output.os, "replace", _fail_on_second_call(os.replace, after=False))
+    with pytest.raises(KeyboardInterrupt), atomic_files(tmp_path / "run.csv", tmp_path / "run.json") as (a, b):
+        a.write_text("t [s]\n")
+        b.write_text("{}\n")
+    assert _listing(tmp_path) == []

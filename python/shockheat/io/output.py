@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
+import secrets
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 
@@ -42,8 +42,9 @@ def _nearest_existing(path: Path) -> Path:
 
 def _probe_writable(folder: Path, path: Path, option: str | None) -> None:
     """Create and remove a temporary file in ``folder``; OutputPathError if the system refuses."""
+    probe = folder / f".shockheat-probe-{secrets.token_hex(8)}{_TEMPORARY_SUFFIX}"
     try:
-        handle, name = tempfile.mkstemp(prefix=".shockheat-probe-", suffix=_TEMPORARY_SUFFIX, dir=folder)
+        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
     except OSError as err:
         reason = err.strerror or type(err).__name__
         raise OutputPathError(
@@ -51,8 +52,9 @@ def _probe_writable(folder: Path, path: Path, option: str | None) -> None:
             path=path,
             option=option,
         ) from None
-    os.close(handle)
-    os.unlink(name)
+    finally:
+        with contextlib.suppress(OSError):  # absent when the system refused it
+            probe.unlink()
 
 
 def _check_ancestors(path: Path, option: str | None) -> Path:
@@ -112,14 +114,23 @@ def check_output_directory(
     return path
 
 
-def _temporary_beside(target: Path) -> Path:
-    """A new empty file in ``target``'s folder, with the permissions a plain open would give."""
-    handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=_TEMPORARY_SUFFIX, dir=target.parent)
-    os.close(handle)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(name, 0o666 & ~umask)  # mkstemp's 0600 would survive the rename
-    return Path(name)
+def _temporary_name(target: Path) -> Path:
+    """A fresh name beside ``target``: hidden, with a random part and ``.tmp``."""
+    return target.with_name(f".{target.name}.{secrets.token_hex(8)}{_TEMPORARY_SUFFIX}")
+
+
+def _create_temporary(target: Path, created: list[Path]) -> None:
+    """Create an empty temporary beside ``target`` (mode 0o666 less the umask, as a plain open
+    gives) and record it in ``created``. The name is recorded before the file exists, so an
+    interrupt at any point leaves nothing the cleanup does not know about."""
+    while True:
+        name = _temporary_name(target)
+        created.append(name)
+        try:
+            os.close(os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            return
+        except FileExistsError:  # another writer's temporary: not ours to remove
+            created.pop()
 
 
 @contextlib.contextmanager
@@ -129,8 +140,9 @@ def atomic_files(*targets: str | os.PathLike[str]) -> Iterator[list[Path]]:
 
     ``with atomic_files("run.csv", "run.json") as (csv, sidecar): ...`` writes into ``csv`` and
     ``sidecar``; readers of ``run.csv`` see the old file or the complete new one, never a part.
-    An OSError while setting up (the folder cannot be created) is an
-    :class:`~shockheat.errors.OutputPathError` naming the target.
+    Should the renaming itself be interrupted, the targets already renamed are removed again,
+    so a group never appears in part. An OSError while setting up (the folder cannot be
+    created) is an :class:`~shockheat.errors.OutputPathError` naming the target.
     """
     paths = [Path(t) for t in targets]
     temporaries: list[Path] = []
@@ -138,13 +150,21 @@ def atomic_files(*targets: str | os.PathLike[str]) -> Iterator[list[Path]]:
         for path in paths:
             try:
                 path.parent.mkdir(parents=True, exist_ok=True)
-                temporaries.append(_temporary_beside(path))
+                _create_temporary(path, temporaries)
             except OSError as err:
                 reason = err.strerror or type(err).__name__
                 raise OutputPathError(f"cannot write {path}: {reason}", path=path) from None
         yield list(temporaries)
-        for temporary, path in zip(temporaries, paths):
-            os.replace(temporary, path)
+        renamed: list[Path] = []
+        try:
+            for temporary, path in zip(temporaries, paths):
+                renamed.append(path)  # before the rename: an interrupt between the two is covered
+                os.replace(temporary, path)
+        except BaseException:
+            for path in renamed:
+                with contextlib.suppress(FileNotFoundError):
+                    path.unlink()
+            raise
     finally:
         for temporary in temporaries:
             with contextlib.suppress(FileNotFoundError):
