@@ -66,7 +66,7 @@ class SimulationResult:
         replaces sidecar keys (e.g. ``road_name`` and ``road_seed``, which only the caller knows).
         """
         from .. import __version__
-        from ..measure.files import write_measurement
+        from ..io import write_measurement
 
         names = list(channels) if channels is not None else list(self.channels)
         scenario = self.scenario
