@@ -107,7 +107,6 @@ def test_arbitrary_tokens_never_raise(tokens):
 
 
 @pytest.mark.parametrize("target", ["{tmp}", "{tmp}/a-file/run.csv"], ids=["a-directory", "under-a-file"])
-@pytest.mark.xfail(strict=True, reason="an unwritable --out path escapes main() as an OSError traceback")
 def test_unwritable_output_path_is_an_error_message(tmp_path, target):
     (tmp_path / "a-file").write_text("not a folder", encoding="utf-8")
     argv = ["simulate", "--duration", "0.05", "--road", "flat", "--out", target.format(tmp=tmp_path)]
@@ -116,7 +115,6 @@ def test_unwritable_output_path_is_an_error_message(tmp_path, target):
 
 
 @pytest.mark.parametrize("vehicle", ["", ".", "{tmp}"], ids=["empty", "dot", "a-directory"])
-@pytest.mark.xfail(strict=True, reason="a --vehicle naming a directory escapes main() as IsADirectoryError")
 def test_vehicle_naming_a_directory_is_an_error_message(tmp_path, vehicle):
     argv = ["simulate", "--duration", "0.05", "--road", "flat", "--vehicle", vehicle.format(tmp=tmp_path)]
     status, stderr = run_cli(argv)

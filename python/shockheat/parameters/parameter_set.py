@@ -101,6 +101,11 @@ class ParameterSet:
                 source=str(path),
                 key="values",
             )
+        for section in ("model", "damper", "degradation", "effects"):
+            if not isinstance(data.get(section, {}), Mapping):
+                raise ParameterError(
+                    f"{section} must be a table [{section}], got {data[section]!r}", source=str(path), key=section
+                )
         unknown = sorted(set(data.get("degradation", {})) - {f.name for f in dataclasses.fields(DegradationFactors)})
         if unknown:
             known = [f.name for f in dataclasses.fields(DegradationFactors)]
