@@ -16,7 +16,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from ..cli_options import nonnegative_int
 from ..errors import InputError, OutputPathError
+from ..io.output import check_output_directory, write_text_atomic
+from ..road.names import ROAD_NAMES_HELP
 from .limits import DesignLimits
 from .piecewise import DEFAULT_KNOTS
 
@@ -57,8 +60,8 @@ def configure(parser: argparse.ArgumentParser, drive_defaults: Mapping[str, Any]
     parser.add_argument("--vehicle", default=d["vehicle"], help="parameter-set name or TOML path")
     parser.add_argument("--speed", type=float, default=d["speed"], help="vehicle speed [m/s]")
     parser.add_argument("--mileage", type=float, default=d["mileage"], help="mileage [km] (degradation, eq. 11)")
-    parser.add_argument("--road", default=d["road"], help="road name, as for shockheat simulate")
-    parser.add_argument("--seed", type=int, default=d["seed"], help="seed of the road's random phases")
+    parser.add_argument("--road", default=d["road"], help=f"road name: {ROAD_NAMES_HELP}")
+    parser.add_argument("--seed", type=nonnegative_int, default=d["seed"], help="seed of the road's random phases")
     parser.add_argument("--duration", type=float, default=d["duration"], help="record of the drive [s]")
     parser.add_argument(
         "--damper", choices=DAMPERS, default=DAMPERS[0],
@@ -103,6 +106,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix == ".toml":
         raise InputError("--out is a folder (design.toml and result.json are written into it)", source="--out")
+    check_output_directory(out, "--out")  # before the solve, which takes seconds to minutes
     scenario = Scenario(
         vehicle=args.vehicle,
         mileage_km=args.mileage,
@@ -135,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
     }  # fmt: skip
     json_path = out / "result.json"
     try:
-        json_path.write_text(json.dumps(account, indent=2) + "\n", encoding="utf-8")
+        write_text_atomic(json_path, json.dumps(account, indent=2) + "\n")
     except OSError as err:
         raise OutputPathError(f"cannot write {json_path}: {err.strerror}") from None
     print(result.summary())

@@ -9,7 +9,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import InputError, OutputPathError
+from ..errors import InputError
+from ..io.output import write_text_atomic
 from ..model.elements import slope_names
 from ..parameters import ParameterSet
 from ..parameters.damper_tables import PiecewiseDamperTable
@@ -101,12 +102,7 @@ class DesignResult:
         if path.suffix != ".toml":
             raise InputError("a parameter set file must end in .toml", source=str(path))
         text = parameter_set_toml(self.to_parameter_set(name))
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(text, encoding="utf-8")
-        except OSError as err:
-            raise OutputPathError(f"cannot write {path}: {err.strerror}") from None
-        return path
+        return write_text_atomic(path, text)
 
     # ------------------------------------------------------------------ reporting
     def summary(self) -> str:
