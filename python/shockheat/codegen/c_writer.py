@@ -11,8 +11,7 @@ from typing import Any
 
 import casadi as ca
 
-from ..model import QuarterCar
-from .contract import contract_functions, identifier, manifest_json
+from .contract import Model, contract_functions, identifier, manifest_json
 
 CODEGEN_OPTIONS: dict[str, Any] = {"casadi_real": "double", "casadi_int": "long long int", "with_header": False}
 
@@ -23,7 +22,7 @@ def _c_string_literal(text: str) -> str:
     return "\n  ".join(f'"{c}"' for c in escaped)
 
 
-def manifest_source(model: QuarterCar) -> str:
+def manifest_source(model: Model) -> str:
     """C definition of ``{m}_manifest()``, returning the model's manifest JSON (ASCII)."""
     m = identifier(model)
     return (
@@ -33,7 +32,7 @@ def manifest_source(model: QuarterCar) -> str:
     )
 
 
-def _code_generator(model: QuarterCar, with_header: bool) -> ca.CodeGenerator:
+def _code_generator(model: Model, with_header: bool) -> ca.CodeGenerator:
     options: dict[str, Any] = dict(CODEGEN_OPTIONS, with_header=with_header)
     m = identifier(model)
     cg = ca.CodeGenerator(f"{m}.c", options)
@@ -42,13 +41,13 @@ def _code_generator(model: QuarterCar, with_header: bool) -> ca.CodeGenerator:
     return cg
 
 
-def generate_source(model: QuarterCar) -> str:
+def generate_source(model: Model) -> str:
     """The model's complete C source: the seven functions and the manifest."""
     source: str = _code_generator(model, with_header=False).dump()
     return source + manifest_source(model)
 
 
-def write_sources(model: QuarterCar, directory: str | Path) -> tuple[Path, Path]:
+def write_sources(model: Model, directory: str | Path) -> tuple[Path, Path]:
     """Write ``{m}.c`` and its header ``{m}.h`` into ``directory``; return both paths."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)

@@ -12,9 +12,8 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from ..model import QuarterCar
 from .c_writer import generate_source
-from .contract import content_hash, identifier
+from .contract import Model, content_hash, identifier
 
 
 def cache_directory() -> Path:
@@ -34,7 +33,7 @@ def c_compiler() -> str:
     raise RuntimeError("no C compiler found (set CC, or install gcc) to compile a model with effects")
 
 
-def compile_model(model: QuarterCar, cache_dir: str | Path | None = None) -> Path:
+def compile_model(model: Model, cache_dir: str | Path | None = None) -> Path:
     """Compile the model into a shared object in the cache and return its path.
 
     The file is named by the model's content hash, so a cached object is reused exactly when the

@@ -16,16 +16,21 @@ from typing import Any
 import casadi as ca
 
 from ..model import QuarterCar
+from ..model.damper_dyno import DamperDyno
 from ..model.elements import CubicSpring, CubicTyre, DemicBelingardiDamper
 
 #: The CasADi version the code is generated with (part of the model's identity).
 CASADI_VERSION: str = getattr(ca, "__version__", "unknown")
 
 #: Names of the generated functions, in the order of the contract.
+#: The models code generation accepts: the quarter car and the damper on a dyno.
+Model = QuarterCar | DamperDyno
+
+#: Names of the generated functions, in the order of the contract.
 FUNCTION_NAMES = ("rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches")
 
 
-def contract_functions(model: QuarterCar, prefix: str | None = None) -> dict[str, ca.Function]:
+def contract_functions(model: Model, prefix: str | None = None) -> dict[str, ca.Function]:
     """The seven CasADi functions of the contract, named ``{prefix}_{f}`` (default: plain ``f``)."""
     s = model.symbolic()
     args, arg_names = [s.t, s.x, s.u, s.p], ["t", "x", "u", "p"]
@@ -45,7 +50,7 @@ def contract_functions(model: QuarterCar, prefix: str | None = None) -> dict[str
     return out
 
 
-def content_hash(model: QuarterCar) -> str:
+def content_hash(model: Model) -> str:
     """SHA-256 of the model's equations (the serialised contract functions) and CasADi version."""
     cached: str | None = getattr(model, "_content_hash", None)
     if cached is None:
@@ -57,24 +62,27 @@ def content_hash(model: QuarterCar) -> str:
     return cached
 
 
-def is_base_structure(model: QuarterCar) -> bool:
+def is_base_structure(model: Model) -> bool:
     """Whether ``model`` is one of the paper's structural variants (no effects, the paper's elements)."""
     return (
-        not model.effects
+        isinstance(model, QuarterCar)
+        and not model.effects
         and type(model.spring) is CubicSpring
         and type(model.damper) is DemicBelingardiDamper
         and type(model.tyre) is CubicTyre
     )
 
 
-def identifier(model: QuarterCar) -> str:
-    """C identifier of the model: ``qc_{tyre}_{shape}`` for a base variant, else ``qc_{hash}``."""
+def identifier(model: Model) -> str:
+    """C identifier of the model: ``qc_{tyre}_{shape}`` for a base variant, else ``qc_{hash}``
+    (``dyno_{hash}`` for a :class:`~shockheat.model.damper_dyno.DamperDyno`)."""
     if is_base_structure(model):
         return f"qc_{model.tyre_reference}_{model.damper_shape}"
-    return f"qc_{content_hash(model)[:16]}"
+    prefix = "qc" if isinstance(model, QuarterCar) else "dyno"
+    return f"{prefix}_{content_hash(model)[:16]}"
 
 
-def manifest(model: QuarterCar) -> dict[str, Any]:
+def manifest(model: Model) -> dict[str, Any]:
     """The manifest that travels with the compiled model (``cpp/README.md``)."""
     return {
         "name": identifier(model),
@@ -92,6 +100,6 @@ def manifest(model: QuarterCar) -> dict[str, Any]:
     }
 
 
-def manifest_json(model: QuarterCar) -> str:
+def manifest_json(model: Model) -> str:
     """:func:`manifest` as canonical JSON (sorted keys)."""
     return json.dumps(manifest(model), sort_keys=True)

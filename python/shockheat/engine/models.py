@@ -13,7 +13,7 @@ from types import ModuleType
 from typing import Any
 
 from ..codegen import compile_model, content_hash, identifier
-from ..model import QuarterCar
+from ..codegen.contract import Model
 
 _models: dict[str, Any] = {}
 _models_lock = threading.Lock()
@@ -31,7 +31,7 @@ def core_module() -> ModuleType:
     return _core
 
 
-def load_core_model(model: QuarterCar) -> Any:
+def load_core_model(model: Model) -> Any:
     """The core's handle (``shockheat._core.Model``) of ``model``: built into the extension if it
     is a base variant whose generated code matches these equations, else compiled once into the
     cache and loaded."""

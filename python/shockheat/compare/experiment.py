@@ -1,0 +1,158 @@
+"""A measurement as an experiment: which model it tests, what drives it, what it compares.
+
+``kind = "vehicle"`` (a car on a road or a four-post rig): the quarter car driven by the
+measured ``zr`` through :class:`~shockheat.road.MeasuredExcitation`, its outputs at the
+measurement's times. ``kind = "damper_dyno"``: the damper alone
+(:class:`~shockheat.model.damper_dyno.DamperDyno`) driven by the measured stroke ``dz`` and ``dv``
+(``dv`` from the Savitzky–Golay derivative of :class:`~shockheat.road.MeasuredExcitation` when
+the file has none), predicting ``F_sh``.
+
+Channel mapping: a channel is *compared* when it is an observable of the model
+(:mod:`shockheat.model.observables`) and not one of the model's inputs; every other channel of
+the file (``I_valve [A]``, a second accelerometer, a temperature the model does not predict) is
+*auxiliary*: it is kept and tested for what the residuals depend on.
+
+Sampling: the file's times must be uniform to within 1e-6 of the median step. A file that is not
+is refused, or with ``nonuniform="resample"`` every channel is put on the uniform grid of the
+median step by a not-a-knot cubic spline through the raw samples (the method of
+:class:`~shockheat.road.MeasuredExcitation`).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import CubicSpline
+
+from ..errors import InputError, MeasurementFileError
+from ..io import Measurement, read_measurement
+from ..io.table import format_number
+from ..model.observables import OBSERVABLES
+from ..road.excitation import UNIFORM_TOLERANCE
+
+__all__ = ["KINDS", "Experiment", "load_experiment"]
+
+FloatArray = NDArray[np.float64]
+KINDS = ("vehicle", "damper_dyno")
+#: The measured inputs of each kind: required, then optional.
+INPUTS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "vehicle": (("zr",), ()),
+    "damper_dyno": (("dz",), ("dv",)),
+}
+#: Channels each kind's model predicts (the observables it can be compared on; T_sh only with
+#: the damper_temperature effect, checked against the model's outputs later).
+PREDICTED: dict[str, tuple[str, ...]] = {
+    "vehicle": tuple(o.name for o in OBSERVABLES if o.name != "zr"),
+    "damper_dyno": ("F_sh", "T_sh"),
+}
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A measurement ready for comparison, all SI, on a uniform time grid.
+
+    ``t`` [s] uniform, starting where the file starts; ``channels`` copies of the file's channels
+    (resampled when ``resampled``); ``units`` their SI units; ``inputs`` the channels that drive the
+    model; ``candidates`` the channels the model may predict; ``auxiliary`` the rest;
+    ``metadata`` the sidecar; ``source`` the file name (or ``"measurement"``).
+    """
+
+    kind: str
+    t: FloatArray
+    channels: dict[str, FloatArray]
+    units: dict[str, str]
+    inputs: tuple[str, ...]
+    candidates: tuple[str, ...]
+    auxiliary: tuple[str, ...]
+    metadata: dict[str, Any]
+    source: str
+    resampled: bool
+
+    @property
+    def sample_step(self) -> float:
+        """Sampling step [s]."""
+        return float(self.t[1] - self.t[0])
+
+    @property
+    def sample_rate(self) -> float:
+        """Sampling rate [Hz]."""
+        return 1.0 / self.sample_step
+
+
+def load_experiment(
+    data: str | os.PathLike[str] | Measurement, *, kind: str | None = None, nonuniform: str = "error"
+) -> Experiment:
+    """The :class:`Experiment` of a measurement file (or a read :class:`~shockheat.io.Measurement`).
+
+    ``kind``: ``"vehicle"`` or ``"damper_dyno"``; default the sidecar's ``kind``, else
+    ``"vehicle"``. ``nonuniform``: ``"error"`` (default) or ``"resample"`` (cubic spline onto the
+    median step). The measurement passed in is not modified. Raises
+    :class:`~shockheat.errors.MeasurementFileError` naming the file and the channel for a missing
+    input (``zr`` of a vehicle, ``dz`` of a dyno), non-uniform sampling, or a file with no channel
+    the model predicts.
+    """
+    measurement = data if isinstance(data, Measurement) else read_measurement(data)
+    source = str(measurement.path) if measurement.path is not None else "measurement"
+    chosen = kind if kind is not None else str(measurement.metadata.get("kind", "vehicle"))
+    if chosen not in KINDS:
+        raise InputError(f"kind must be one of {', '.join(KINDS)}, got {chosen!r}", source=source, key="kind")
+    required, optional = INPUTS[chosen]
+    for name in required:
+        if name not in measurement.channels:
+            raise MeasurementFileError(
+                f"a {chosen} comparison is driven by the measured {name!r}; the file has "
+                f"{', '.join(measurement.channels) or 'no channels'}",
+                source=source,
+                key=name,
+            )
+    inputs = required + tuple(n for n in optional if n in measurement.channels)
+    candidates = tuple(n for n in PREDICTED[chosen] if n in measurement.channels and n not in inputs)
+    if not candidates:
+        raise MeasurementFileError(
+            f"no channel the {chosen} model can be compared on: it predicts {', '.join(PREDICTED[chosen])}, "
+            f"the file has {', '.join(measurement.channels)}",
+            source=source,
+        )
+    for name in (*inputs, *candidates):
+        values = measurement.channels[name]
+        if not np.all(np.isfinite(values)):
+            raise MeasurementFileError(f"channel {name} holds a value that is not finite", source=source, key=name)
+    t, channels, resampled = _uniform(measurement, source, nonuniform)
+    auxiliary = tuple(n for n in channels if n not in inputs and n not in candidates)
+    return Experiment(
+        kind=chosen, t=t, channels=channels, units=dict(measurement.units), inputs=inputs,
+        candidates=candidates, auxiliary=auxiliary, metadata=dict(measurement.metadata), source=source,
+        resampled=resampled,
+    )  # fmt: skip
+
+
+def _uniform(measurement: Measurement, source: str, nonuniform: str) -> tuple[FloatArray, dict[str, FloatArray], bool]:
+    """Copies of the time and channels on a uniform grid (resampled only when asked)."""
+    if nonuniform not in ("error", "resample"):
+        raise InputError(f"nonuniform must be 'error' or 'resample', got {nonuniform!r}", key="nonuniform")
+    t = np.array(measurement.t, dtype=float)
+    if t.size < 8:
+        raise MeasurementFileError(f"{t.size} samples; a comparison needs at least 8", source=source)
+    steps = np.diff(t)
+    step = float(np.median(steps))
+    off = np.flatnonzero(np.abs(steps - step) > UNIFORM_TOLERANCE * step)
+    if not off.size:
+        return t, {n: np.array(v, dtype=float) for n, v in measurement.channels.items()}, False
+    i = int(off[0]) + 1
+    if nonuniform == "error":
+        raise MeasurementFileError(
+            f"sample {i} (t = {format_number(t[i])} s) is {format_number(steps[i - 1])} s after the one before, the "
+            f"median step is {format_number(step)} s: the sampling is not uniform; pass nonuniform='resample' "
+            "(--resample) to put every channel on the median step by a cubic spline",
+            source=source,
+            key="t",
+        )
+    n_steps = int(np.floor((t[-1] - t[0]) / step + 1e-9))
+    grid = t[0] + step * np.arange(n_steps + 1)
+    channels = {n: np.asarray(CubicSpline(t, v)(grid), dtype=float) for n, v in measurement.channels.items()}
+    return grid, channels, True
+

@@ -1,0 +1,172 @@
+"""The model's prediction of an experiment, its modal frequencies and the settling window.
+
+The start of a vehicle run: the simulated car starts at rest at its rest point on the road where
+the record starts, while the measured car was already moving. The comparison **excludes a
+settling window** from the start instead of fitting the initial state: by default five time
+constants of the slowest mechanical mode of the quarter car linearised at its rest point
+(``5 / min(-Re λ)``, after which the start transient has fallen to e^-5 < 1 % of its size). The
+window is reported. A damper on a dyno has no mechanical transient: no window unless asked.
+
+Modal frequencies (the band edges of the spectral views) are the undamped natural frequencies
+``|λ| / 2π`` [Hz] of the two oscillatory modes of the same linearisation: the body mode (the lower)
+and the wheel hop (the higher); for a dyno those of the vehicle set the damper belongs to.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import casadi as ca
+import numpy as np
+
+from ..engine import CoreRequest, load_core_model, run
+from ..errors import InputError
+from ..model import QuarterCar, effect_by_name
+from ..model.damper_dyno import DamperDyno, DynoEffectError
+from ..parameters import ParameterSet
+from ..road import MeasuredExcitation
+from ..simulation import Scenario, simulate
+from .experiment import Experiment, FloatArray
+
+__all__ = ["Modes", "Prediction", "derivative_cutoff", "predict", "quarter_car_modes"]
+
+#: Time constants of the slowest mode in the default settling window.
+SETTLING_TIME_CONSTANTS = 5.0
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Natural frequencies [Hz], damping ratios [-] of body and wheel-hop modes, and the slowest
+    mechanical time constant [s] of the quarter car linearised at its rest point."""
+
+    body_frequency: float
+    wheel_hop_frequency: float
+    body_damping: float
+    wheel_hop_damping: float
+    slowest_time_constant: float
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """The model's channels [SI] at the experiment's times, and how they were made.
+
+    ``settle`` [s] the excluded settling window; ``keep`` the boolean mask of the compared
+    samples; ``derivative_cutoff`` [Hz] the Savitzky–Golay cut-off of the input's derivative;
+    ``model_description`` one line.
+    """
+
+    channels: dict[str, FloatArray]
+    units: dict[str, str]
+    settle: float
+    keep: np.ndarray
+    modes: Modes
+    derivative_cutoff: float
+    model_description: str
+
+
+def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
+    """Modes of ``model`` at parameters ``p`` [SI], linearised at the rest point (inputs 0)."""
+    s = model.symbolic()
+    jac = ca.Function("jac_x", [s.x, s.u, s.p], [ca.jacobian(s.rhs, s.x)])
+    x0 = model.rest_point(p)
+    J = np.asarray(jac(x0, np.zeros(2), p), dtype=float)
+    mechanical = [model.state_names.index(n) for n in ("z1", "z2", "v1", "v2")]
+    eig = np.linalg.eigvals(J[np.ix_(mechanical, mechanical)])
+    oscillatory = sorted((e for e in eig if e.imag > 0), key=abs)
+    decay = [-e.real for e in eig if e.real < 0]
+    if len(oscillatory) != 2 or not decay:
+        raise InputError(
+            f"the quarter car linearised at its rest point has no two damped oscillatory modes (eigenvalues {eig})"
+        )
+    body, hop = oscillatory
+    return Modes(
+        body_frequency=abs(body) / (2 * np.pi), wheel_hop_frequency=abs(hop) / (2 * np.pi),
+        body_damping=-body.real / abs(body), wheel_hop_damping=-hop.real / abs(hop),
+        slowest_time_constant=1.0 / min(decay),
+    )  # fmt: skip
+
+
+def derivative_cutoff(modes: Modes, sample_rate: float) -> float:
+    """Cut-off [Hz] of the Savitzky–Golay derivative of a measured input: 2.5 times the wheel-hop
+    frequency (the highest the quarter car responds to, with its passband kept flat), at most
+    0.4 times the sampling rate."""
+    return float(min(2.5 * modes.wheel_hop_frequency, 0.4 * sample_rate))
+
+
+def predict(
+    experiment: Experiment,
+    vehicle: str | ParameterSet = "zastava1100-paper",
+    effects: tuple[str, ...] = (),
+    settle: float | None = None,
+) -> Prediction:
+    """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window."""
+    scenario = Scenario(vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)))
+    car = scenario.model()
+    p_car = scenario.parameter_vector(car)
+    modes = quarter_car_modes(car, p_car)
+    cutoff = derivative_cutoff(modes, experiment.sample_rate)
+    if experiment.kind == "vehicle":
+        channels, units, description = _predict_vehicle(experiment, scenario, cutoff)
+        default_settle = SETTLING_TIME_CONSTANTS * modes.slowest_time_constant
+    else:
+        channels, units, description = _predict_dyno(experiment, scenario, car, p_car, cutoff)
+        default_settle = 0.0
+    window = default_settle if settle is None else float(settle)
+    duration = float(experiment.t[-1] - experiment.t[0])
+    if not (np.isfinite(window) and 0.0 <= window < 0.5 * duration):
+        raise InputError(
+            f"settling window {window:g} s must be >= 0 and shorter than half the record ({duration:g} s)",
+            key="settle",
+        )
+    keep = (experiment.t - experiment.t[0]) >= window
+    return Prediction(channels, units, window, keep, modes, cutoff, description)
+
+
+def _predict_vehicle(
+    experiment: Experiment, scenario: Scenario, cutoff: float
+) -> tuple[dict[str, FloatArray], dict[str, str], str]:
+    road = MeasuredExcitation(experiment.t, experiment.channels["zr"], cutoff_frequency=cutoff, source=experiment.source)
+    duration = float(experiment.t[-1] - experiment.t[0])
+    step = experiment.sample_step
+    run_scenario = replace(
+        scenario, road=road, duration=duration, output_step=step, road_step=min(1e-3, step),
+        max_steps=max(500_000, int(2000 * duration)),
+    )  # fmt: skip
+    result = simulate(run_scenario)
+    n = experiment.t.size
+    if result.t.size < n:
+        raise InputError(f"the simulation gave {result.t.size} samples for the record's {n}", source=experiment.source)
+    channels = {name: np.asarray(v[:n], dtype=float) for name, v in result.channels.items()}
+    return channels, dict(result.units), f"quarter car {run_scenario.model()!r} driven by {road.describe()}"
+
+
+def _predict_dyno(
+    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float
+) -> tuple[dict[str, FloatArray], dict[str, str], str]:
+    pset = scenario.parameter_set()
+    names = list(pset.effects) + [e for e in scenario.effects if isinstance(e, str) and e not in pset.effects]
+    try:
+        dyno = DamperDyno(car.damper, [effect_by_name(n) for n in names])
+    except DynoEffectError as err:
+        raise InputError(str(err), key="effect") from None
+    values = dict(zip(car.parameter_names, p_car.tolist()))
+    dz = experiment.channels["dz"]
+    if "sigma_dz" in values and pset.sigma_dz == "iterate":
+        values["sigma_dz"] = max(float(np.std(dz)), 1e-9)
+    p = np.array([values[n] for n in dyno.parameter_names], dtype=float)
+    if "dv" in experiment.channels:
+        dv, how = experiment.channels["dv"], "measured dv"
+    else:
+        dv = MeasuredExcitation(experiment.t, dz, cutoff_frequency=cutoff, source=experiment.source).zr_dot
+        how = f"dv by Savitzky-Golay derivative of dz (cut-off {cutoff:g} Hz)"
+    t = experiment.t - experiment.t[0]
+    request = CoreRequest(
+        p=p, x0=dyno.initial_state(p), t_out=t, road_t0=0.0, road_dt=experiment.sample_step,
+        road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv),
+        max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size),
+    )  # fmt: skip
+    out = run(load_core_model(dyno), [request])[0]
+    y = np.asarray(out["y"], dtype=float)
+    channels = {q.name: y[:, j].copy() for j, q in enumerate(dyno.outputs)}
+    units = {q.name: q.unit for q in dyno.outputs}
+    return channels, units, f"{dyno!r} driven by the measured dz, {how}"
