@@ -3,13 +3,16 @@
 The start of a vehicle run: the simulated car starts at rest at its rest point on the road where
 the record starts, while the measured car was already moving. The comparison **excludes a
 settling window** from the start instead of fitting the initial state: by default five time
-constants of the slowest mechanical mode of the quarter car linearised at its rest point
-(``5 / min(-Re λ)``, after which the start transient has fallen to e^-5 < 1 % of its size). The
-window is reported. A damper on a dyno has no mechanical transient: no window unless asked.
+constants of the body mode, ``5 * 2 m2 / c_eq`` (after which the start transient has fallen to
+e^-5 < 1 % of its size). The damper's law is nonlinear and nearly undamped at rest, so ``c_eq``
+[N s/m] is its statistical (equivalent) linearisation over the run itself,
+``c_eq = Σ F_sh dv / Σ dv²``, the linear damper that dissipates the same power. The window is
+reported. A damper on a dyno has no mechanical transient: no window unless asked.
 
 Modal frequencies (the band edges of the spectral views) are the undamped natural frequencies
-``|λ| / 2π`` [Hz] of the two oscillatory modes of the same linearisation: the body mode (the lower)
-and the wheel hop (the higher); for a dyno those of the vehicle set the damper belongs to.
+``|λ| / 2π`` [Hz] of the two oscillatory modes of the quarter car linearised at its rest point:
+the body mode (the lower) and the wheel hop (the higher); for a dyno those of the vehicle set
+the damper belongs to.
 """
 
 from __future__ import annotations
@@ -28,22 +31,30 @@ from ..road import MeasuredExcitation
 from ..simulation import Scenario, simulate
 from .experiment import Experiment, FloatArray
 
-__all__ = ["Modes", "Prediction", "derivative_cutoff", "predict", "quarter_car_modes"]
+__all__ = ["Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "predict", "quarter_car_modes"]
 
+#: The vehicle compared when neither the call nor the sidecar names one: the set whose damper
+#: dissipates at realistic rates (the paper's Table 1 read literally in SI barely damps).
+DEFAULT_VEHICLE = "zastava1100-consistent"
 #: Time constants of the slowest mode in the default settling window.
 SETTLING_TIME_CONSTANTS = 5.0
 
 
 @dataclass(frozen=True)
 class Modes:
-    """Natural frequencies [Hz], damping ratios [-] of body and wheel-hop modes, and the slowest
-    mechanical time constant [s] of the quarter car linearised at its rest point."""
+    """Undamped natural frequencies [Hz] of the body and wheel-hop modes, the damper's equivalent
+    linear coefficient ``equivalent_damping`` [N s/m] over the run, and the body mode's time
+    constant ``2 m2 / c_eq`` [s]."""
 
     body_frequency: float
     wheel_hop_frequency: float
-    body_damping: float
-    wheel_hop_damping: float
-    slowest_time_constant: float
+    sprung_mass: float
+    equivalent_damping: float = float("nan")
+
+    @property
+    def body_time_constant(self) -> float:
+        """Time constant [s] of the body mode's decay, ``2 m2 / c_eq``."""
+        return 2.0 * self.sprung_mass / self.equivalent_damping
 
 
 @dataclass(frozen=True)
@@ -65,7 +76,7 @@ class Prediction:
 
 
 def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
-    """Modes of ``model`` at parameters ``p`` [SI], linearised at the rest point (inputs 0)."""
+    """Natural frequencies of ``model`` at parameters ``p`` [SI], linearised at the rest point."""
     s = model.symbolic()
     jac = ca.Function("jac_x", [s.x, s.u, s.p], [ca.jacobian(s.rhs, s.x)])
     x0 = model.rest_point(p)
@@ -73,17 +84,17 @@ def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
     mechanical = [model.state_names.index(n) for n in ("z1", "z2", "v1", "v2")]
     eig = np.linalg.eigvals(J[np.ix_(mechanical, mechanical)])
     oscillatory = sorted((e for e in eig if e.imag > 0), key=abs)
-    decay = [-e.real for e in eig if e.real < 0]
-    if len(oscillatory) != 2 or not decay:
-        raise InputError(
-            f"the quarter car linearised at its rest point has no two damped oscillatory modes (eigenvalues {eig})"
-        )
+    if len(oscillatory) != 2:
+        raise InputError(f"the quarter car linearised at its rest point has not two oscillatory modes ({eig})")
     body, hop = oscillatory
-    return Modes(
-        body_frequency=abs(body) / (2 * np.pi), wheel_hop_frequency=abs(hop) / (2 * np.pi),
-        body_damping=-body.real / abs(body), wheel_hop_damping=-hop.real / abs(hop),
-        slowest_time_constant=1.0 / min(decay),
-    )  # fmt: skip
+    m2 = float(p[model.parameter_names.index("m2")])
+    return Modes(body_frequency=abs(body) / (2 * np.pi), wheel_hop_frequency=abs(hop) / (2 * np.pi), sprung_mass=m2)
+
+
+def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
+    """The linear damper coefficient [N s/m] dissipating the power of ``force`` [N] at ``dv`` [m/s]."""
+    denominator = float(np.dot(dv, dv))
+    return float(np.dot(force, dv)) / denominator if denominator > 0 else float("nan")
 
 
 def derivative_cutoff(modes: Modes, sample_rate: float) -> float:
@@ -95,11 +106,16 @@ def derivative_cutoff(modes: Modes, sample_rate: float) -> float:
 
 def predict(
     experiment: Experiment,
-    vehicle: str | ParameterSet = "zastava1100-paper",
+    vehicle: str | ParameterSet | None = None,
     effects: tuple[str, ...] = (),
     settle: float | None = None,
 ) -> Prediction:
-    """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window."""
+    """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
+
+    ``vehicle``: a parameter-set name, TOML path or set; default the sidecar's ``vehicle``, else
+    :data:`DEFAULT_VEHICLE`."""
+    if vehicle is None:
+        vehicle = str(experiment.metadata.get("vehicle", DEFAULT_VEHICLE))
     scenario = Scenario(vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)))
     car = scenario.model()
     p_car = scenario.parameter_vector(car)
@@ -107,12 +123,19 @@ def predict(
     cutoff = derivative_cutoff(modes, experiment.sample_rate)
     if experiment.kind == "vehicle":
         channels, units, description = _predict_vehicle(experiment, scenario, cutoff)
-        default_settle = SETTLING_TIME_CONSTANTS * modes.slowest_time_constant
     else:
         channels, units, description = _predict_dyno(experiment, scenario, car, p_car, cutoff)
-        default_settle = 0.0
+    modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
+    default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
     window = default_settle if settle is None else float(settle)
     duration = float(experiment.t[-1] - experiment.t[0])
+    if settle is None and not (np.isfinite(window) and window < 0.5 * duration):
+        raise InputError(
+            f"the default settling window (5 body time constants, {window:g} s with c_eq = "
+            f"{modes.equivalent_damping:g} N s/m) is not shorter than half the record ({duration:g} s): give "
+            "a longer record or the window (settle, --settle)",
+            key="settle",
+        )
     if not (np.isfinite(window) and 0.0 <= window < 0.5 * duration):
         raise InputError(
             f"settling window {window:g} s must be >= 0 and shorter than half the record ({duration:g} s)",
