@@ -86,6 +86,7 @@ def compare(
     kind: str | None = None,
     settle: float | None = None,
     nonuniform: str = "error",
+    method: str = "rk4",
 ) -> Comparison:
     """Compare the model of ``vehicle`` (with ``effects``) with a measurement file.
 
@@ -93,11 +94,12 @@ def compare(
     ``zastava1100-consistent``);
     ``kind`` ``"vehicle"`` or ``"damper_dyno"`` (default: the sidecar's, else vehicle);
     ``settle`` [s] the settling window excluded from the start (default: five time constants of
-    the slowest mode for a vehicle, 0 for a dyno); ``nonuniform`` ``"error"`` or ``"resample"``.
+    the slowest mode for a vehicle, 0 for a dyno); ``nonuniform`` ``"error"`` or ``"resample"``;
+    ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`).
     Nothing passed in is modified.
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
-    prediction = predict(experiment, vehicle, tuple(effects), settle)
+    prediction = predict(experiment, vehicle, tuple(effects), settle, method)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
         from ..errors import MeasurementFileError
@@ -129,7 +131,7 @@ def compare(
     bins = {name: state_bins(residuals[name], states) for name in compared}
     modes = prediction.modes
     settings = {
-        "settle_s": prediction.settle,
+        "settle_s": float(prediction.settle),
         "settle_rule": "excluded settling window (initial state not fitted): 5 body time constants 2 m2 / c_eq, "
         "c_eq the damper's equivalent linear coefficient over the run" if settle is None and experiment.kind == "vehicle" else "given" if settle is not None
         else "none (a damper has no mechanical start transient)",
@@ -138,9 +140,10 @@ def compare(
         "resampled": experiment.resampled,
         "resampling": "cubic spline onto the median step" if experiment.resampled else "none (uniform)",
         "derivative_cutoff_hz": prediction.derivative_cutoff,
-        "modes": {"body_hz": modes.body_frequency, "wheel_hop_hz": modes.wheel_hop_frequency,
-                  "equivalent_damping_N_s_per_m": modes.equivalent_damping,
-                  "body_time_constant_s": modes.body_time_constant},
+        "integrator": method if experiment.kind == "vehicle" else "cvodes",
+        "modes": {"body_hz": float(modes.body_frequency), "wheel_hop_hz": float(modes.wheel_hop_frequency),
+                  "equivalent_damping_N_s_per_m": float(modes.equivalent_damping),
+                  "body_time_constant_s": float(modes.body_time_constant)},
         "band_edges_hz": {k: list(v) for k, v in band_edges(modes, fs).items()},
         "auxiliary_channels": list(experiment.auxiliary),
         "inputs": list(experiment.inputs),

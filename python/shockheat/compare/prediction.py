@@ -36,6 +36,8 @@ __all__ = ["Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "pr
 #: The vehicle compared when neither the call nor the sidecar names one: the set whose damper
 #: dissipates at realistic rates (the paper's Table 1 read literally in SI barely damps).
 DEFAULT_VEHICLE = "zastava1100-consistent"
+#: Largest fixed step [s] of the vehicle's RK4 run (an output step is split into equal substeps).
+MAX_FIXED_STEP = 1e-3
 #: Time constants of the slowest mode in the default settling window.
 SETTLING_TIME_CONSTANTS = 5.0
 
@@ -109,8 +111,13 @@ def predict(
     vehicle: str | ParameterSet | None = None,
     effects: tuple[str, ...] = (),
     settle: float | None = None,
+    method: str = "rk4",
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
+
+    ``method``: the vehicle's integrator, ``"rk4"`` (default; fixed step at most
+    :data:`MAX_FIXED_STEP`, an integration error far below the sensor noise, checked in the tests
+    against CVODES) or ``"cvodes"``. The dyno always runs CVODES (no mechanical stiffness, cheap).
 
     ``vehicle``: a parameter-set name, TOML path or set; default the sidecar's ``vehicle``, else
     :data:`DEFAULT_VEHICLE`."""
@@ -122,7 +129,7 @@ def predict(
     modes = quarter_car_modes(car, p_car)
     cutoff = derivative_cutoff(modes, experiment.sample_rate)
     if experiment.kind == "vehicle":
-        channels, units, description = _predict_vehicle(experiment, scenario, cutoff)
+        channels, units, description = _predict_vehicle(experiment, scenario, cutoff, method)
     else:
         channels, units, description = _predict_dyno(experiment, scenario, car, p_car, cutoff)
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
@@ -146,14 +153,15 @@ def predict(
 
 
 def _predict_vehicle(
-    experiment: Experiment, scenario: Scenario, cutoff: float
+    experiment: Experiment, scenario: Scenario, cutoff: float, method: str
 ) -> tuple[dict[str, FloatArray], dict[str, str], str]:
     road = MeasuredExcitation(experiment.t, experiment.channels["zr"], cutoff_frequency=cutoff, source=experiment.source)
     duration = float(experiment.t[-1] - experiment.t[0])
     step = experiment.sample_step
+    substeps = int(np.ceil(step / MAX_FIXED_STEP - 1e-9))
     run_scenario = replace(
         scenario, road=road, duration=duration, output_step=step, road_step=min(1e-3, step),
-        max_steps=max(500_000, int(2000 * duration)),
+        method=method, fixed_step=step / substeps, max_steps=max(500_000, int(2000 * duration)),
     )  # fmt: skip
     result = simulate(run_scenario)
     n = experiment.t.size
