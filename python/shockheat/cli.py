@@ -91,6 +91,26 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     return run(args)
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import compare, summary_table, write_json
+
+    comparison = compare(args.data, vehicle=args.vehicle, effects=tuple(args.effect), kind=args.kind,
+                         settle=args.settle, nonuniform="resample" if args.resample else "error")  # fmt: skip
+    table = summary_table(comparison)
+    print(table, end="")
+    if args.out:
+        from .compare.figures import write_figures
+        from .compare.report import write_atomically
+
+        written = write_figures(comparison, args.out)
+        write_atomically(Path(args.out) / "summary.txt", table.encode("utf-8"))
+        print(f"wrote {len(written)} figures and summary.txt to {args.out}")
+    if args.json:
+        write_json(comparison, args.json)
+        print(f"wrote {args.json}")
+    return 0
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from .model import registered_effects
     from .parameters import available_parameter_sets, load_parameter_set
@@ -160,6 +180,20 @@ def build_parser() -> argparse.ArgumentParser:
     from .optimize.command import add_parser as add_optimize_parser
 
     add_optimize_parser(sub).set_defaults(func=_cmd_optimize)
+
+    cmp = sub.add_parser("compare", help="compare the model with a measured file and locate where it fails")
+    cmp.add_argument("data", help="measurement CSV (name [unit] columns, optional JSON sidecar)")
+    cmp.add_argument("--vehicle", help="parameter-set name or TOML path (default: the sidecar's, else "
+                     "zastava1100-consistent)")  # fmt: skip
+    cmp.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
+    cmp.add_argument("--kind", choices=("vehicle", "damper_dyno"), help="test kind (default: the sidecar's)")
+    cmp.add_argument("--settle", type=float, help="settling window excluded from the start [s] (default: "
+                     "5 body time constants for a vehicle, 0 for a dyno)")  # fmt: skip
+    cmp.add_argument("--resample", action="store_true", help="put non-uniform sampling on the median step "
+                     "(cubic spline) instead of refusing it")  # fmt: skip
+    cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")
+    cmp.add_argument("--json", help="JSON file of every number")
+    cmp.set_defaults(func=_cmd_compare)
 
     lst = sub.add_parser("list", help="list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)
