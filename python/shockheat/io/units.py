@@ -30,6 +30,8 @@ UNITS: dict[str, SIUnit] = {
     "N": SIUnit("N", 1.0), "kN": SIUnit("N", 1e3),
     "K": SIUnit("K", 1.0), "degC": SIUnit("K", 1.0, 273.15),
     "W": SIUnit("W", 1.0), "J": SIUnit("J", 1.0), "-": SIUnit("-", 1.0),
+    "A": SIUnit("A", 1.0), "mA": SIUnit("A", 1e-3), "V": SIUnit("V", 1.0), "mV": SIUnit("V", 1e-3),
+    "Pa": SIUnit("Pa", 1.0), "kPa": SIUnit("Pa", 1e3), "bar": SIUnit("Pa", 1e5), "Hz": SIUnit("Hz", 1.0),
 }  # fmt: skip
 
 #: A header cell: an identifier, then its unit in square brackets.
