@@ -11,7 +11,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
 from shockheat.compare.experiment import Experiment
 from shockheat.compare.prediction import predict
 from shockheat.io import Measurement
@@ -23,12 +22,18 @@ UNITS = {"zr": "m", "a1": "m/s^2", "a2": "m/s^2", "dz": "m", "dv": "m/s", "F_sh"
 
 
 def vehicle_measurement(
-    duration: float = 60.0, rate: float = 200.0, seed: int = 0, channels: tuple[str, ...] = ("a1", "a2", "dz", "F_sh"),
-    speed: float = 15.0, road: str = "iso-C",
+    duration: float = 60.0,
+    rate: float = 200.0,
+    seed: int = 0,
+    channels: tuple[str, ...] = ("a1", "a2", "dz", "F_sh"),
+    speed: float = 15.0,
+    road: str = "iso-C",
 ) -> tuple[Measurement, dict[str, np.ndarray]]:
     """A noisy vehicle measurement and the noise-free modelled channels it was made from."""
     t = np.arange(int(round(duration * rate)) + 1) / rate
-    zr = road_from_name(road, speed=speed, duration=duration + 1.0, seed=seed).time_table(speed, duration, 1.0 / rate).zr
+    zr = (
+        road_from_name(road, speed=speed, duration=duration + 1.0, seed=seed).time_table(speed, duration, 1.0 / rate).zr
+    )
     zr = np.asarray(zr[: t.size], dtype=float)
     base = Measurement(None, t, {"zr": zr}, {"zr": "m"}, {"kind": "vehicle", "speed_m_s": speed})
     clean = _clean_prediction(base, "vehicle", channels)
@@ -48,7 +53,9 @@ def _clean_prediction(base: Measurement, kind: str, channels: tuple[str, ...]) -
     return {n: prediction.channels[n] for n in prediction.channels}
 
 
-def dyno_measurement(duration: float = 20.0, rate: float = 1000.0, seed: int = 0) -> tuple[Measurement, dict[str, np.ndarray]]:
+def dyno_measurement(
+    duration: float = 20.0, rate: float = 1000.0, seed: int = 0
+) -> tuple[Measurement, dict[str, np.ndarray]]:
     """A noisy damper-dyno measurement (a sum of sines in dz, dv exact) and its clean prediction."""
     t = np.arange(int(round(duration * rate)) + 1) / rate
     rng = np.random.default_rng(seed)

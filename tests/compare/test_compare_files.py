@@ -9,13 +9,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from synthetic import SIGMA, dyno_measurement, vehicle_measurement, with_channels, write
-
 from shockheat.cli import main
 from shockheat.compare import compare, load_experiment
 from shockheat.compare.prediction import predict
 from shockheat.errors import InputError, MeasurementFileError
 from shockheat.io import Measurement
+from synthetic import SIGMA, dyno_measurement, vehicle_measurement, with_channels, write
 
 GOOD = "t [s],zr [m],a2 [m/s^2]\n0,0,0\n0.01,0,0\n0.02,0,0\n0.03,0,0\n0.04,0,0\n0.05,0,0\n0.06,0,0\n0.07,0,0\n"
 
@@ -38,7 +37,18 @@ def _digest(path: Path) -> str:
         (GOOD.replace("zr [m]", "dv [m/s]"), "damper_dyno", "driven by the measured 'dz'"),
         (GOOD.replace("0.04,0,0", "0.045,0,0"), None, "not uniform"),
     ],
-    ids=["no-t", "no-zr", "unknown-unit", "decreasing", "duplicate", "nan", "text", "no-channel", "dyno-no-dz", "nonuniform"],
+    ids=[
+        "no-t",
+        "no-zr",
+        "unknown-unit",
+        "decreasing",
+        "duplicate",
+        "nan",
+        "text",
+        "no-channel",
+        "dyno-no-dz",
+        "nonuniform",
+    ],
 )
 def test_bad_file_gives_its_error_and_is_left_as_it_was(tmp_path, text, kind, says):
     path = tmp_path / "bad.csv"
@@ -107,7 +117,9 @@ def test_dyno_on_its_own_data_and_with_a_friction_fault():
 
 def test_dyno_without_dv_uses_the_smoothing_derivative():
     m, _ = dyno_measurement(duration=10.0, seed=2)
-    without = Measurement(None, m.t, {"dz": m["dz"], "F_sh": m["F_sh"]}, {"dz": "m", "F_sh": "N"}, {"kind": "damper_dyno"})
+    without = Measurement(
+        None, m.t, {"dz": m["dz"], "F_sh": m["F_sh"]}, {"dz": "m", "F_sh": "N"}, {"kind": "damper_dyno"}
+    )
     c = compare(without)
     assert "Savitzky-Golay" in c.prediction.model_description
     assert c.metrics["F_sh"].rms < 1.2 * SIGMA["F_sh"]  # the derivative of a smooth stroke is nearly exact

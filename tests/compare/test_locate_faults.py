@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from synthetic import SIGMA, vehicle_measurement, with_channels
-
 from shockheat.compare import compare
 from shockheat.compare.locate_time import band_edges
+from synthetic import SIGMA, vehicle_measurement, with_channels
 
 DURATION = 40.0
 

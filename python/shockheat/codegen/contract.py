@@ -58,7 +58,7 @@ def content_hash(model: Model) -> str:
         for f in contract_functions(model).values():
             digest.update(f.serialize().encode())
         cached = digest.hexdigest()
-        model._content_hash = cached  # type: ignore[attr-defined]  # memo on the immutable model
+        model._content_hash = cached  # type: ignore[union-attr]  # memo on the immutable model
     return cached
 
 

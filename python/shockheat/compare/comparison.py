@@ -45,11 +45,11 @@ class Comparison:
 
     def measured(self, name: str) -> FloatArray:
         """The measured channel ``name`` [SI] over the compared samples."""
-        return self.experiment.channels[name][self.prediction.keep]
+        return np.asarray(self.experiment.channels[name][self.prediction.keep], dtype=float)
 
     def modelled(self, name: str) -> FloatArray:
         """The modelled channel ``name`` [SI] over the compared samples."""
-        return self.prediction.channels[name][self.prediction.keep]
+        return np.asarray(self.prediction.channels[name][self.prediction.keep], dtype=float)
 
     def residual(self, name: str) -> FloatArray:
         """Measured minus modelled channel ``name`` [SI] over the compared samples."""
@@ -58,7 +58,7 @@ class Comparison:
     @property
     def t(self) -> FloatArray:
         """Times [s] of the compared samples."""
-        return self.experiment.t[self.prediction.keep]
+        return np.asarray(self.experiment.t[self.prediction.keep], dtype=float)
 
     def as_dict(self) -> dict[str, Any]:
         """Every number, JSON-ready (SI units; see :mod:`shockheat.compare.report`)."""
@@ -155,9 +155,9 @@ def compare(
 def _states(experiment: Experiment, prediction: Prediction) -> dict[str, FloatArray]:
     """The state coordinates of the bin maps: measured where the file has them, else modelled."""
     keep = prediction.keep
-    out = {}
+    out: dict[str, FloatArray] = {}
     for name in ("dv", "dz", "T_sh", "D"):
-        if name in experiment.channels and name in ("dv", "dz", "T_sh"):
+        if name in experiment.channels and name != "D":
             out[name] = experiment.channels[name][keep]
         elif name in prediction.channels:
             out[name] = prediction.channels[name][keep]

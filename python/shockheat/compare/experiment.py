@@ -155,4 +155,3 @@ def _uniform(measurement: Measurement, source: str, nonuniform: str) -> tuple[Fl
     grid = t[0] + step * np.arange(n_steps + 1)
     channels = {n: np.asarray(CubicSpline(t, v)(grid), dtype=float) for n, v in measurement.channels.items()}
     return grid, channels, True
-

@@ -25,7 +25,7 @@ import numpy as np
 from scipy import stats
 
 from .experiment import FloatArray
-from .metrics import FALSE_ALARM, effective_sizes
+from .metrics import FALSE_ALARM, effective_sizes, inner, norm
 
 __all__ = ["auxiliary_dependence", "state_bins"]
 
@@ -36,8 +36,8 @@ DV_BINS, SECOND_BINS = 12, 6
 
 def _standardise(x: FloatArray) -> FloatArray:
     x0 = x - x.mean()
-    norm = float(np.linalg.norm(x0))
-    return x0 / norm if norm > 0 else x0
+    size = norm(x0)
+    return np.asarray(x0 / size if size > 0 else x0, dtype=float)
 
 
 def _circular_correlations(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -45,7 +45,9 @@ def _circular_correlations(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.asarray(np.fft.irfft(np.fft.rfft(a) * np.conj(np.fft.rfft(b)), a.size), dtype=float)
 
 
-def _dependence_by_shift(residual: FloatArray, sign_dv: FloatArray, channel: FloatArray) -> tuple[FloatArray, list[str]]:
+def _dependence_by_shift(
+    residual: FloatArray, sign_dv: FloatArray, channel: FloatArray
+) -> tuple[FloatArray, list[str]]:
     """Per shift, the largest |correlation| over the features, and the names of the features."""
     c = _standardise(channel)
     c_square = _standardise((channel - channel.mean()) ** 2)
@@ -55,7 +57,9 @@ def _dependence_by_shift(residual: FloatArray, sign_dv: FloatArray, channel: Flo
         "magnitude": (_standardise(np.abs(residual)), c),
         "quadratic": (_standardise(residual), c_square),
     }
-    rows = np.vstack([np.abs(_circular_correlations(c_feature, r_feature)) for r_feature, c_feature in features.values()])
+    rows = np.vstack(
+        [np.abs(_circular_correlations(c_feature, r_feature)) for r_feature, c_feature in features.values()]
+    )
     return rows, list(features)
 
 
@@ -82,11 +86,13 @@ def auxiliary_dependence(
             null = rows[:, lo:hi].max(axis=0)
             statistic = float(observed.max())
             p = float((1 + np.sum(null >= statistic)) / (1 + null.size))
-            linear = float(np.dot(_standardise(residual), _standardise(values)))
+            linear = float(inner(_standardise(residual), _standardise(values)))
             entry = {"correlation": linear, "dependence": statistic, "p_value": min(1.0, p * len(residuals)),
                      "residual_channel": channel, "feature": names[int(np.argmax(observed))]}  # fmt: skip
-            if best is None or entry["p_value"] < best["p_value"] or (
-                entry["p_value"] == best["p_value"] and statistic > best["dependence"]
+            if (
+                best is None
+                or entry["p_value"] < best["p_value"]
+                or (entry["p_value"] == best["p_value"] and statistic > best["dependence"])
             ):
                 best = entry
         assert best is not None
@@ -100,7 +106,9 @@ def _quantile_edges(x: FloatArray, count: int) -> FloatArray:
     return edges if edges.size >= 2 else np.array([x.min(), x.max() + 1e-12])
 
 
-def _binned_map(residual: FloatArray, axes: dict[str, FloatArray], counts: list[int], per_sample: float) -> dict[str, Any]:
+def _binned_map(
+    residual: FloatArray, axes: dict[str, FloatArray], counts: list[int], per_sample: float
+) -> dict[str, Any]:
     names = list(axes)
     edges = [_quantile_edges(axes[k], c) for k, c in zip(names, counts)]
     index = [np.clip(np.searchsorted(e, axes[k], side="right") - 1, 0, e.size - 2) for k, e in zip(names, edges)]

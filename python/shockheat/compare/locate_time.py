@@ -27,7 +27,7 @@ import numpy as np
 from scipy import stats
 
 from .experiment import FloatArray
-from .metrics import FALSE_ALARM, autocorrelation, effective_sizes
+from .metrics import FALSE_ALARM, autocorrelation, effective_sizes, norm
 from .prediction import Modes
 
 __all__ = ["band_edges", "residual_bands", "whiteness", "window_errors"]
@@ -114,11 +114,11 @@ def whiteness(residual: FloatArray, model_input: FloatArray, max_lag: int) -> di
     bound = float(stats.norm.ppf(0.995) / np.sqrt(n))
     acf = autocorrelation(residual, max_lag)[1:]
     r0, u0 = residual - residual.mean(), model_input - model_input.mean()
-    norm = float(np.linalg.norm(r0) * np.linalg.norm(u0))
+    scale = norm(r0) * norm(u0)
     size = 1 << int(np.ceil(np.log2(2 * n)))
     full = np.fft.irfft(np.fft.rfft(r0, size) * np.conj(np.fft.rfft(u0, size)), size)
     lags = np.arange(-max_lag, max_lag + 1)
-    ccf = full[lags % size] / norm if norm > 0 else np.zeros(lags.size)
+    ccf = full[lags % size] / scale if scale > 0 else np.zeros(lags.size)
     out: dict[str, Any] = {"bound": bound, "max_lag": max_lag}
     for name, values in (("autocorrelation", acf), ("cross_correlation", ccf)):
         outside = int(np.sum(np.abs(values) > bound))

@@ -30,6 +30,16 @@ FALSE_ALARM = 0.01
 _SENSOR_NOISE = {o.name: o.sigma for o in OBSERVABLES}
 
 
+def inner(a: FloatArray, b: FloatArray) -> float:
+    """Sum of the products of two records (without BLAS, whose threads only cost time here)."""
+    return float(np.einsum("i,i->", a, b))
+
+
+def norm(a: FloatArray) -> float:
+    """Euclidean norm of a record."""
+    return float(np.sqrt(inner(a, a)))
+
+
 @dataclass(frozen=True)
 class ChannelMetrics:
     """Fit of one channel: ``nrmse`` [-], ``fit_percent`` [%], ``rms``, ``peak``, ``bias``
@@ -49,8 +59,8 @@ class ChannelMetrics:
 def channel_metrics(measured: FloatArray, modelled: FloatArray) -> ChannelMetrics:
     """The metrics of ``measured`` against ``modelled`` (same length, same unit)."""
     residual = measured - modelled
-    spread = float(np.linalg.norm(measured - measured.mean()))
-    nrmse = float(np.linalg.norm(residual)) / spread if spread > 0 else float("inf")
+    spread = float(norm(measured - measured.mean()))
+    nrmse = float(norm(residual)) / spread if spread > 0 else float("inf")
     return ChannelMetrics(
         nrmse=nrmse, fit_percent=100.0 * (1.0 - nrmse), rms=float(np.sqrt(np.mean(residual**2))),
         peak=float(np.max(np.abs(residual))), bias=float(np.mean(residual)),

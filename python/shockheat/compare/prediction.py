@@ -30,6 +30,7 @@ from ..parameters import ParameterSet
 from ..road import MeasuredExcitation
 from ..simulation import Scenario, simulate
 from .experiment import Experiment, FloatArray
+from .metrics import inner
 
 __all__ = ["Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "predict", "quarter_car_modes"]
 
@@ -95,8 +96,8 @@ def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
 
 def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
     """The linear damper coefficient [N s/m] dissipating the power of ``force`` [N] at ``dv`` [m/s]."""
-    denominator = float(np.dot(dv, dv))
-    return float(np.dot(force, dv)) / denominator if denominator > 0 else float("nan")
+    denominator = float(inner(dv, dv))
+    return float(inner(force, dv)) / denominator if denominator > 0 else float("nan")
 
 
 def derivative_cutoff(modes: Modes, sample_rate: float) -> float:
@@ -155,7 +156,9 @@ def predict(
 def _predict_vehicle(
     experiment: Experiment, scenario: Scenario, cutoff: float, method: str
 ) -> tuple[dict[str, FloatArray], dict[str, str], str]:
-    road = MeasuredExcitation(experiment.t, experiment.channels["zr"], cutoff_frequency=cutoff, source=experiment.source)
+    road = MeasuredExcitation(
+        experiment.t, experiment.channels["zr"], cutoff_frequency=cutoff, source=experiment.source
+    )
     duration = float(experiment.t[-1] - experiment.t[0])
     step = experiment.sample_step
     substeps = int(np.ceil(step / MAX_FIXED_STEP - 1e-9))

@@ -77,7 +77,12 @@ def summary_table(comparison: Comparison) -> str:
     if comparison.auxiliary:
         lines.append(
             "auxiliary channels the residual depends on: "
-            + (", ".join(f"{n} (p = {comparison.auxiliary[n]['p_value']:.2g}, {comparison.auxiliary[n]['feature']})"
-                         for n in flagged) or "none")  # fmt: skip
+            + (
+                ", ".join(
+                    f"{n} (p = {comparison.auxiliary[n]['p_value']:.2g}, {comparison.auxiliary[n]['feature']})"
+                    for n in flagged
+                )
+                or "none"
+            )  # fmt: skip
         )
     return "\n".join(lines) + "\n"
