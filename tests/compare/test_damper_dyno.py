@@ -5,7 +5,6 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 import pytest
-
 from shockheat.codegen import identifier
 from shockheat.engine import CoreRequest, load_core_model, run
 from shockheat.model import QuarterCar, effect_by_name
