@@ -112,3 +112,14 @@ def test_residual_following_an_auxiliary_channel_is_flagged_on_that_channel_only
     assert significant == {"I_valve"}
     if form == "times_sign_dv":  # plain correlation is near zero, the dependence measure is not
         assert abs(c.auxiliary["I_valve"]["correlation"]) < 0.1 < c.auxiliary["I_valve"]["dependence"]
+
+
+def test_residual_that_follows_the_input_fails_the_independence_test(drive):
+    """A part of the input zr leaking into a2 (delayed by 20 ms) correlates residual and input."""
+    m, _ = drive
+    zr = m["zr"]
+    leak = np.roll(zr - zr.mean(), 4)
+    fault = 2 * SIGMA["a2"] * leak / leak.std()
+    c = compare(with_channels(m, a2=m["a2"] + fault))
+    assert not c.whiteness["a2"]["cross_correlation"]["passes"]
+    assert all(c.whiteness[n]["cross_correlation"]["passes"] for n in ("a1", "dz", "F_sh"))

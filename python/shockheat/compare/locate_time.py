@@ -16,7 +16,11 @@ and channel (Bonferroni over the windows or bands):
 - **whiteness and independence**: the residual's autocorrelation at lags 1..M and its
   cross-correlation with the model's input at lags -M..M against the classic 99 % bounds
   ±2.576/√N; the test fails when more lags lie outside than a binomial count of 1 % would
-  give at probability 1 - α.
+  give at probability 1 - α. The input is prewhitened first (the residual of its least-squares
+  autoregression of order :data:`PREWHITENING_ORDER`, Yule–Walker): the cross-correlations of a
+  white residual with an autocorrelated input are correlated from lag to lag (their covariance
+  is the input's autocorrelation over N), which would make the binomial count meaningless;
+  with a white input they are independent (Box & Jenkins' prewhitening).
 """
 
 from __future__ import annotations
@@ -24,13 +28,16 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy import stats
+from scipy import linalg, stats
 
 from .experiment import FloatArray
 from .metrics import FALSE_ALARM, autocorrelation, effective_sizes, norm
 from .prediction import Modes
 
-__all__ = ["band_edges", "residual_bands", "whiteness", "window_errors"]
+__all__ = ["PREWHITENING_ORDER", "band_edges", "prewhitened", "residual_bands", "whiteness", "window_errors"]
+
+#: Order of the autoregression that prewhitens the input of the independence test.
+PREWHITENING_ORDER = 20
 
 
 def window_length(modes: Modes, sample_rate: float, n: int) -> int:
@@ -107,19 +114,31 @@ def _one_sided_power(x: FloatArray, n: int) -> FloatArray:
     return np.asarray(spectrum, dtype=float)
 
 
+def prewhitened(x: FloatArray, order: int = PREWHITENING_ORDER) -> FloatArray:
+    """The innovations of ``x``'s autoregression of ``order`` (Yule–Walker), same length (the
+    first ``order`` samples are zero)."""
+    order = int(min(order, max(1, x.size // 10)))
+    rho = autocorrelation(x, order)
+    coefficients = linalg.solve_toeplitz(rho[:order], rho[1 : order + 1])
+    x0 = x - x.mean()
+    out = np.zeros_like(x0)
+    out[order:] = x0[order:] - sum(coefficients[k] * x0[order - 1 - k : x0.size - 1 - k] for k in range(order))
+    return np.asarray(out, dtype=float)
+
+
 def whiteness(residual: FloatArray, model_input: FloatArray, max_lag: int) -> dict[str, Any]:
     """Autocorrelation (lags 1..M) and residual-input cross-correlation (lags -M..M) with the
     99 % bounds; counts outside and whether each test passes."""
     n = residual.size
     bound = float(stats.norm.ppf(0.995) / np.sqrt(n))
     acf = autocorrelation(residual, max_lag)[1:]
-    r0, u0 = residual - residual.mean(), model_input - model_input.mean()
+    r0, u0 = residual - residual.mean(), prewhitened(model_input)
     scale = norm(r0) * norm(u0)
     size = 1 << int(np.ceil(np.log2(2 * n)))
     full = np.fft.irfft(np.fft.rfft(r0, size) * np.conj(np.fft.rfft(u0, size)), size)
     lags = np.arange(-max_lag, max_lag + 1)
     ccf = full[lags % size] / scale if scale > 0 else np.zeros(lags.size)
-    out: dict[str, Any] = {"bound": bound, "max_lag": max_lag}
+    out: dict[str, Any] = {"bound": bound, "max_lag": max_lag, "input_prewhitening_order": PREWHITENING_ORDER}
     for name, values in (("autocorrelation", acf), ("cross_correlation", ccf)):
         outside = int(np.sum(np.abs(values) > bound))
         allowed = int(stats.binom.ppf(1.0 - FALSE_ALARM, values.size, 0.01))
