@@ -27,6 +27,14 @@ def _save(figure: Figure, path: Path) -> Path:
     return write_atomically(path, buffer.getvalue())
 
 
+#: Most points a line or scatter of a figure draws (longer records are decimated for drawing only).
+MAX_POINTS = 20_000
+
+
+def _every(n: int) -> slice:
+    return slice(None, None, max(1, n // MAX_POINTS))
+
+
 def _unit(c: Comparison, name: str) -> str:
     return c.experiment.units.get(name) or c.prediction.units.get(name, "-")
 
@@ -36,8 +44,9 @@ def _overlay(c: Comparison) -> Figure:
     fig = new_figure(10, 2.2 * len(names))
     for i, name in enumerate(names):
         ax = fig.add_subplot(len(names), 1, i + 1)
-        ax.plot(c.t, c.measured(name), lw=0.6, label="measured")
-        ax.plot(c.t, c.modelled(name), lw=0.6, label="modelled")
+        k = _every(c.t.size)
+        ax.plot(c.t[k], c.measured(name)[k], lw=0.6, label="measured")
+        ax.plot(c.t[k], c.modelled(name)[k], lw=0.6, label="modelled")
         ax.set_ylabel(f"{name} [{_unit(c, name)}]")
         ax.set_xlabel("t [s]")
         ax.legend(loc="upper right", fontsize=7)
@@ -153,8 +162,9 @@ def _loops(c: Comparison) -> Figure | None:
     for i, axis in enumerate(("dv", "dz")):
         ax = fig.add_subplot(1, 2, i + 1)
         x_meas = c.experiment.channels.get(axis, c.prediction.channels[axis])[c.prediction.keep]
-        ax.plot(x_meas, c.measured("F_sh"), ".", ms=1, label="measured")
-        ax.plot(c.prediction.channels[axis][c.prediction.keep], c.modelled("F_sh"), ".", ms=1, label="modelled")
+        k = _every(x_meas.size)
+        ax.plot(x_meas[k], c.measured("F_sh")[k], ".", ms=1, label="measured")
+        ax.plot(c.prediction.channels[axis][c.prediction.keep][k], c.modelled("F_sh")[k], ".", ms=1, label="modelled")
         ax.set_xlabel(f"{axis} [{_unit(c, axis)}]")
         ax.set_ylabel("F_sh [N]")
         ax.legend(fontsize=7, markerscale=6)

@@ -10,9 +10,9 @@ e^-5 < 1 % of its size). The damper's law is nonlinear and nearly undamped at re
 reported. A damper on a dyno has no mechanical transient: no window unless asked.
 
 Modal frequencies (the band edges of the spectral views) are the undamped natural frequencies
-``|λ| / 2π`` [Hz] of the two oscillatory modes of the quarter car linearised at its rest point:
-the body mode (the lower) and the wheel hop (the higher); for a dyno those of the vehicle set
-the damper belongs to.
+``ω / 2π`` [Hz] of the quarter car linearised at its rest point (ω² the eigenvalues of M⁻¹K, the
+stiffness block of the Jacobian): the body mode (the lower) and the wheel hop (the higher); for
+a dyno those of the vehicle set the damper belongs to.
 """
 
 from __future__ import annotations
@@ -84,14 +84,16 @@ def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
     jac = ca.Function("jac_x", [s.x, s.u, s.p], [ca.jacobian(s.rhs, s.x)])
     x0 = model.rest_point(p)
     J = np.asarray(jac(x0, np.zeros(2), p), dtype=float)
-    mechanical = [model.state_names.index(n) for n in ("z1", "z2", "v1", "v2")]
-    eig = np.linalg.eigvals(J[np.ix_(mechanical, mechanical)])
-    oscillatory = sorted((e for e in eig if e.imag > 0), key=abs)
-    if len(oscillatory) != 2:
-        raise InputError(f"the quarter car linearised at its rest point has not two oscillatory modes ({eig})")
-    body, hop = oscillatory
+    positions = [model.state_names.index(n) for n in ("z1", "z2")]
+    velocities = [model.state_names.index(n) for n in ("v1", "v2")]
+    # d(acceleration)/d(position) = -M^-1 K: its eigenvalues are -omega^2 of the undamped modes,
+    # whatever the damping (a seal friction makes the damped linearisation overdamped at rest).
+    omega_squared = np.sort(np.linalg.eigvals(-J[np.ix_(velocities, positions)]).real)
+    if omega_squared.size != 2 or not np.all(omega_squared > 0):
+        raise InputError(f"the quarter car at its rest point has no two stiff modes (omega^2 = {omega_squared} 1/s^2)")
+    body, hop = np.sqrt(omega_squared)
     m2 = float(p[model.parameter_names.index("m2")])
-    return Modes(body_frequency=abs(body) / (2 * np.pi), wheel_hop_frequency=abs(hop) / (2 * np.pi), sprung_mass=m2)
+    return Modes(body_frequency=float(body / (2 * np.pi)), wheel_hop_frequency=float(hop / (2 * np.pi)), sprung_mass=m2)
 
 
 def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
