@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from shockheat.compare.locate_dependence import auxiliary_dependence
 from shockheat.compare.locate_time import prewhitened, whiteness
 from shockheat.compare.metrics import autocorrelation, channel_metrics, effective_sizes, noise_level
