@@ -22,7 +22,6 @@ from ..model.elements import CubicSpring, CubicTyre, DemicBelingardiDamper
 #: The CasADi version the code is generated with (part of the model's identity).
 CASADI_VERSION: str = getattr(ca, "__version__", "unknown")
 
-#: Names of the generated functions, in the order of the contract.
 #: The models code generation accepts: the quarter car and the damper on a dyno.
 Model = QuarterCar | DamperDyno
 
