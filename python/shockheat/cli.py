@@ -188,7 +188,7 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
     cmp.add_argument("--kind", choices=("vehicle", "damper_dyno"), help="test kind (default: the sidecar's)")
     cmp.add_argument("--settle", type=float, help="settling window excluded from the start [s] (default: "
-                     "5 body time constants for a vehicle, 0 for a dyno)")  # fmt: skip
+                     "10 body time constants for a vehicle, 0 for a dyno)")  # fmt: skip
     cmp.add_argument("--resample", action="store_true", help="put non-uniform sampling on the median step "
                      "(cubic spline) instead of refusing it")  # fmt: skip
     cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")

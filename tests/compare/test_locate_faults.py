@@ -123,3 +123,18 @@ def test_residual_that_follows_the_input_fails_the_independence_test(drive):
     c = compare(with_channels(m, a2=m["a2"] + fault))
     assert not c.whiteness["a2"]["cross_correlation"]["passes"]
     assert all(c.whiteness[n]["cross_correlation"]["passes"] for n in ("a1", "dz", "F_sh"))
+
+
+def test_start_transient_is_excluded_by_the_default_settling_window(drive):
+    """A record cut from a running drive: the model starts at rest, the car was moving. The
+    default window (ten body time constants) leaves no flagged window; without it the first
+    window carries the start transient and is flagged."""
+    m, _ = drive
+    cut = m.t >= 10.0
+    running = type(m)(None, m.t[cut], {n: v[cut] for n, v in m.channels.items()}, dict(m.units), dict(m.metadata))
+    settled = compare(running)
+    assert settled.prediction.settle == pytest.approx(10 * settled.prediction.modes.body_time_constant)
+    assert settled.settings["settle_s"] == settled.prediction.settle
+    assert not any(w["flagged"] for ws in settled.windows.values() for w in ws)
+    raw = compare(running, settle=0.0)
+    assert any(ws[0]["flagged"] for ws in raw.windows.values())

@@ -93,7 +93,7 @@ def compare(
     ``vehicle``: parameter-set name, TOML path or set (default: the sidecar's ``vehicle``, else
     ``zastava1100-consistent``);
     ``kind`` ``"vehicle"`` or ``"damper_dyno"`` (default: the sidecar's, else vehicle);
-    ``settle`` [s] the settling window excluded from the start (default: five time constants of
+    ``settle`` [s] the settling window excluded from the start (default: ten time constants of
     the slowest mode for a vehicle, 0 for a dyno); ``nonuniform`` ``"error"`` or ``"resample"``;
     ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`).
     Nothing passed in is modified.
@@ -132,7 +132,7 @@ def compare(
     modes = prediction.modes
     settings = {
         "settle_s": float(prediction.settle),
-        "settle_rule": "excluded settling window (initial state not fitted): 5 body time constants 2 m2 / c_eq, "
+        "settle_rule": "excluded settling window (initial state not fitted): 10 body time constants 2 m2 / c_eq, "
         "c_eq the damper's equivalent linear coefficient over the run" if settle is None and experiment.kind == "vehicle" else "given" if settle is not None
         else "none (a damper has no mechanical start transient)",
         "false_alarm": FALSE_ALARM,

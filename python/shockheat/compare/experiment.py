@@ -74,8 +74,8 @@ class Experiment:
 
     @property
     def sample_step(self) -> float:
-        """Sampling step [s]."""
-        return float(self.t[1] - self.t[0])
+        """Sampling step [s] (the record's length over its steps: uniform to 1e-6 by construction)."""
+        return float((self.t[-1] - self.t[0]) / (self.t.size - 1))
 
     @property
     def sample_rate(self) -> float:

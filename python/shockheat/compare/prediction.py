@@ -2,9 +2,11 @@
 
 The start of a vehicle run: the simulated car starts at rest at its rest point on the road where
 the record starts, while the measured car was already moving. The comparison **excludes a
-settling window** from the start instead of fitting the initial state: by default five time
-constants of the body mode, ``5 * 2 m2 / c_eq`` (after which the start transient has fallen to
-e^-5 < 1 % of its size). The damper's law is nonlinear and nearly undamped at rest, so ``c_eq``
+settling window** from the start instead of fitting the initial state: by default ten time
+constants of the body mode, ``10 * 2 m2 / c_eq``, after which a start error of the body mode has
+fallen to e^-10 < 1e-4 of its size (a start error of several millimetres in dz against a sensor
+noise of 0.1 mm needs more than the usual e^-5, and an asymmetric damper's mean deflection settles
+more slowly than the oscillation). The damper's law is nonlinear and nearly undamped at rest, so ``c_eq``
 [N s/m] is its statistical (equivalent) linearisation over the run itself,
 ``c_eq = Σ F_sh dv / Σ dv²``, the linear damper that dissipates the same power. The window is
 reported. A damper on a dyno has no mechanical transient: no window unless asked.
@@ -40,7 +42,7 @@ DEFAULT_VEHICLE = "zastava1100-consistent"
 #: Largest fixed step [s] of the vehicle's RK4 run (an output step is split into equal substeps).
 MAX_FIXED_STEP = 1e-3
 #: Time constants of the slowest mode in the default settling window.
-SETTLING_TIME_CONSTANTS = 5.0
+SETTLING_TIME_CONSTANTS = 10.0
 
 
 @dataclass(frozen=True)
@@ -141,7 +143,7 @@ def predict(
     duration = float(experiment.t[-1] - experiment.t[0])
     if settle is None and not (np.isfinite(window) and window < 0.5 * duration):
         raise InputError(
-            f"the default settling window (5 body time constants, {window:g} s with c_eq = "
+            f"the default settling window (10 body time constants, {window:g} s with c_eq = "
             f"{modes.equivalent_damping:g} N s/m) is not shorter than half the record ({duration:g} s): give "
             "a longer record or the window (settle, --settle)",
             key="settle",
@@ -158,18 +160,23 @@ def predict(
 def _predict_vehicle(
     experiment: Experiment, scenario: Scenario, cutoff: float, method: str
 ) -> tuple[dict[str, FloatArray], dict[str, str], str]:
-    road = MeasuredExcitation(
-        experiment.t, experiment.channels["zr"], cutoff_frequency=cutoff, source=experiment.source
-    )
-    duration = float(experiment.t[-1] - experiment.t[0])
+    n = experiment.t.size
     step = experiment.sample_step
+    duration = step * (n - 1)
+    # Two samples continued linearly past the record's end: the integrator's last step may end a
+    # few ulps beyond the last output time, where the road table must still be defined. They are
+    # never output.
+    zr = experiment.channels["zr"]
+    tail = zr[-1] + (zr[-1] - zr[-2]) * np.arange(1, 3)
+    road = MeasuredExcitation(
+        step * np.arange(n + 2), np.concatenate([zr, tail]), cutoff_frequency=cutoff, source=experiment.source
+    )
     substeps = int(np.ceil(step / MAX_FIXED_STEP - 1e-9))
     run_scenario = replace(
         scenario, road=road, duration=duration, output_step=step, road_step=min(1e-3, step),
         method=method, fixed_step=step / substeps, max_steps=max(500_000, int(2000 * duration)),
     )  # fmt: skip
     result = simulate(run_scenario)
-    n = experiment.t.size
     if result.t.size < n:
         raise InputError(f"the simulation gave {result.t.size} samples for the record's {n}", source=experiment.source)
     channels = {name: np.asarray(v[:n], dtype=float) for name, v in result.channels.items()}
