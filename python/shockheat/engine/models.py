@@ -15,6 +15,7 @@ from types import ModuleType
 from typing import Any
 
 from ..codegen import compile_model, content_hash, identifier
+from ..codegen.contract import Model
 from ..model import QuarterCar
 
 _models: dict[str, Any] = {}
@@ -73,7 +74,7 @@ def core_module() -> ModuleType:
     return _core
 
 
-def load_core_model(model: QuarterCar) -> Any:
+def load_core_model(model: Model) -> Any:
     """The core's handle (``shockheat._core.Model``) of ``model``: built into the extension if it
     is a base variant whose generated code matches these equations, else compiled once into the
     cache and loaded."""
