@@ -123,7 +123,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 def _cmd_optimize(args: argparse.Namespace) -> int:
     from .optimize.command import run
 
-    check_output_file(args.out, "--out", suffixes=(".toml",), what="parameter set")
+    check_output_directory(args.out, "--out")
     return run(args)
 
 

@@ -30,7 +30,7 @@ COMMANDS = {
     "export-c --out": (["export-c", "--out"], "--out", "folder", ""),
     "reproduce-paper --out": (["reproduce-paper", "--quick", "--out"], "--out", "folder", ""),
     "demo --out": (["demo", "--out"], "--out", "folder", ""),
-    "optimize --out": (["optimize", "--duration", "2", "--out"], "--out", "file", ".toml"),
+    "optimize --out": (["optimize", "--duration", "2", "--out"], "--out", "folder", ""),
 }
 #: The function each command's work starts with (module, attribute), replaced by a tripwire.
 WORK = {
