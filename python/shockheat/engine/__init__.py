@@ -8,9 +8,9 @@ the package imports without the compiled core.
 from typing import Any
 
 from .models import core_module, load_core_model
-from .request import METHODS, CoreRequest, run
+from .request import METHODS, CoreRequest, run, run_each
 
-__all__ = ["METHODS", "CoreRequest", "ModelError", "SolverError", "core_module", "load_core_model", "run"]
+__all__ = ["METHODS", "CoreRequest", "ModelError", "SolverError", "core_module", "load_core_model", "run", "run_each"]
 
 
 def __getattr__(name: str) -> Any:

@@ -24,7 +24,8 @@ summarising one case), ``results`` (:class:`StudyResults`), ``tables``, ``figure
 ``report_sections`` and ``report`` (the outputs), ``study`` (the stages and :func:`run_study`).
 """
 
-from .cases import PAPER_RATIOS, run_isolated, summarise, tyre_second_zero
+from ..simulation.physical import tyre_second_zero
+from .cases import PAPER_RATIOS, run_isolated, summarise
 from .config import Progress, StudyConfig
 from .results import StudyResults
 from .study import run_study

@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
 
 import numpy as np
 
 from .. import analysis
 from ..paper import PAPER_CASES, PaperCase
-from ..simulation import Scenario, SimulationResult, simulate, simulate_many
+from ..simulation import Scenario, SimulationFailure, SimulationResult, simulate, simulate_many
+from ..simulation.physical import TRAVEL_LIMIT, RangeMonitor
 from .config import Reading, StudyConfig
 
 #: Paper's reported mean heat flux [W] (Data analysis section) by case letter.
@@ -30,7 +30,7 @@ PEAK_SEARCH_HZ = (0.5, 20.0)
 #: body frequency on a rigid tyre, sqrt(c1/m2)/2pi = 2.25 Hz (any tyre in series lowers it).
 BODY_BAND_HZ = (0.5, 3.4)
 #: Suspension travel [m] beyond which a run is a runaway (no stops are modelled).
-RUNAWAY_TRAVEL = 0.2
+RUNAWAY_TRAVEL = TRAVEL_LIMIT
 
 
 # ============================================================================================
@@ -56,7 +56,7 @@ def run_isolated(scenarios: Sequence[Scenario], threads: int = 2) -> list[Simula
     only the fixed step was unstable."""
     errors = _simulation_errors()
     try:
-        return list(simulate_many(scenarios, threads=threads))
+        batch = simulate_many(scenarios, threads=threads)
     except errors:
         out: list[SimulationResult | BaseException] = []
         for s in scenarios:
@@ -67,6 +67,15 @@ def run_isolated(scenarios: Sequence[Scenario], threads: int = 2) -> list[Simula
                     err.confirmation = _confirm_with_cvodes(s, err)  # type: ignore[attr-defined]
                 out.append(err)
         return out
+    isolated: list[SimulationResult | BaseException] = []
+    for s, item in zip(scenarios, batch):
+        if isinstance(item, SimulationFailure):
+            if s.method == "rk4" and type(item.error).__name__ == "SolverError":
+                item.error.confirmation = _confirm_with_cvodes(s, item.error)  # type: ignore[attr-defined]
+            isolated.append(item.error)
+        else:
+            isolated.append(item)
+    return isolated
 
 
 def _confirm_with_cvodes(scenario: Scenario, err: BaseException, max_steps: int = 50_000) -> str:
@@ -88,51 +97,21 @@ def _confirm_with_cvodes(scenario: Scenario, err: BaseException, max_steps: int 
     return f"CVODES runs to {duration:g} s: the fixed step was unstable, not the model"
 
 
-def tyre_second_zero(c3: float, c4: float, c5: float) -> float | None:
-    """The negative root D* [m] nearest 0 of c3 + c4 D + c5 D^2 (the equilibrium-referenced tyre
-    cubic's second zero of force, a spurious rest point), or None if it has none."""
-    roots = np.roots([c5, c4, c3]) if c5 != 0 else (np.array([-c3 / c4]) if c4 != 0 else np.array([]))
-    real = [float(r.real) for r in np.atleast_1d(roots) if abs(r.imag) < 1e-12 and r.real < 0]
-    return max(real) if real else None
-
-
 def physical_check(result: SimulationResult, i0: int = 0) -> tuple[str | None, list[str], float | None]:
     """(failure or None, flags, time [s] at which the wheel fell or None) of one run from index
-    ``i0`` on: non-finite values (failure); the wheel settling beyond the equilibrium-referenced
-    tyre cubic's second zero of force D* (the car sinks to the cubic's far rest point near
-    D = -0.99 m: a regime the model allows but no tyre has, reported with its numbers); a tyre in
-    tension; travel beyond ±0.2 m."""
-    flags: list[str] = []
-    for name, values in result.channels.items():
-        if not np.all(np.isfinite(values)):
-            return f"non-finite {name}", flags, None
-    p, pset = result.parameters, result.scenario.parameter_set()
-    D = result["D"][i0:]
-    if pset.tyre_reference == "equilibrium":
-        d_star = tyre_second_zero(p["c3"], p["c4"], p["c5"])
-        D_all = result["D"]
-        if d_star is not None and np.any(D_all < d_star):
-            tail = D[-max(1, D.size // 10) :]
-            first = float(result.t[np.argmax(D_all < d_star)])
-            if np.mean(tail) < d_star:
-                flags.append(f"fell into the tyre cubic's far rest point at t = {first:.2f} s (D < D* = {d_star * 1e3:.2f} mm; "
-                             f"mean D over the last 10 % {np.mean(tail) * 1e3:.0f} mm)")  # fmt: skip
-                return None, flags, first
-            flags.append(
-                f"D below the tyre cubic's second zero {d_star * 1e3:.2f} mm for {100 * np.mean(D < d_star):.2f} % of the time"
-            )
-    else:
-        from ..model.elements import static_tyre_compression
-
-        load: Any = (p["m1"] + p["m2"]) * p["g"]
-        numbers: dict[str, Any] = dict(p)  # casadi's functions take numbers where they take symbols
-        delta0 = float(static_tyre_compression(load, numbers["c3"], numbers["c4"], numbers["c5"]))
-        if np.any(D > delta0):
-            flags.append(f"tyre in tension (would lift off) for {100 * np.mean(D > delta0):.2f} % of the time")
-    travel = float(np.max(np.abs(result["dz"][i0:])))
-    if travel > RUNAWAY_TRAVEL:
-        flags.append(f"runaway: suspension travel {travel * 1e3:.0f} mm (no stops are modelled)")
-    return None, flags, None
+    ``i0`` on, by the checks of :class:`~shockheat.simulation.RangeMonitor`: non-finite values
+    (failure); the wheel settling beyond the equilibrium-referenced tyre cubic's second zero of
+    force D* (the car sinks to the cubic's far rest point near D = -0.99 m: a regime the model
+    allows but no tyre has, reported with its numbers); a tyre in tension; travel beyond
+    ±0.2 m. (The damper's energy injection the study reports as its own numbers, not as a flag.)"""
+    monitor = RangeMonitor(result.parameters, result.scenario.parameter_set().tyre_reference, result.t.size, start=i0)
+    monitor.update(0, result.t, result.channels)
+    found = monitor.findings()
+    if found.nonfinite is not None:
+        return f"non-finite {found.nonfinite}", [], None
+    if found.fell:  # the far rest point says it all (its travel is the fall)
+        return None, found.tyre_flags(), found.fell_at
+    return None, found.tyre_flags() + found.travel_flags(), None
 
 
 def damper_power_terms(result: SimulationResult, i0: int = 0) -> dict[str, np.ndarray]:

@@ -3,11 +3,14 @@
 (The package is called ``simulation`` so that ``shockheat.simulate`` stays the function.)
 """
 
+from .batch import BatchError, BatchResult, SigmaDzConvergenceError, SimulationFailure
+from .physical import TRAVEL_LIMIT, RangeFindings, RangeMonitor
 from .result import SimulationResult
 from .runner import SIGMA_DZ_TOLERANCE, core_request, simulate, simulate_many, with_label
 from .scenario import MAX_SAMPLES, Scenario
 
 __all__ = [
-    "MAX_SAMPLES", "SIGMA_DZ_TOLERANCE", "Scenario", "SimulationResult", "core_request", "simulate",
-    "simulate_many", "with_label",
+    "MAX_SAMPLES", "SIGMA_DZ_TOLERANCE", "TRAVEL_LIMIT", "BatchError", "BatchResult", "RangeFindings",
+    "RangeMonitor", "Scenario", "SigmaDzConvergenceError", "SimulationFailure", "SimulationResult", "core_request",
+    "simulate", "simulate_many", "with_label",
 ]  # fmt: skip

@@ -19,7 +19,10 @@ class SimulationResult:
 
     ``t`` [s]; ``channels`` by name; ``units`` by name; ``sensitivities[name]`` an array
     (time, parameter) of d channel / d parameter [channel unit per parameter unit] when
-    requested, for the parameters ``sensitivity_parameters``; ``sigma_dz`` [m] the value used.
+    requested, for the parameters ``sensitivity_parameters``; ``sigma_dz`` [m] the value used;
+    ``warnings``: where the run left the range in which the model describes a real car (the
+    tyre cubic's far rest point, the tyre in tension, travel beyond the stated limit, the damper
+    injecting energy; see :mod:`~shockheat.simulation.physical`), one sentence each.
     """
 
     scenario: Scenario
@@ -31,6 +34,7 @@ class SimulationResult:
     stats: dict[str, Any]
     sensitivities: dict[str, np.ndarray] = field(default_factory=dict)
     sensitivity_parameters: tuple[str, ...] = ()
+    warnings: list[str] = field(default_factory=list)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":

@@ -1,157 +1,138 @@
-"""Running scenarios on the C++ core, those of one model as one threaded batch.
+"""Running scenarios on the C++ core, segment by segment, those of one model as one threaded batch.
 
 >>> from shockheat import Scenario, simulate
->>> result = simulate(Scenario(vehicle="zastava1100-paper", speed=10.0, duration=10.24))
+>>> result = simulate(Scenario(speed=10.0, duration=10.24))
 >>> result.mean_heat_flux          # W, eq. 9            # doctest: +SKIP
+
+A run is integrated in segments of :attr:`Scenario.segment_duration` (each starts from the state
+the one before ended in, with the road table of its own time span), so that neither the road
+table nor the outputs of a long drive are ever held at once when they are streamed
+(:mod:`~shockheat.simulation.stream`). Where the parameter set asks for
+``sigma_dz = "iterate"``, a run is a sequence of passes over the whole drive: sigma_dz is the
+standard deviation of dz over the whole record, accumulated segment by segment (a running
+standard deviation), and the drive is run again until it changes by less than
+:data:`SIGMA_DZ_TOLERANCE` relatively.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
-from typing import Any
-
-import numpy as np
+from dataclasses import replace
 
 from ..codegen import content_hash
-from ..engine import CoreRequest, load_core_model, run
-from ..errors import ParameterError
+from ..engine import CoreRequest, load_core_model, run_each
 from ..model import QuarterCar
-from ..road import RoadTable
+from .batch import BatchResult, SimulationFailure
+from .pass_state import SIGMA_DZ_MAX_ITERATIONS, SIGMA_DZ_START, SIGMA_DZ_TOLERANCE, RunState
 from .result import SimulationResult
 from .scenario import Scenario
 
-#: Relative change of sigma_dz between iterations at which the iteration stops.
-SIGMA_DZ_TOLERANCE = 1e-3
-SIGMA_DZ_MAX_ITERATIONS = 30
-#: sigma_dz [m] to start the iteration from, and to keep where dz does not move.
-SIGMA_DZ_START = 0.01
+__all__ = [
+    "SIGMA_DZ_MAX_ITERATIONS", "SIGMA_DZ_START", "SIGMA_DZ_TOLERANCE", "core_request", "run_states", "simulate",
+    "simulate_many", "with_label",
+]  # fmt: skip
+
+#: ``progress(simulated, total)``: simulated time done and to do [s], summed over the scenarios.
+ProgressCallback = Callable[[float, float], None]
 
 
 def simulate(scenario: Scenario, sensitivities: Sequence[str] = ()) -> SimulationResult:
-    """Simulate one scenario (see :func:`simulate_many`)."""
-    return simulate_many([scenario], sensitivities=sensitivities)[0]
+    """Simulate one scenario (see :func:`simulate_many`); a failure raises its exception, the
+    message starting with the scenario's label (or a description of the scenario)."""
+    outcome = simulate_many([scenario], threads=1, sensitivities=sensitivities)[0]
+    if isinstance(outcome, SimulationFailure):
+        raise outcome.as_exception() from outcome.error
+    return outcome
 
 
 def simulate_many(
     scenarios: Sequence[Scenario],
     threads: int = 2,
     sensitivities: Sequence[str] = (),
-    progress: Callable[[int, int], None] | None = None,
-) -> list[SimulationResult]:
+    progress: ProgressCallback | None = None,
+) -> BatchResult:
     """Simulate scenarios on the C++ core, those of one model as one threaded batch.
 
     Every run starts at rest at the rest point ``x0(p)`` of its parameters
     (:meth:`~shockheat.model.QuarterCar.rest_point`), standing on the road where it starts.
+    Returns a :class:`~shockheat.simulation.BatchResult` in the order of ``scenarios``: a
+    scenario whose integration fails or whose sigma_dz iteration does not converge is a
+    :class:`~shockheat.simulation.SimulationFailure` in its place (label, cause, time reached,
+    flag) and the others run on. A scenario the user got wrong (an unknown parameter, say)
+    raises its :class:`~shockheat.errors.InputError` before anything runs.
 
     ``sensitivities``: parameter names for forward sensitivities of every output channel
     (CVODES). They are total derivatives: they start from ``dx0/dp`` of the rest point, so they
-    include how the start moves with the parameter. Where the parameter set asks for
-    ``sigma_dz = "iterate"``, each scenario is re-run with sigma_dz set to the standard deviation
-    of its dz until it changes by less than :data:`SIGMA_DZ_TOLERANCE` relatively; the
-    sensitivities then hold sigma_dz at its converged value (the dependence of the converged
-    sigma_dz on the parameters is not included). ``progress(done, total)`` is called after each
-    batch.
+    include how the start moves with the parameter; a run with sensitivities is integrated in
+    one segment. Where sigma_dz is iterated, the sensitivities hold it at its converged value
+    (the dependence of the converged sigma_dz on the parameters is not included).
+    ``progress(simulated, total)`` [s] is called after every segment (see
+    :class:`~shockheat.simulation.ProgressBar`).
     """
     if isinstance(scenarios, Scenario):
         raise TypeError("simulate_many takes a sequence of scenarios; use simulate() for one")
-    scenarios = list(scenarios)
-    if not scenarios:
-        return []
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
         raise ValueError(f"threads must be an integer >= 1, got {threads!r}")
-    jobs = [_Job.prepare(s, sensitivities) for s in scenarios]
-    results: list[SimulationResult | None] = [None] * len(jobs)
-    for _ in range(SIGMA_DZ_MAX_ITERATIONS + 1):
-        pending = [i for i, job in enumerate(jobs) if results[i] is None]
-        if not pending:
-            break
-        by_model: dict[str, list[int]] = {}
-        for i in pending:
-            by_model.setdefault(content_hash(jobs[i].model), []).append(i)
-        for indices in by_model.values():
-            handle = load_core_model(jobs[indices[0]].model)
-            outs = run(handle, [jobs[i].request() for i in indices], threads)
-            for i, out in zip(indices, outs):
-                results[i] = jobs[i].finish(out)
-        if progress is not None:
-            progress(sum(r is not None for r in results), len(results))
-    done = [r for r in results if r is not None]
-    if len(done) != len(results):  # pragma: no cover - the iteration contracts quickly
-        raise RuntimeError(f"sigma_dz did not converge in {SIGMA_DZ_MAX_ITERATIONS} iterations")
-    return done
+    states = [RunState.prepare(i, s, sensitivities, sink=None) for i, s in enumerate(scenarios)]
+    run_states(states, threads, progress)
+    return BatchResult([state.outcome() for state in states])
 
 
-@dataclass
-class _Job:
-    scenario: Scenario
-    model: QuarterCar
-    p: np.ndarray
-    road: RoadTable
-    t_out: np.ndarray
-    sens_indices: list[int]
-    iterate_sigma: bool
-    iterations: int = 0
-
-    @classmethod
-    def prepare(cls, scenario: Scenario, sensitivities: Sequence[str]) -> _Job:
-        model = scenario.model()
-        p = scenario.parameter_vector(model)
-        names = model.parameter_names
-        unknown = [s for s in sensitivities if s not in names]
-        if unknown:
-            raise ParameterError(f"no parameters {unknown} for sensitivities; this model has {names}", key=unknown[0])
-        iterate = scenario.parameter_set().sigma_dz == "iterate" and "sigma_dz" not in scenario.parameters
-        if iterate:
-            p[names.index("sigma_dz")] = SIGMA_DZ_START
-        return cls(scenario, model, p, scenario.road_table(), scenario.output_times(),
-                   [names.index(s) for s in sensitivities], iterate)  # fmt: skip
-
-    def request(self) -> CoreRequest:
-        x0 = self.model.rest_point(self.p)
-        sx0 = self.model.rest_point_sensitivity(self.p, x0)[:, self.sens_indices] if self.sens_indices else None
-        x0[0] += self.road.zr[0]  # the car stands, at rest, on the road where it starts (independent of p)
-        x0[1] += self.road.zr[0]
-        s = self.scenario
-        return CoreRequest(
-            p=self.p, x0=x0, t_out=self.t_out, road_t0=self.road.t0, road_dt=self.road.dt,
-            road_zr=self.road.zr, road_zr_dot=self.road.zr_dot, method=s.method, rtol=s.rtol, atol=s.atol,
-            fixed_step=s.fixed_step, max_steps=s.max_steps, sens_params=self.sens_indices, sx0=sx0,
-        )  # fmt: skip
-
-    def finish(self, out: dict[str, Any]) -> SimulationResult | None:
-        names = self.model.output_names
-        y = np.asarray(out["y"])
-        channels = {n: y[:, j].copy() for j, n in enumerate(names)}
-        i_sigma = self.model.parameter_names.index("sigma_dz")
-        sigma_used = float(self.p[i_sigma])
-        if self.iterate_sigma:
-            sigma_new = float(np.std(channels["dz"]))
-            self.iterations += 1
-            if sigma_new > 1e-9 and abs(sigma_new - sigma_used) > SIGMA_DZ_TOLERANCE * sigma_new:
-                self.p[i_sigma] = sigma_new
-                return None
-        sens = {}
-        if self.sens_indices:
-            S = np.asarray(out["sens"])
-            sens = {n: S[:, j, :].copy() for j, n in enumerate(names)}
-        units = {q.name: q.unit for q in self.model.outputs}
-        return SimulationResult(
-            scenario=self.scenario, t=np.asarray(out["t"]).copy(), channels=channels, units=units,
-            parameters=dict(zip(self.model.parameter_names, self.p.tolist())), sigma_dz=sigma_used,
-            stats=dict(out.get("stats", {}), sigma_dz_iterations=self.iterations),
-            sensitivities=sens,
-            sensitivity_parameters=tuple(self.model.parameter_names[i] for i in self.sens_indices),
-        )  # fmt: skip
+def run_states(states: Sequence[RunState], threads: int, progress: ProgressCallback | None = None) -> None:
+    """Drive the runs to their end: pass after pass, segment k of every unfinished run as one
+    batch per model, until each has converged or failed."""
+    handles: dict[str, object] = {}
+    models: dict[str, QuarterCar] = {}
+    for state in states:
+        key = content_hash(state.model)
+        models.setdefault(key, state.model)
+        state.model_key = key
+    done_time = 0.0
+    while True:
+        active = [s for s in states if not s.finished]
+        if not active:
+            return
+        for s in active:
+            s.start_pass()
+        while True:
+            stepping = [s for s in active if not s.finished and not s.pass_complete]
+            if not stepping:
+                break
+            by_model: dict[str, list[RunState]] = {}
+            for s in stepping:
+                by_model.setdefault(s.model_key, []).append(s)
+            for key, group in by_model.items():
+                if key not in handles:
+                    handles[key] = load_core_model(models[key])
+                requests: list[CoreRequest] = []
+                members: list[RunState] = []
+                for s in group:
+                    try:
+                        requests.append(s.next_request())
+                        members.append(s)
+                    except Exception as err:  # noqa: BLE001 - a segment that cannot start is this run's failure
+                        s.fail(err)
+                for s, out in zip(members, run_each(handles[key], requests, threads)):
+                    if isinstance(out, Exception):
+                        s.fail(out)
+                    else:
+                        done_time += s.absorb(out)
+            if progress is not None:
+                progress(done_time, done_time + sum(s.remaining_time() for s in states if not s.finished))
+        for s in active:
+            if not s.finished:
+                s.end_pass()
 
 
 def with_label(scenario: Scenario, label: str) -> Scenario:
-    """A copy of ``scenario`` carrying ``label`` (used in plots and tables)."""
+    """A copy of ``scenario`` carrying ``label`` (used in plots, tables and messages)."""
     return replace(scenario, label=label)
 
 
 def core_request(scenario: Scenario) -> tuple[QuarterCar, CoreRequest]:
-    """The model and the core request of ``scenario`` as :func:`simulate` would first send it
-    (``sigma_dz`` at its starting value when it is iterated): for benchmarks and low-level use."""
-    job = _Job.prepare(scenario, ())
-    return job.model, job.request()
+    """The model and the core request of the first segment of ``scenario`` as :func:`simulate`
+    would first send it (``sigma_dz`` at its starting value when it is iterated): for
+    benchmarks and low-level use."""
+    state = RunState.prepare(0, scenario, (), sink=None)
+    state.start_pass()
+    return state.model, state.next_request()

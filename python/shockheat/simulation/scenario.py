@@ -31,10 +31,20 @@ class Scenario:
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
     model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
     ``atol`` (cvodes); ``fixed_step`` [s] (rk4); ``road_step`` [s], the step of the road table
-    the core interpolates; ``max_steps``, the most CVODES steps of the whole run.
+    the core interpolates. CVODES step budget: ``max_steps``, the most steps of the whole run,
+    when given; by default (None) ``max_steps_per_second`` [1/s] steps per simulated second
+    (each segment gets at least 500 000).
+    ``segment_duration`` [s]: the run is integrated in segments of this much simulated time,
+    each starting from the state the one before ended in, so that memory stays flat in the
+    duration (results, in memory or streamed to a file, are the same to the last digit for a
+    given segment duration; another segment duration restarts CVODES elsewhere and moves them
+    within the integration tolerance). ``label`` names the scenario in tables and messages.
+
+    The default vehicle is ``zastava1100-consistent`` (dissipative damper, tyre from the free
+    radius); ``zastava1100-paper`` is Table 1 of the paper read literally.
     """
 
-    vehicle: str | Path | ParameterSet = "zastava1100-paper"
+    vehicle: str | Path | ParameterSet = "zastava1100-consistent"
     mileage_km: float = 0.0
     speed: float = 10.0
     road: Road | None = None
@@ -47,7 +57,9 @@ class Scenario:
     atol: float = 1e-9
     fixed_step: float = 1e-3
     road_step: float = 1e-3
-    max_steps: int = 500_000
+    max_steps: int | None = None
+    max_steps_per_second: float = 20_000.0
+    segment_duration: float = 100.0
     label: str = ""
 
     def __post_init__(self) -> None:
@@ -69,8 +81,14 @@ class Scenario:
         ):
             if self.duration / step > MAX_SAMPLES:
                 raise ValueError(f"{what} {step} s over {self.duration} s asks for more than {MAX_SAMPLES:.0e} points")
-        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, int) or self.max_steps < 1:
-            raise ValueError(f"max_steps must be an integer >= 1, got {self.max_steps!r}")
+        if self.max_steps is not None and (
+            isinstance(self.max_steps, bool) or not isinstance(self.max_steps, int) or self.max_steps < 1
+        ):
+            raise ValueError(
+                f"max_steps must be an integer >= 1 or None (per simulated second), got {self.max_steps!r}"
+            )
+        _positive("max_steps_per_second [1/s]", self.max_steps_per_second)
+        _positive("segment_duration [s]", self.segment_duration)
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; choose one of {METHODS}")
         object.__setattr__(self, "effects", tuple(self.effects))
@@ -113,13 +131,27 @@ class Scenario:
                 raise ParameterError(f"parameter {name} must be > 0, got {values[name]!r}", key=name)
         return np.array([values[n] for n in model.parameter_names], dtype=float)
 
-    def road_table(self) -> RoadTable:
+    def road_table(self, t0: float = 0.0, t_end: float | None = None) -> RoadTable:
+        """The road under the tyre as the core's table over [t0, t_end] [s] (default: the run)."""
         road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)
-        return road.time_table(self.speed, self.duration, dt=self.road_step)
+        return road.time_table(self.speed, self.duration if t_end is None else t_end, dt=self.road_step, t0=t0)
 
     def output_times(self) -> np.ndarray:
-        n = int(math.floor(self.duration / self.output_step + 1e-9))
-        return np.arange(n + 1) * self.output_step
+        """Output times [s], ``k * output_step`` for k = 0 .. floor(duration / output_step)."""
+        return np.arange(self.output_count()) * self.output_step
+
+    def output_count(self) -> int:
+        """Number of output samples (the first at t = 0)."""
+        return int(math.floor(self.duration / self.output_step + 1e-9)) + 1
+
+    def segments(self) -> list[tuple[int, int]]:
+        """Output-index ranges ``(first, last)`` (inclusive) of the integration segments: each
+        ``segment_duration`` long (rounded to whole output steps, at least one), consecutive
+        segments sharing their boundary sample."""
+        last = self.output_count() - 1
+        per = max(1, int(round(self.segment_duration / self.output_step)))
+        bounds = list(range(0, last, per)) + [last]
+        return [(a, b) for a, b in zip(bounds[:-1], bounds[1:])] or [(0, 0)]
 
 
 def _positive(what: str, value: float) -> None:
