@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -13,22 +14,48 @@ from .road.names import ROAD_NAMES_HELP, road_from_name
 if TYPE_CHECKING:
     from .reproduction import StudyConfig
 
+#: Vehicle of the commands when none is named: the physically consistent set.
+DEFAULT_VEHICLE = "zastava1100-consistent"
+
+
+def _positive_int(option: str) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option} needs an integer >= 1, got {text!r}") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{option} needs an integer >= 1, got {text!r}")
+        return value
+
+    return parse
+
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulation import Scenario, simulate
+    from .simulation import ProgressBar, Scenario, simulate, simulate_to_file
 
     road_step = Scenario.road_step  # the core's road-table step [s] (the Scenario default)
     road = road_from_name(args.road, speed=args.speed, duration=args.duration, road_step=road_step, seed=args.seed)
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
+        max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
     )  # fmt: skip
+    bar = ProgressBar(enabled=args.progress)
     start = time.perf_counter()
-    result = simulate(scenario)
+    try:
+        if args.plot:  # the figure needs the whole record in memory
+            result = simulate(scenario)
+            psr, sigma_dz, warnings = result.mean_heat_flux, result.sigma_dz, result.warnings
+            if args.out:
+                result.to_csv(args.out, every=args.every)
+                print(f"wrote {args.out} ({len(result.t[:: args.every])} samples, {len(result.channels)} channels)")
+        else:  # streamed: memory flat in the duration
+            run = simulate_to_file(scenario, args.out, every=args.every, progress=bar)
+            psr, sigma_dz, warnings = run.mean_heat_flux, run.sigma_dz, run.warnings
+    finally:
+        bar.close()
     elapsed = time.perf_counter() - start
-    if args.out:
-        result.to_csv(args.out)
-        print(f"wrote {args.out} ({len(result.t)} samples, {len(result.channels)} channels)")
     if args.plot:
         from .plots import plot_channels
 
@@ -36,8 +63,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         plot_channels([result], ["zr", "z1", "z2", "F_sh", "P"], args.plot, title=f"{args.vehicle}, {args.speed:g} m/s",
                       scale={"zr": mm, "z1": mm, "z2": mm})  # fmt: skip
         print(f"wrote {args.plot}")
-    print(f"mean heat flux Psr = {result.mean_heat_flux:.3f} W  (sigma_dz = {result.sigma_dz * 1e3:.3f} mm, "
-          f"{elapsed * 1e3:.0f} ms)")  # fmt: skip
+    elif args.out:
+        print(f"wrote {args.out} ({run.samples} samples, {len(scenario.model().output_names)} channels)")
+    for warning in warnings:
+        print(f"shockheat: warning: {warning}", file=sys.stderr)
+    print(f"mean heat flux Psr = {psr:.3f} W  (sigma_dz = {sigma_dz * 1e3:.3f} mm, {elapsed * 1e3:.0f} ms)")
     return 0
 
 
@@ -109,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     sim = sub.add_parser("simulate", help="simulate one drive, write a measurement-format CSV")
-    sim.add_argument("--vehicle", default="zastava1100-paper", help="parameter-set name or TOML path")
+    sim.add_argument("--vehicle", default=DEFAULT_VEHICLE, help="parameter-set name or TOML path")
     sim.add_argument("--speed", type=float, default=10.0, help="vehicle speed [m/s]")
     sim.add_argument("--mileage", type=float, default=0.0, help="mileage [km] (degradation, eq. 11)")
     sim.add_argument("--road", default="good-asphalt", help=f"road name: {ROAD_NAMES_HELP}")
@@ -118,7 +148,36 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--dt", type=float, default=0.01, help="output step [s]")
     sim.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
-    sim.add_argument("--out", help="CSV file to write (with a JSON sidecar)")
+    sim.add_argument(
+        "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
+    )
+    sim.add_argument(
+        "--every",
+        type=_positive_int("--every"),
+        default=1,
+        metavar="N",
+        help="write every N-th output sample (default 1: all)",
+    )
+    sim.add_argument(
+        "--max-steps-per-second",
+        type=float,
+        default=20_000.0,
+        metavar="STEPS",
+        help="CVODES step budget per simulated second [1/s] (default 20000)",
+    )
+    sim.add_argument(
+        "--segment-duration",
+        type=float,
+        default=100.0,
+        metavar="SECONDS",
+        help="simulated time integrated per segment [s] (memory per segment; default 100)",
+    )
+    sim.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="progress line on stderr (default: on a terminal, for runs over 2 s of wall time)",
+    )
     sim.add_argument("--plot", help="PNG file to write: road, wheel, body, damper force, heat flux against time")
     sim.set_defaults(func=_cmd_simulate)
 
@@ -128,7 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     exp = sub.add_parser("export-c", help="write the model as standalone C with an example program")
     exp.add_argument("--out", required=True, help="output folder")
-    exp.add_argument("--vehicle", default="zastava1100-paper", help="parameter-set name or TOML path")
+    exp.add_argument("--vehicle", default=DEFAULT_VEHICLE, help="parameter-set name or TOML path")
     exp.add_argument("--mileage", type=float, default=0.0, help="mileage [km] of the embedded parameters")
     exp.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
     exp.set_defaults(func=_cmd_export_c)

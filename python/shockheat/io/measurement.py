@@ -75,8 +75,12 @@ class Measurement:
 
 
 def sidecar_path(path: str | os.PathLike[str]) -> Path:
-    """The sidecar of a measurement CSV: the same name with ``.json``."""
-    return Path(path).with_suffix(".json")
+    """The sidecar of a measurement file: the same name with ``.json`` (``run.csv``,
+    ``run.csv.gz`` and ``run.parquet`` all have ``run.json``)."""
+    path = Path(path)
+    if path.name.lower().endswith(".csv.gz"):
+        return path.with_name(path.name[: -len(".csv.gz")] + ".json")
+    return path.with_suffix(".json")
 
 
 def validate_sidecar(metadata: object, source: str) -> dict[str, Any]:
@@ -123,7 +127,8 @@ def _read_sidecar(path: Path) -> dict[str, Any]:
 
 
 def read_measurement(path: str | os.PathLike[str]) -> Measurement:
-    """Read a measurement CSV (and its sidecar), converting every channel to SI.
+    """Read a measurement CSV (``.csv``, or gzip-compressed ``.csv.gz``) and its sidecar,
+    converting every channel to SI.
 
     Raises :class:`~shockheat.errors.MeasurementFileError` naming file, line and column for: a
     header cell not of the form ``name [unit]``, an unknown unit or one that does not fit the

@@ -1,6 +1,7 @@
 """The one reader of numeric text tables: measurement files and road profiles both use it.
 
-A table is UTF-8 text (a byte-order mark is allowed), comma separated, one header row, then
+A table is UTF-8 text (a byte-order mark is allowed; gzip-compressed when the file name ends in
+``.gz``), comma separated, one header row, then
 one row of numbers a line. Lines that are blank (also a trailing one) or whose first non-blank
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
@@ -14,8 +15,10 @@ cells are found by one vectorised test and named the same way.
 
 from __future__ import annotations
 
+import gzip
 import os
 import warnings
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -68,7 +71,8 @@ def format_number(value: float) -> str:
 
 
 def _decode(path: str, error: type[InputError]) -> str:
-    """The text of ``path``: UTF-8 (a BOM dropped); missing, binary or undecodable files refused."""
+    """The text of ``path``: UTF-8 (a BOM dropped), gzip-decompressed when the name ends in
+    ``.gz``; missing, binary, truncated or undecodable files refused."""
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
@@ -78,6 +82,11 @@ def _decode(path: str, error: type[InputError]) -> str:
         raise error("is a directory, not a file", source=path) from None
     except OSError as exc:
         raise error(f"cannot be read ({exc.strerror})", source=path) from None
+    if path.lower().endswith(".gz"):
+        try:
+            raw = gzip.decompress(raw)
+        except (OSError, EOFError, zlib.error) as exc:
+            raise error(f"is not a complete gzip file ({exc})", source=path) from None
     if b"\x00" in raw[:65536]:
         raise error("is not a text file (it contains NUL bytes; binary data?)", source=path)
     try:

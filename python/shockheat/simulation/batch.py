@@ -20,7 +20,16 @@ __all__ = ["BatchError", "BatchResult", "SigmaDzConvergenceError", "SimulationFa
 
 
 class SigmaDzConvergenceError(ShockheatError, RuntimeError):
-    """The sigma_dz iteration (sigma_dz = std of dz, found by re-simulating) did not converge."""
+    """The sigma_dz iteration (sigma_dz = std of dz, found by re-simulating) did not converge.
+
+    ``flag`` is ``"sigma_dz_not_converged"``; ``t`` [s] the end of the drive (every pass ran to it).
+    """
+
+    flag = "sigma_dz_not_converged"
+
+    def __init__(self, message: str, t: float = math.nan) -> None:
+        super().__init__(message)
+        self.t = t
 
 
 class BatchError(ShockheatError, RuntimeError):
@@ -55,7 +64,7 @@ class SimulationFailure:
         """The failure as an exception of the original type whose message names the scenario."""
         error = self.error
         if type(error).__name__ == "SolverError":
-            return type(error)(str(self), self.t, self.flag)  # type: ignore[call-arg]
+            return type(error)(str(self), self.t, self.flag)
         try:
             return type(error)(str(self))
         except TypeError:  # pragma: no cover - an exception type with another signature

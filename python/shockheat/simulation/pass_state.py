@@ -24,7 +24,15 @@ from .physical import RangeFindings, RangeMonitor
 from .result import SimulationResult
 from .scenario import Scenario
 
-__all__ = ["SIGMA_DZ_MAX_ITERATIONS", "SIGMA_DZ_START", "SIGMA_DZ_TOLERANCE", "STEP_BUDGET_FLOOR", "MemorySink", "RunState", "Sink"]
+__all__ = [
+    "SIGMA_DZ_MAX_ITERATIONS",
+    "SIGMA_DZ_START",
+    "SIGMA_DZ_TOLERANCE",
+    "STEP_BUDGET_FLOOR",
+    "MemorySink",
+    "RunState",
+    "Sink",
+]
 
 #: Relative change of sigma_dz between iterations at which the iteration stops.
 SIGMA_DZ_TOLERANCE = 1e-3
@@ -172,11 +180,12 @@ class RunState:
             x0[1] += road.zr[0]
         else:
             x0 = self._x
+        max_steps: int | None
         if s.max_steps is not None:  # a cap on the whole run: what the segments before left of it
             max_steps = max(1, s.max_steps - int(self.stats.get("steps", 0)))
-        else:  # the per-second budget, never below the floor a short, tightly toleranced run needs
+        else:  # the core's per-second budget, but never below the floor a short, tight run needs
             span = float(t_out[-1] - t_out[0])
-            max_steps = max(STEP_BUDGET_FLOOR, math.ceil(s.max_steps_per_second * span))
+            max_steps = STEP_BUDGET_FLOOR if s.max_steps_per_second * span < STEP_BUDGET_FLOOR else None
         return CoreRequest(
             p=self.p, x0=x0, t_out=t_out, t0=float(t_out[0]), road_t0=road.t0, road_dt=road.dt, road_zr=road.zr,
             road_zr_dot=road.zr_dot, method=s.method, rtol=s.rtol, atol=s.atol, fixed_step=s.fixed_step,
@@ -225,13 +234,13 @@ class RunState:
                 if self.iterations > SIGMA_DZ_MAX_ITERATIONS:
                     self.fail(SigmaDzConvergenceError(
                         f"sigma_dz did not converge in {SIGMA_DZ_MAX_ITERATIONS} iterations (last "
-                        f"{sigma_used * 1e3:.6g} mm, std of dz {sigma_new * 1e3:.6g} mm)"))  # fmt: skip
+                        f"{sigma_used * 1e3:.6g} mm, std of dz {sigma_new * 1e3:.6g} mm)", t=self.scenario.duration))  # fmt: skip
                 else:
                     self.p[i_sigma] = sigma_new
                 return
             self._converged = True
-            if not self.recording:
-                return  # one more pass with this sigma_dz writes the stream
+            if self._monitor is None:
+                return  # this pass only measured dz: one more with this sigma_dz writes the stream
         self._finish(float(self.p[i_sigma]))
 
     def _finish(self, sigma_used: float) -> None:

@@ -58,20 +58,29 @@ class SimulationResult:
         A = self.channels["A"]
         return float((A[-1] - A[0]) / self.duration)
 
-    def to_csv(self, path: str | Path, channels: Sequence[str] | None = None) -> Path:
-        """Write the result in the measurement format (CSV with a JSON sidecar)."""
-        from ..measure.files import write_measurement
+    def to_csv(self, path: str | Path, channels: Sequence[str] | None = None, every: int = 1) -> Path:
+        """Write the result in the measurement format (``.csv``, ``.csv.gz`` or ``.parquet``, with
+        a JSON sidecar), every ``every``-th sample; the same bytes as the run streamed by
+        :func:`~shockheat.simulation.simulate_to_file`."""
+        from ..io.stream import MeasurementWriter
 
         names = list(channels) if channels is not None else list(self.channels)
-        pset = self.scenario.parameter_set()
-        metadata = {
-            "speed_m_s": self.scenario.speed,
-            "mileage_km": self.scenario.mileage_km,
-            "vehicle": pset.name,
-            "kind": "vehicle",
-            "description": f"shockheat simulation ({self.scenario.method}); mean heat flux {self.mean_heat_flux:.6g} W",
-        }
-        written: Path = write_measurement(
-            path, self.t, {n: self[n] for n in names}, {n: self.units[n] for n in names}, metadata
-        )
-        return written
+        for name in names:
+            self[name]  # an unknown channel is refused by name before anything is written
+        metadata = sidecar_metadata(self.scenario, self.mean_heat_flux)
+        with MeasurementWriter(path, names, self.units, metadata, every=every) as writer:
+            writer.write(0, self.t, {n: self.channels[n] for n in names})
+            return writer.commit()
+
+
+def sidecar_metadata(scenario: Scenario, mean_heat_flux: float | None) -> dict[str, Any]:
+    """The sidecar of a simulated measurement: speed [m/s], mileage [km], vehicle, kind and a
+    description stating the method and the mean heat flux [W] (when known)."""
+    psr = "" if mean_heat_flux is None else f"; mean heat flux {mean_heat_flux:.6g} W"
+    return {
+        "speed_m_s": scenario.speed,
+        "mileage_km": scenario.mileage_km,
+        "vehicle": scenario.parameter_set().name,
+        "kind": "vehicle",
+        "description": f"shockheat simulation ({scenario.method}){psr}",
+    }
