@@ -165,3 +165,16 @@ def test_cli_hour_long_drive_with_the_defaults(capsys: pytest.CaptureFixture[str
     assert main(["simulate", "--vehicle", "zastava1100-consistent", "--duration", "3600", "--no-progress"]) == 0
     out = capsys.readouterr()
     assert "mean heat flux Psr = " in out.out and "warning" not in out.err
+
+
+def test_interrupted_stream_leaves_the_old_file_and_no_partial_one(tmp_path: Path) -> None:
+    target = tmp_path / "run.csv"
+    target.write_text("t [s]\n0\n1\n")  # an earlier file at the target, kept until a new one is complete
+
+    def interrupt(simulated: float, total: float) -> None:
+        raise KeyboardInterrupt  # Ctrl-C after the first segment, with its rows already written
+
+    with pytest.raises(KeyboardInterrupt):
+        simulate_to_file(Scenario(duration=3.0, segment_duration=1.0, method="rk4"), target, progress=interrupt)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
+    assert target.read_text() == "t [s]\n0\n1\n"

@@ -104,7 +104,7 @@ class MeasurementWriter:
             self._raw = self._tmp.open("wb")
             stream: BinaryIO = self._raw
             if self.format == "csv.gz":
-                stream = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0)  # type: ignore[assignment]
+                stream = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, compresslevel=6, mtime=0)  # type: ignore[assignment]
             self._text = io.TextIOWrapper(stream, encoding="utf-8", newline="\n")
             self._text.write(",".join(self.header) + "\n")
 
@@ -146,7 +146,7 @@ class MeasurementWriter:
         if self.rows == 0:
             raise MeasurementFileError("no samples were written", source=str(self.path))
         if self._text is not None:
-            self._text.close()  # closes the gzip stream and the file
+            self._close_text()
         else:
             self._flush_parquet(final=True)
             self._parquet.close()
@@ -166,13 +166,21 @@ class MeasurementWriter:
         """Close and remove the temporary files (nothing is put in place)."""
         with contextlib.suppress(Exception):
             if self._text is not None:
-                self._text.close()
+                self._close_text()
             elif self._parquet is not None:
                 self._parquet.close()
         for tmp in self._temporaries:
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
         self._temporaries.clear()
+
+    def _close_text(self) -> None:
+        """Close the text layer, the gzip layer (which leaves the file it was given open) and the file."""
+        assert self._text is not None and self._raw is not None
+        try:
+            self._text.close()
+        finally:
+            self._raw.close()
 
     def __enter__(self) -> MeasurementWriter:
         return self

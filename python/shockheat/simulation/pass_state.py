@@ -41,6 +41,9 @@ SIGMA_DZ_MAX_ITERATIONS = 30
 #: Fewest CVODES steps a segment may take under the per-second budget (a short run at a tight
 #: tolerance needs more than 20 000 a second).
 STEP_BUDGET_FLOOR = 500_000
+#: Most road-table nodes of a run whose segment tables are kept from pass to pass (4e6 nodes,
+#: 64 MB: an hour at the 1 ms road step); a longer run synthesises each segment's table anew.
+ROAD_CACHE_NODES = 4_000_000
 #: sigma_dz [m] to start the iteration from, and to keep where dz does not move.
 SIGMA_DZ_START = 0.01
 
@@ -125,7 +128,7 @@ class RunState:
     _memory: MemorySink | None = None
     _dz: _RunningMoments = field(default_factory=_RunningMoments)
     _monitor: RangeMonitor | None = None
-    _road: RoadTable | None = None
+    _roads: dict[int, RoadTable] = field(default_factory=dict)
 
     @classmethod
     def prepare(cls, index: int, scenario: Scenario, sensitivities: Sequence[str], sink: Sink | None) -> RunState:
@@ -168,9 +171,11 @@ class RunState:
         s = self.scenario
         first, last = self.segments[self._segment]
         t_out = np.arange(first, last + 1) * s.output_step
-        road = self._road if self._road is not None else s.road_table(float(t_out[0]), float(t_out[-1]))
-        if len(self.segments) == 1:
-            self._road = road  # one segment: the same table for every pass
+        road = self._roads.get(self._segment)
+        if road is None:
+            road = s.road_table(float(t_out[0]), float(t_out[-1]))
+            if s.duration / s.road_step <= ROAD_CACHE_NODES:  # kept for the next pass of an iteration
+                self._roads[self._segment] = road
         sx0 = None
         if self._x is None:
             x0 = self.model.rest_point(self.p)
