@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import overload
+from typing import NoReturn, overload
 
 from ..errors import ShockheatError
 from .result import SimulationResult
@@ -61,14 +61,22 @@ class SimulationFailure:
         return f"{self.label}: {self.cause}"
 
     def as_exception(self) -> Exception:
-        """The failure as an exception of the original type whose message names the scenario."""
+        """The failure as an exception whose message names the scenario: a ``SolverError`` or a
+        :class:`SigmaDzConvergenceError` anew with the label (``t`` and ``flag`` kept); any other
+        error (its message names its own source) as it was raised."""
         error = self.error
         if type(error).__name__ == "SolverError":
             return type(error)(str(self), self.t, self.flag)
-        try:
-            return type(error)(str(self))
-        except TypeError:  # pragma: no cover - an exception type with another signature
-            return RuntimeError(str(self))
+        if isinstance(error, SigmaDzConvergenceError):
+            return SigmaDzConvergenceError(str(self), self.t)
+        return error
+
+    def reraise(self) -> NoReturn:
+        """Raise :meth:`as_exception` (chained to the original error where it is a new one)."""
+        error = self.as_exception()
+        if error is self.error:
+            raise error
+        raise error from self.error
 
     @classmethod
     def of(cls, index: int, label: str, error: Exception) -> SimulationFailure:

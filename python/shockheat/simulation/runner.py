@@ -41,7 +41,7 @@ def simulate(scenario: Scenario, sensitivities: Sequence[str] = ()) -> Simulatio
     message starting with the scenario's label (or a description of the scenario)."""
     outcome = simulate_many([scenario], threads=1, sensitivities=sensitivities)[0]
     if isinstance(outcome, SimulationFailure):
-        raise outcome.as_exception() from outcome.error
+        outcome.reraise()
     return outcome
 
 

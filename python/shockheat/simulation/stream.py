@@ -96,7 +96,7 @@ def _run(state: RunState, progress: Callable[[float, float], None] | None) -> fl
     """Run ``state`` to its end (raising its failure); its mean heat flux [W]."""
     run_states([state], threads=1, progress=progress)
     if state.failure is not None:
-        raise state.failure.as_exception() from state.failure.error
+        state.failure.reraise()
     duration = state.segments[-1][1] * state.scenario.output_step
     return (state.last_A - state.first_A) / duration if duration > 0 else math.nan
 
