@@ -17,6 +17,7 @@ from shockheat.cli import main
 from shockheat.errors import MeasurementFileError, OutputPathError
 from shockheat.io import read_measurement
 from shockheat.io.stream import MeasurementWriter
+from shockheat.road import FlatRoad
 from shockheat.simulation import Scenario, core_request, simulate, simulate_to_file
 
 # 12 s of RK4 in segments of 2.5 s: five segments, the last one shorter.
@@ -124,9 +125,9 @@ def test_max_steps_caps_the_whole_run_across_segments() -> None:
 def test_default_budget_is_per_simulated_second() -> None:
     # None: the core's per-second budget (20 000 steps per simulated second by default), but at
     # least 500 000 steps a segment (short runs at tight tolerances).
-    _, short = core_request(Scenario(duration=10.0))
+    _, short = core_request(Scenario(duration=10.0, road=FlatRoad()))
     assert short.max_steps == 500_000
-    _, long = core_request(Scenario(duration=400.0, max_steps_per_second=1e5))
+    _, long = core_request(Scenario(duration=400.0, max_steps_per_second=1e5, road=FlatRoad()))
     assert long.max_steps is None and long.max_steps_per_second == 1e5
     assert long.as_kwargs()["max_steps"] is None
 
