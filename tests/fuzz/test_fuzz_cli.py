@@ -106,8 +106,14 @@ def test_arbitrary_tokens_never_raise(tokens):
     check(tokens)
 
 
-@pytest.mark.parametrize("target", ["{tmp}", "{tmp}/a-file/run.csv"], ids=["a-directory", "under-a-file"])
-@pytest.mark.xfail(strict=True, reason="an unwritable --out path escapes main() as an OSError traceback")
+@pytest.mark.parametrize(
+    "target",
+    [
+        pytest.param("{tmp}", id="a-directory"),  # no data file type (.csv, .csv.gz, .parquet): refused by name
+        pytest.param("{tmp}/a-file/run.csv", id="under-a-file", marks=pytest.mark.xfail(
+            strict=True, reason="an unwritable --out path escapes main() as an OSError traceback")),
+    ],
+)  # fmt: skip
 def test_unwritable_output_path_is_an_error_message(tmp_path, target):
     (tmp_path / "a-file").write_text("not a folder", encoding="utf-8")
     argv = ["simulate", "--duration", "0.05", "--road", "flat", "--out", target.format(tmp=tmp_path)]
