@@ -41,8 +41,9 @@ SIGMA_DZ_MAX_ITERATIONS = 30
 #: Fewest CVODES steps a segment may take under the per-second budget (a short run at a tight
 #: tolerance needs more than 20 000 a second).
 STEP_BUDGET_FLOOR = 500_000
-#: Most road-table nodes of a run whose segment tables are kept from pass to pass (4e6 nodes,
-#: 64 MB: an hour at the 1 ms road step); a longer run synthesises each segment's table anew.
+#: Most road-table nodes of a run whose segment tables are kept for the next pass of a sigma_dz
+#: iteration (4e6 nodes, 64 MB: an hour at the 1 ms road step); a longer run synthesises each
+#: segment's table anew.
 ROAD_CACHE_NODES = 4_000_000
 #: sigma_dz [m] to start the iteration from, and to keep where dz does not move.
 SIGMA_DZ_START = 0.01
@@ -174,7 +175,7 @@ class RunState:
         road = self._roads.get(self._segment)
         if road is None:
             road = s.road_table(float(t_out[0]), float(t_out[-1]))
-            if s.duration / s.road_step <= ROAD_CACHE_NODES:  # kept for the next pass of an iteration
+            if (self.iterate_sigma or len(self.segments) == 1) and s.duration / s.road_step <= ROAD_CACHE_NODES:
                 self._roads[self._segment] = road
         sx0 = None
         if self._x is None:
