@@ -8,7 +8,7 @@ the package imports without the compiled core.
 from typing import Any
 
 from .models import core_module, load_core_model, shared_model
-from .request import METHODS, CoreRequest, run
+from .request import METHODS, CoreRequest, run, run_each
 
 __all__ = [
     "METHODS",
@@ -18,6 +18,7 @@ __all__ = [
     "core_module",
     "load_core_model",
     "run",
+    "run_each",
     "shared_model",
 ]
 

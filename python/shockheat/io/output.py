@@ -23,7 +23,14 @@ from pathlib import Path
 
 from ..errors import OutputPathError
 
-__all__ = ["atomic_files", "check_output_directory", "check_output_file", "write_text_atomic"]
+__all__ = [
+    "atomic_files",
+    "check_output_directory",
+    "check_output_file",
+    "replace_all",
+    "temporary_beside",
+    "write_text_atomic",
+]
 
 _TEMPORARY_SUFFIX = ".tmp"
 
@@ -133,6 +140,29 @@ def _create_temporary(target: Path, created: list[Path]) -> None:
             created.pop()
 
 
+def temporary_beside(target: str | os.PathLike[str], created: list[Path]) -> Path:
+    """Create an empty temporary file beside ``target`` and return it; its name is appended to
+    ``created`` before the file exists (for writers that keep a file open over a long run and
+    put it in place with :func:`replace_all`)."""
+    _create_temporary(Path(target), created)
+    return created[-1]
+
+
+def replace_all(pairs: Sequence[tuple[Path, Path]]) -> None:
+    """Rename each ``(temporary, target)`` pair; should the renaming be interrupted, the
+    targets already renamed are removed again, so a group never appears in part."""
+    renamed: list[Path] = []
+    try:
+        for temporary, path in pairs:
+            renamed.append(path)  # before the rename: an interrupt between the two is covered
+            os.replace(temporary, path)
+    except BaseException:
+        for path in renamed:
+            with contextlib.suppress(FileNotFoundError):
+                path.unlink()
+        raise
+
+
 @contextlib.contextmanager
 def atomic_files(*targets: str | os.PathLike[str]) -> Iterator[list[Path]]:
     """Temporary paths beside each of ``targets`` (in the same folder, created if missing),
@@ -155,16 +185,7 @@ def atomic_files(*targets: str | os.PathLike[str]) -> Iterator[list[Path]]:
                 reason = err.strerror or type(err).__name__
                 raise OutputPathError(f"cannot write {path}: {reason}", path=path) from None
         yield list(temporaries)
-        renamed: list[Path] = []
-        try:
-            for temporary, path in zip(temporaries, paths):
-                renamed.append(path)  # before the rename: an interrupt between the two is covered
-                os.replace(temporary, path)
-        except BaseException:
-            for path in renamed:
-                with contextlib.suppress(FileNotFoundError):
-                    path.unlink()
-            raise
+        replace_all(list(zip(temporaries, paths)))
     finally:
         for temporary in temporaries:
             with contextlib.suppress(FileNotFoundError):

@@ -23,7 +23,10 @@ class SimulationResult:
     ``t`` [s]; ``channels`` by name; ``units`` by name; ``sensitivities[name]`` an array
     (time, parameter) of d channel / d parameter [channel unit per parameter unit] when
     requested, for the parameters ``sensitivity_parameters``; ``sigma_dz`` [m] the value used
-    (``None`` for a damper without the position factor of eq. 3).
+    (``None`` for a damper without the position factor of eq. 3);
+    ``warnings``: where the run left the range in which the model describes a real car (the
+    tyre cubic's far rest point, the tyre in tension, travel beyond the stated limit, the damper
+    injecting energy; see :mod:`~shockheat.simulation.physical`), one sentence each.
     """
 
     scenario: Scenario
@@ -35,6 +38,7 @@ class SimulationResult:
     stats: dict[str, Any]
     sensitivities: dict[str, np.ndarray] = field(default_factory=dict)
     sensitivity_parameters: tuple[str, ...] = ()
+    warnings: list[str] = field(default_factory=list)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
@@ -73,35 +77,46 @@ class SimulationResult:
         return self.ride_metrics().weighted_acceleration_rms
 
     def to_csv(
-        self, path: str | Path, channels: Sequence[str] | None = None, metadata: Mapping[str, Any] | None = None
+        self,
+        path: str | Path,
+        channels: Sequence[str] | None = None,
+        every: int = 1,
+        metadata: Mapping[str, Any] | None = None,
     ) -> Path:
-        """Write the result in the measurement format (CSV with a JSON sidecar).
-
-        The sidecar states how the run was made: vehicle, speed, mileage, road (its description),
-        effects, parameter overrides, method and the shockheat version; ``metadata`` adds or
-        replaces sidecar keys (e.g. ``road_name`` and ``road_seed``, which only the caller knows).
-        """
-        from .. import __version__
-        from ..io import write_measurement
+        """Write the result in the measurement format (``.csv``, ``.csv.gz`` or ``.parquet``, with
+        a JSON sidecar), every ``every``-th sample; the same bytes as the run streamed by
+        :func:`~shockheat.simulation.simulate_to_file`. The sidecar states how the run was made
+        (:func:`sidecar_metadata`); ``metadata`` adds or replaces sidecar keys (e.g. ``road_name``
+        and ``road_seed``, which only the caller knows)."""
+        from ..io.stream import MeasurementWriter
 
         names = list(channels) if channels is not None else list(self.channels)
-        scenario = self.scenario
-        pset = scenario.parameter_set()
-        road = scenario.road if isinstance(scenario.road, Road) else polyharmonic_good_asphalt(seed=0)
-        sidecar: dict[str, Any] = {
-            "speed_m_s": scenario.speed,
-            "mileage_km": scenario.mileage_km,
-            "vehicle": pset.name,
-            "kind": "vehicle",
-            "description": f"shockheat simulation ({scenario.method}); mean heat flux {self.mean_heat_flux:.6g} W",
-            "road": road.describe(),
-            "effects": [effect.name for effect in scenario.model().effects],
-            "parameters": {name: float(value) for name, value in scenario.parameters.items()},
-            "method": scenario.method,
-            "shockheat_version": __version__,
-        }
-        sidecar.update(metadata or {})
-        written: Path = write_measurement(
-            path, self.t, {n: self[n] for n in names}, {n: self.units[n] for n in names}, sidecar
-        )
-        return written
+        for name in names:
+            self[name]  # an unknown channel is refused by name before anything is written
+        sidecar = {**sidecar_metadata(self.scenario, self.mean_heat_flux), **(metadata or {})}
+        with MeasurementWriter(path, names, self.units, sidecar, every=every) as writer:
+            writer.write(0, self.t, {n: self.channels[n] for n in names})
+            return writer.commit()
+
+
+def sidecar_metadata(scenario: Scenario, mean_heat_flux: float | None) -> dict[str, Any]:
+    """The sidecar of a simulated measurement: how the run was made. Speed [m/s], mileage [km],
+    vehicle, kind, a description stating the method and the mean heat flux [W] (when known), the
+    road (its description), the effects, the parameter overrides [SI], the method and the
+    shockheat version."""
+    from .. import __version__
+
+    road = scenario.road if isinstance(scenario.road, Road) else polyharmonic_good_asphalt(seed=0)
+    psr = "" if mean_heat_flux is None else f"; mean heat flux {mean_heat_flux:.6g} W"
+    return {
+        "speed_m_s": scenario.speed,
+        "mileage_km": scenario.mileage_km,
+        "vehicle": scenario.parameter_set().name,
+        "kind": "vehicle",
+        "description": f"shockheat simulation ({scenario.method}){psr}",
+        "road": road.describe(),
+        "effects": [effect.name for effect in scenario.model().effects],
+        "parameters": {name: float(value) for name, value in scenario.parameters.items()},
+        "method": scenario.method,
+        "shockheat_version": __version__,
+    }
