@@ -58,7 +58,7 @@ def test_ctrl_c_during_the_run_exits_130_with_one_line(tmp_path, monkeypatch, ca
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(shockheat.simulation, "simulate", interrupted)
+    monkeypatch.setattr(shockheat.simulation, "simulate_to_file", interrupted)  # the streamed run of --out
     assert main(["simulate", "--out", str(tmp_path / "run.csv")]) == 130
     assert capsys.readouterr().err.count("\n") == 1
     assert list(tmp_path.iterdir()) == []

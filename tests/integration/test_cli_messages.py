@@ -131,7 +131,7 @@ def test_help_states_defaults_effect_names_and_road_names():
     sub = next(a for a in parser._actions if a.dest == "command").choices
     text = sub["simulate"].format_help()
     flat = " ".join(text.split())
-    assert "(default: 10.0)" in flat and "(default: zastava1100-paper)" in flat  # --speed, --vehicle
+    assert "(default: 10.0)" in flat and "(default: zastava1100-consistent)" in flat  # --speed, --vehicle
     for name in registered_effects():
         assert name in flat
     assert " ".join(ROAD_NAMES_HELP.split()) in flat

@@ -34,7 +34,7 @@ COMMANDS = {
 }
 #: The function each command's work starts with (module, attribute), replaced by a tripwire.
 WORK = {
-    "simulate --out": (shockheat.simulation, "simulate"),
+    "simulate --out": (shockheat.simulation, "simulate_to_file"),
     "simulate --plot": (shockheat.simulation, "simulate"),
     "export-c --out": (shockheat.embed, "export_c"),
     "reproduce-paper --out": (shockheat.reproduction, "run_study"),
@@ -148,5 +148,6 @@ def test_a_bug_keeps_its_traceback(monkeypatch):
         raise TypeError("a bug")
 
     monkeypatch.setattr(shockheat.simulation, "simulate", broken)
+    monkeypatch.setattr(shockheat.simulation, "simulate_to_file", broken)  # the streamed path
     with pytest.raises(TypeError, match="a bug"):
         main(["simulate", "--duration", "0.5"])
