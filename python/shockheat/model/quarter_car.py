@@ -26,6 +26,9 @@ from .quantities import Quantity
 from .rest_point import RestPointFunctions
 from .symbolic import SymbolicModel
 
+# Bounds: the unsprung mass of a road vehicle's wheel is 15-60 kg (cars) to a few hundred kg
+# (a truck's twin wheels and half axle); the sprung mass on one wheel 50-500 kg (cars) to several
+# tonnes (a quarter of a 20 t truck). g from 0 (gravity off) to 20 m/s^2 (twice the Earth's).
 MASSES: tuple[Quantity, ...] = (
     Quantity("m1", "kg", "unsprung mass of the quarter car", 27.5, 1.0, 500.0),
     Quantity("m2", "kg", "sprung mass of the quarter car", 250.0, 10.0, 5000.0),

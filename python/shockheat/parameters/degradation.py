@@ -5,6 +5,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..errors import ParameterError
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
 
 @dataclass(frozen=True)
 class DegradationFactors:
@@ -22,10 +28,12 @@ class DegradationFactors:
     def __post_init__(self) -> None:
         for name in ("spring", "damper", "tyre"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"degradation factor {name} must be finite and > 0, got {value!r}")
-        if not (math.isfinite(self.reference_km) and self.reference_km > 0):
-            raise ValueError(f"degradation reference_km must be > 0, got {self.reference_km!r}")
+            if not (_is_number(value) and value > 0):
+                raise ParameterError(f"degradation factor {name} must be a finite number > 0, got {value!r}",
+                                     key=f"degradation.{name}")  # fmt: skip
+        if not (_is_number(self.reference_km) and self.reference_km > 0):
+            raise ParameterError(f"degradation reference_km must be a number of km > 0, got {self.reference_km!r}",
+                                 key="degradation.reference_km")  # fmt: skip
 
     def at(self, mileage_km: float) -> dict[str, float]:
         """ξ for each element group after ``mileage_km`` [km] (eq. 11 with a straight line).
@@ -34,14 +42,15 @@ class DegradationFactors:
         only; past ``reference_km`` the same line is extrapolated (our reading, stated in the
         docs), and a mileage at which any factor would reach zero is refused.
         """
-        if not math.isfinite(mileage_km) or mileage_km < 0:
-            raise ValueError(f"mileage must be a finite number of km >= 0, got {mileage_km!r}")
+        if not _is_number(mileage_km) or mileage_km < 0:
+            raise ParameterError(f"mileage must be a finite number of km >= 0, got {mileage_km!r}", key="mileage_km")
         fraction = mileage_km / self.reference_km
         factors = {name: 1.0 - (1.0 - getattr(self, name)) * fraction for name in ("spring", "damper", "tyre")}
         spent = [name for name, xi in factors.items() if xi <= 0]
         if spent:
-            raise ValueError(
+            raise ParameterError(
                 f"at {mileage_km:g} km the linear degradation of {', '.join(spent)} reaches zero; "
-                "the straight line of eq. 11 cannot be extrapolated that far"
+                "the straight line of eq. 11 cannot be extrapolated that far",
+                key="mileage_km",
             )
         return factors

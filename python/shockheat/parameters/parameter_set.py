@@ -10,12 +10,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..errors import InputFileNotFoundError, ParameterError
 from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES
 from .degradation import DegradationFactors
 from .effect_tables import check_effect_tables
+from .file_layout import FILE_VALUES, check_file_layout, line_of_key
 
-#: Keys a parameter file gives under [values] (SI; damper k's per damper velocity unit).
-FILE_VALUES = ("m1", "m2", "c1", "c2", "k1", "k2", "k3", "k4", "k5", "k6", "c3", "c4", "c5", "g")
 REBOUND_CHOICES = ("k2", "k3")
 DAMPER_DEGRADATION_CHOICES = ("force", "all_coefficients")
 
@@ -29,7 +29,8 @@ class ParameterSet:
     unit of dv the damper coefficients are read in; ``sigma_dz`` is a length [m] or
     ``"iterate"``; ``mileage_km`` the mileage the values are degraded to; ``effects`` maps the
     name of each effect the vehicle's model carries to its parameter values (SI), the file's
-    ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model).
+    ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model);
+    ``path`` the file the set was read from (empty for a set built in Python), named in errors.
     """
 
     name: str
@@ -45,60 +46,84 @@ class ParameterSet:
     description: str = ""
     source: str = ""
     effects: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    path: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         where = f"parameter set {self.name!r}"
         object.__setattr__(self, "effects", check_effect_tables(self.effects))
         missing = [k for k in FILE_VALUES if k not in self.values]
         if missing:
-            raise ValueError(f"{where}: missing values {missing}")
+            raise ParameterError(f"{where}: missing values {missing} under [values]", key=f"values.{missing[0]}")
         unknown = sorted(set(self.values) - set(FILE_VALUES))
         if unknown:
-            raise ValueError(f"{where}: unknown values {unknown}; known: {list(FILE_VALUES)}")
+            raise ParameterError(f"{where}: unknown values {unknown}; known: {list(FILE_VALUES)}",
+                                 key=f"values.{unknown[0]}")  # fmt: skip
         for key, value in self.values.items():
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"{where}: value {key} must be a finite number, got {value!r}")
+                raise ParameterError(f"{where}: value {key} must be a finite number, got {value!r}",
+                                     key=f"values.{key}")  # fmt: skip
         for key in ("m1", "m2"):
             if self.values[key] <= 0:
-                raise ValueError(f"{where}: mass {key} must be > 0 kg, got {self.values[key]!r}")
+                raise ParameterError(f"{where}: mass {key} must be > 0 kg, got {self.values[key]!r}",
+                                     key=f"values.{key}")  # fmt: skip
         if self.values["g"] < 0:
-            raise ValueError(f"{where}: g must be >= 0 m/s^2, got {self.values['g']!r}")
-        _check_choice(where, "tyre_reference", self.tyre_reference, TYRE_REFERENCES)
-        _check_choice(where, "damper_shape", self.damper_shape, DAMPER_SHAPES)
-        _check_choice(where, "rebound_coefficient", self.rebound_coefficient, REBOUND_CHOICES)
-        _check_choice(where, "velocity_unit", self.velocity_unit, tuple(DAMPER_VELOCITY_UNITS))
-        _check_choice(where, "damper_degradation", self.damper_degradation, DAMPER_DEGRADATION_CHOICES)
+            raise ParameterError(f"{where}: g must be >= 0 m/s^2, got {self.values['g']!r}", key="values.g")
+        _check_choice(where, "model.tyre_reference", self.tyre_reference, TYRE_REFERENCES)
+        _check_choice(where, "model.damper_shape", self.damper_shape, DAMPER_SHAPES)
+        _check_choice(where, "damper.rebound_coefficient", self.rebound_coefficient, REBOUND_CHOICES)
+        _check_choice(where, "damper.velocity_unit", self.velocity_unit, tuple(DAMPER_VELOCITY_UNITS))
+        _check_choice(where, "damper.degradation", self.damper_degradation, DAMPER_DEGRADATION_CHOICES)
         if isinstance(self.sigma_dz, str):
             if self.sigma_dz != "iterate":
-                raise ValueError(f"{where}: sigma_dz must be a length in m or 'iterate', got {self.sigma_dz!r}")
-        elif not (math.isfinite(self.sigma_dz) and self.sigma_dz > 0):
-            raise ValueError(f"{where}: sigma_dz must be > 0 m, got {self.sigma_dz!r}")
+                raise ParameterError(f"{where}: sigma_dz must be a length in m or 'iterate', got {self.sigma_dz!r}",
+                                     key="damper.sigma_dz")  # fmt: skip
+        elif (isinstance(self.sigma_dz, bool) or not isinstance(self.sigma_dz, (int, float))
+              or not (math.isfinite(self.sigma_dz) and self.sigma_dz > 0)):  # fmt: skip
+            raise ParameterError(f"{where}: sigma_dz must be > 0 m, got {self.sigma_dz!r}", key="damper.sigma_dz")
         if self.tyre_reference == "free_radius":
             c3, c4, c5 = (self.values[k] for k in ("c3", "c4", "c5"))
             if not (c3 > 0 and c4 >= 0 and c5 >= 0):
-                raise ValueError(f"{where}: the free-radius tyre needs c3 > 0, c4 >= 0, c5 >= 0")
+                raise ParameterError(f"{where}: the free-radius tyre needs c3 > 0, c4 >= 0, c5 >= 0, got "
+                                     f"{c3!r}, {c4!r}, {c5!r}", key="values.c3")  # fmt: skip
 
     # ------------------------------------------------------------------ loading
     @classmethod
     def from_file(cls, path: str | Path) -> ParameterSet:
-        """Read a parameter TOML file (the layout of the shipped sets)."""
+        """Read a parameter TOML file (the layout of :mod:`~shockheat.parameters.file_layout`).
+
+        Every mistake is a :class:`~shockheat.errors.ParameterError` naming the file, the dotted
+        key and, where found, the line: an unknown table or key (with the nearest valid one), a
+        missing value, a value of the wrong kind; a missing file is an
+        :class:`~shockheat.errors.InputFileNotFoundError`.
+        """
         path = Path(path)
+        source = str(path)
         try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
+            text = path.read_text(encoding="utf-8")
         except FileNotFoundError:
-            raise FileNotFoundError(f"parameter file {path} does not exist") from None
-        except tomllib.TOMLDecodeError as err:
-            raise ValueError(f"parameter file {path}: {err}") from None
-        check_effect_tables(data.get("effects", {}), source=str(path))  # errors naming the file and key
+            raise InputFileNotFoundError("parameter file does not exist", source=source) from None
+        except UnicodeDecodeError as err:
+            raise ParameterError(f"not a UTF-8 text file (byte {err.start}): a parameter file is TOML",
+                                 source=source) from None  # fmt: skip
+        except OSError as err:
+            raise ParameterError(f"cannot read the parameter file: {err.strerror}", source=source) from None
         try:
-            return cls._from_mapping(data, default_name=path.stem)
-        except (KeyError, TypeError, ValueError) as err:
-            raise ValueError(f"parameter file {path}: {err}") from None
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise ParameterError(f"not valid TOML: {err}", source=source) from None
+        check_file_layout(data, source, text)
+        check_effect_tables(data.get("effects", {}), source=source)
+        try:
+            return cls._from_mapping(data, default_name=path.stem, path=source)
+        except ParameterError as err:
+            table, _, key = (err.key or "").rpartition(".")
+            line = line_of_key(text, table or None, key) if err.key else None
+            raise ParameterError(err.reason, source=source, line=line, key=err.key) from None
 
     @classmethod
-    def _from_mapping(cls, data: Mapping[str, Any], default_name: str) -> ParameterSet:
+    def _from_mapping(cls, data: Mapping[str, Any], default_name: str, path: str = "") -> ParameterSet:
         model, damper = data.get("model", {}), data.get("damper", {})
-        degradation = dict(data.get("degradation", {}))
+        degradation = DegradationFactors(**data.get("degradation", {}))  # keys checked by the layout
         return cls(
             name=data.get("name", default_name),
             values={k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
@@ -109,10 +134,11 @@ class ParameterSet:
             velocity_unit=damper.get("velocity_unit", "m/s"),
             sigma_dz=damper.get("sigma_dz", "iterate"),
             damper_degradation=damper.get("degradation", "force"),
-            degradation=DegradationFactors(**degradation),
+            degradation=degradation,
             description=data.get("description", ""),
             source=data.get("source", ""),
             effects=data.get("effects", {}),
+            path=path,
         )  # fmt: skip
 
     # ---------------------------------------------------------------- deriving
@@ -156,4 +182,4 @@ class ParameterSet:
 
 def _check_choice(where: str, key: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
-        raise ValueError(f"{where}: {key} must be one of {list(choices)}, got {value!r}")
+        raise ParameterError(f"{where}: {key} must be one of {list(choices)}, got {value!r}", key=key)

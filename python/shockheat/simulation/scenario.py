@@ -10,9 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from ..engine import METHODS
-from ..errors import ParameterError
 from ..model import Effect, QuarterCar, effect_by_name
-from ..parameters import ParameterSet, load_parameter_set
+from ..parameters import ParameterSet, load_parameter_set, model_parameter_values
 from ..road import Road, RoadTable, polyharmonic_good_asphalt
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
@@ -92,26 +91,11 @@ class Scenario:
 
     def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
         """Model parameter values [SI]: the effects' defaults, the set's values (base and
-        ``[effects.NAME]``), then the scenario's overrides."""
+        ``[effects.NAME]``), then the scenario's overrides; each checked against its declared
+        bounds (:func:`~shockheat.parameters.model_parameter_values`)."""
         model = model or self.model()
-        pset = self.parameter_set()
-        values = dict(zip(model.parameter_names, model.default_parameters().tolist()))
-        values.update(pset.model_values())
-        for table in pset.effects.values():
-            values.update(table)
-        unknown = sorted(set(self.parameters) - set(values))
-        if unknown:
-            raise ParameterError(
-                f"unknown parameters {unknown}; this model has {model.parameter_names}", key=unknown[0]
-            )
-        for name, value in self.parameters.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ParameterError(f"parameter {name} must be a finite number, got {value!r}", key=name)
-            values[name] = float(value)
-        for name in ("m1", "m2", "sigma_dz", "v_scale"):
-            if name in values and values[name] <= 0:
-                raise ParameterError(f"parameter {name} must be > 0, got {values[name]!r}", key=name)
-        return np.array([values[n] for n in model.parameter_names], dtype=float)
+        values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters)
+        return np.array(list(values.values()), dtype=float)
 
     def road_table(self) -> RoadTable:
         road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)

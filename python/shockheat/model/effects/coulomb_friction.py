@@ -18,6 +18,9 @@ class CoulombFriction(Effect):
     """
 
     name = "coulomb_friction"
+    # Bounds: seal and guide friction of a car damper is 20-100 N, of a truck damper up to a few
+    # hundred N (>= 0: friction opposes motion); v_eps from 10 um/s to 1 m/s (beyond it the
+    # "friction" is a viscous damper).
     parameters = (
         Quantity("F_c", "N", "Coulomb friction force of the damper seals", 30.0, 0.0, 500.0, off=0.0),
         Quantity("v_eps", "m/s", "velocity scale of the friction regularisation", 0.01, 1e-5, 1.0),

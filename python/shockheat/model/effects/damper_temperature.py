@@ -22,6 +22,11 @@ class DamperTemperature(Effect):
     """
 
     name = "damper_temperature"
+    # Bounds: a car damper with its oil weighs 1-4 kg at about 0.5 kJ/(kg K): C_th 100 J/K to
+    # 20 kJ/K (truck dampers); h_conv from still air (about 5) to fast airflow (a few hundred)
+    # W/(m^2 K); S_cool 10 cm^2 to 1 m^2; air and oil temperatures of -73 to 77 C and -73 to
+    # 177 C; beta >= 0 (damping fades as the oil heats) up to 1 %/K (oil viscosity falls 2-3 %/K,
+    # the damping force by less).
     parameters = (
         Quantity("C_th", "J/K", "heat capacity of the damper and its oil", 1500.0, 100.0, 20000.0),
         Quantity("h_conv", "W/(m^2*K)", "convective heat-transfer coefficient", 50.0, 1.0, 500.0),

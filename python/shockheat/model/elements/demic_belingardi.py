@@ -57,15 +57,24 @@ class DemicBelingardiDamper(Element):
     never regenerates code. The damper stores no energy: all its work is heat (eq. 7).
     """
 
+    # Bounds. The law is a product of a velocity factor [N] and a dimensionless position factor,
+    # with signs free (Table 1 has k2 < 0 and k5 < 0). A road vehicle's damper gives 1-5 kN
+    # (cars) to 10-20 kN (trucks) at 1 m/s, a damping of up to some 1e4 N*s/m. Each velocity
+    # term may reach ten times a truck damper in the unit it is read in: |k1| <= 1e4 N (a force
+    # at zero velocity; a gas damper's rod force is 0.1-0.5 kN), |k23| <= 1e5 N per velocity
+    # unit, |k4| <= 1e5 N per velocity unit squared. The position factor scales it: |k5|, |k6|
+    # <= 100 (Table 1: 2.091 and 0.0015). sigma_dz between 1 um and 1 m (suspension travel is
+    # +-0.1 m); v_scale between 1e-3 (km/s) and 1e4 (0.1 mm/s) units per m/s.
     parameters = (
-        Quantity("k1", "N", "constant term of the damper's velocity factor (eq. 3)", 20.25),
-        Quantity("k_rebound", "N/(velocity unit)", "linear damper coefficient for dv > 0 (eq. 3)", -9.51),
-        Quantity("k_compression", "N/(velocity unit)", "linear damper coefficient for dv <= 0 (eq. 3)", 0.008),
-        Quantity("k4", "N/(velocity unit)^2", "quadratic damper coefficient (eq. 3)", 0.02),
-        Quantity("k5", "-", "constant term of the damper's position factor (eq. 3)", -2.091),
-        Quantity("k6", "-", "tanh term of the damper's position factor (eq. 3)", 0.0015),
+        Quantity("k1", "N", "constant term of the damper's velocity factor (eq. 3)", 20.25, -1e4, 1e4),
+        Quantity("k_rebound", "N/(velocity unit)", "linear damper coefficient for dv > 0 (eq. 3)", -9.51, -1e5, 1e5),
+        Quantity("k_compression", "N/(velocity unit)", "linear damper coefficient for dv <= 0 (eq. 3)", 0.008,
+                 -1e5, 1e5),  # fmt: skip
+        Quantity("k4", "N/(velocity unit)^2", "quadratic damper coefficient (eq. 3)", 0.02, -1e5, 1e5),
+        Quantity("k5", "-", "constant term of the damper's position factor (eq. 3)", -2.091, -100.0, 100.0),
+        Quantity("k6", "-", "tanh term of the damper's position factor (eq. 3)", 0.0015, -100.0, 100.0),
         Quantity("sigma_dz", "m", "standard deviation of dz scaling the tanh argument (eq. 3)", 0.01, 1e-6, 1.0),
-        Quantity("v_scale", "-", "damper velocity units in 1 m/s (1, 100 for cm/s, 1000 for mm/s)", 1.0, 1e-6, 1e6),
+        Quantity("v_scale", "-", "damper velocity units in 1 m/s (1, 100 for cm/s, 1000 for mm/s)", 1.0, 1e-3, 1e4),
     )
 
     def __init__(self, shape: str = "tanh") -> None:

@@ -21,8 +21,13 @@ def spring_energy(dz: ca.SX, c1: ca.SX, c2: ca.SX) -> ca.SX:
 class CubicSpring(Element):
     """``F_s = c1*dz + c2*dz**3`` (eq. 2) on the suspension deflection dz [m]."""
 
+    # Bounds: a suspension spring of a road vehicle has a wheel rate of about 15-60 kN/m (cars)
+    # up to a few hundred kN/m (trucks). c1 from 1 kN/m (a 0.3 Hz body mode on 250 kg, softer
+    # than any road vehicle; c1 <= 0 has no stable rest) to 1e7 N/m (1 MN at 100 mm travel).
+    # The cubic term may harden or soften; |c2| <= 1e9 N/m^3 keeps it at 100 mm travel within the
+    # same 1 MN.
     parameters = (
-        Quantity("c1", "N/m", "linear spring stiffness (eq. 2)", 50000.0, 0.0, 1e6),
+        Quantity("c1", "N/m", "linear spring stiffness (eq. 2)", 50000.0, 1e3, 1e7),
         Quantity("c2", "N/m^3", "cubic spring stiffness (eq. 2)", 10000.0, -1e9, 1e9),
     )
 

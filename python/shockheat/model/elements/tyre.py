@@ -74,10 +74,15 @@ class CubicTyre(Element):
     :data:`TYRE_REFERENCES`; the free-radius reading uses the static compression under the
     static load (:func:`static_tyre_compression`)."""
 
+    # Bounds: a car tyre's radial stiffness is 150-300 kN/m, a truck tyre's about 1 MN/m, and a
+    # car tyre is compressed some 10-50 mm at rest. c3 from 1 kN/m (softer than any pneumatic
+    # tyre; c3 <= 0 leaves the wheel without a stable rest) to 2e7 N/m; each higher term
+    # at 50 mm compression within 1 MN (100 times a heavy truck's wheel load): |c4| <= 4e8 N/m^2,
+    # |c5| <= 8e9 N/m^3.
     parameters = (
-        Quantity("c3", "N/m", "linear tyre stiffness (eq. 4)", 5000.0),
-        Quantity("c4", "N/m^2", "quadratic tyre stiffness (eq. 4)", 500000.0),
-        Quantity("c5", "N/m^3", "cubic tyre stiffness (eq. 4)", 500000.0),
+        Quantity("c3", "N/m", "linear tyre stiffness (eq. 4)", 5000.0, 1e3, 2e7),
+        Quantity("c4", "N/m^2", "quadratic tyre stiffness (eq. 4)", 500000.0, -4e8, 4e8),
+        Quantity("c5", "N/m^3", "cubic tyre stiffness (eq. 4)", 500000.0, -8e9, 8e9),
     )
 
     def __init__(self, reference: str = "equilibrium") -> None:
