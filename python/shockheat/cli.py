@@ -14,6 +14,24 @@ if TYPE_CHECKING:
     from .reproduction import StudyConfig
 
 
+SET_HELP = (
+    "set the model parameter NAME to VALUE in its SI unit (repeatable): e.g. --set c1=45000 (N/m), "
+    "--set F_c=50 (N, with --effect coulomb_friction); 'shockheat list' shows every parameter with its unit "
+    "and bounds"
+)
+
+
+def parameter_setting(text: str) -> tuple[str, float]:
+    """``NAME=VALUE`` of ``--set`` as (name, value [SI]); argparse reports a malformed one."""
+    name, sep, value = text.partition("=")
+    try:
+        if not sep or not name.strip():
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .simulation import Scenario, simulate
 
@@ -22,6 +40,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
+        parameters=dict(args.set),
     )  # fmt: skip
     start = time.perf_counter()
     result = simulate(scenario)
@@ -46,7 +65,8 @@ def _cmd_export_c(args: argparse.Namespace) -> int:
     from .embed import export_c
     from .simulation import Scenario
 
-    scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect))
+    scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect),
+                        parameters=dict(args.set))  # fmt: skip
     model = scenario.model()
     files = export_c(model, Path(args.out), [float(v) for v in scenario.parameter_vector(model)])
     print(f"exported {identifier(model)} to {args.out}: " + ", ".join(p.name for p in files.values()))
@@ -92,7 +112,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    from .model import registered_effects
+    from .model import BASE_PARAMETERS, registered_effects
     from .parameters import available_parameter_sets, load_parameter_set
 
     print("parameter sets:")
@@ -101,6 +121,12 @@ def _cmd_list(args: argparse.Namespace) -> int:
     print("effects:")
     for name, cls in registered_effects().items():
         print(f"  {name}: {(cls.__doc__ or '').strip().splitlines()[0]}")
+    print("parameters (--set NAME=VALUE, SI units, bounds):")
+    for owner, quantities in [("base model", BASE_PARAMETERS)] + [
+        (n, c.parameters) for n, c in registered_effects().items()
+    ]:
+        for q in quantities:
+            print(f"  {q.name} [{q.unit}] in [{q.lower:g}, {q.upper:g}] ({owner}): {q.description}")
     return 0
 
 
@@ -117,6 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--duration", type=float, default=10.24, help="simulated time [s]")
     sim.add_argument("--dt", type=float, default=0.01, help="output step [s]")
     sim.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
+    sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
     sim.add_argument("--out", help="CSV file to write (with a JSON sidecar)")
     sim.add_argument("--plot", help="PNG file to write: road, wheel, body, damper force, heat flux against time")
@@ -131,6 +158,7 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--vehicle", default="zastava1100-paper", help="parameter-set name or TOML path")
     exp.add_argument("--mileage", type=float, default=0.0, help="mileage [km] of the embedded parameters")
     exp.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
+    exp.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     exp.set_defaults(func=_cmd_export_c)
 
     rep = sub.add_parser(

@@ -13,6 +13,8 @@ Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)
   smoothing derivative);
 - :mod:`~shockheat.road.time_defined`: :class:`TimeDefinedRoad` (one zr(t) at every speed);
 - :mod:`~shockheat.road.envelope`: :class:`EnvelopedRoad`, :func:`enveloped` (tyre contact patch);
+- :mod:`~shockheat.road.plausibility`: bounds on the speed and the road's roughness that refuse
+  mistyped input (:data:`MAX_SPEED`, :data:`MAX_ROUGHNESS_RMS`);
 - :mod:`~shockheat.road.names`: :func:`parse_road_name`, the one road-name grammar of the
   command line and the reproduction study.
 """
@@ -25,6 +27,7 @@ from .iso8608 import ISO8608_CLASSES, ISO8608_N0, ISO8608_N_MAX, ISO8608_N_MIN, 
 from .measured import MeasuredProfile
 from .names import RoadName, parse_road_name, road_from_name
 from .periodic import PeriodicHarmonicRoad
+from .plausibility import MAX_ROUGHNESS_RMS, MAX_SPEED, check_drive_speed, check_road_roughness, road_roughness
 from .time_defined import TimeDefinedRoad
 
 __all__ = [
@@ -32,6 +35,8 @@ __all__ = [
     "ISO8608_N0",
     "ISO8608_N_MAX",
     "ISO8608_N_MIN",
+    "MAX_ROUGHNESS_RMS",
+    "MAX_SPEED",
     "EnvelopedRoad",
     "FlatRoad",
     "HarmonicRoad",
@@ -42,12 +47,15 @@ __all__ = [
     "RoadName",
     "RoadTable",
     "TimeDefinedRoad",
+    "check_drive_speed",
+    "check_road_roughness",
     "enveloped",
     "iso8608_gd0",
     "iso8608_psd",
     "parse_road_name",
     "polyharmonic_good_asphalt",
     "road_from_name",
+    "road_roughness",
     "savgol_cutoff",
     "savgol_window",
 ]

@@ -41,6 +41,7 @@ from .harmonic import polyharmonic_good_asphalt
 from .iso8608 import ISO8608_CLASSES
 from .measured import MeasuredProfile
 from .periodic import PeriodicHarmonicRoad
+from .plausibility import check_drive_speed
 from .time_defined import TimeDefinedRoad
 
 __all__ = ["EXCITATION_CUTOFF_HZ", "ROAD_NAMES_HELP", "RoadName", "parse_road_name", "road_from_name"]
@@ -98,7 +99,8 @@ class RoadName:
             return polyharmonic_good_asphalt(seed=seed)
         if self.kind == "file":
             return _road_from_file(self.path)
-        for name, value in (("speed [m/s]", speed), ("duration [s]", duration), ("road_step [s]", road_step)):
+        check_drive_speed(speed)  # before a periodic road as long as the drive is built
+        for name, value in (("duration [s]", duration), ("road_step [s]", road_step)):
             if not (math.isfinite(value) and value > 0.0):
                 raise InputError(f"{name} must be finite and > 0, got {value!r}", key=name.split()[0])
         v = self.reference_speed if self.kind == "time" else speed

@@ -12,7 +12,7 @@ import numpy as np
 from ..engine import METHODS
 from ..model import Effect, QuarterCar, effect_by_name
 from ..parameters import ParameterSet, load_parameter_set, model_parameter_values
-from ..road import Road, RoadTable, polyharmonic_good_asphalt
+from ..road import Road, RoadTable, check_drive_speed, check_road_roughness, polyharmonic_good_asphalt
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
 #: against a mistyped step that would run for hours or exhaust memory).
@@ -24,7 +24,7 @@ class Scenario:
     """A drive to simulate.
 
     ``vehicle``: parameter-set name, TOML path or :class:`ParameterSet`; ``mileage_km`` [km];
-    ``speed`` [m/s]; ``road``: a :class:`~shockheat.road.Road` (default: the polyharmonic
+    ``speed`` [m/s] (at most :data:`~shockheat.road.MAX_SPEED`); ``road``: a :class:`~shockheat.road.Road` (default: the polyharmonic
     good-asphalt road with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points
     at 0.01 s); ``output_step`` [s]; ``effects``: effect instances or registered names, added to
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
@@ -50,7 +50,7 @@ class Scenario:
     label: str = ""
 
     def __post_init__(self) -> None:
-        _positive("speed [m/s]", self.speed)
+        check_drive_speed(self.speed)
         _positive("duration [s]", self.duration)
         _positive("output_step [s]", self.output_step)
         _positive("fixed_step [s]", self.fixed_step)
@@ -99,7 +99,7 @@ class Scenario:
 
     def road_table(self) -> RoadTable:
         road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)
-        return road.time_table(self.speed, self.duration, dt=self.road_step)
+        return check_road_roughness(road.time_table(self.speed, self.duration, dt=self.road_step), self.speed)
 
     def output_times(self) -> np.ndarray:
         n = int(math.floor(self.duration / self.output_step + 1e-9))

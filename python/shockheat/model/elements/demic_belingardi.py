@@ -68,8 +68,9 @@ class DemicBelingardiDamper(Element):
     parameters = (
         Quantity("k1", "N", "constant term of the damper's velocity factor (eq. 3)", 20.25, -1e4, 1e4),
         Quantity("k_rebound", "N/(velocity unit)", "linear damper coefficient for dv > 0 (eq. 3)", -9.51, -1e5, 1e5),
-        Quantity("k_compression", "N/(velocity unit)", "linear damper coefficient for dv <= 0 (eq. 3)", 0.008,
-                 -1e5, 1e5),  # fmt: skip
+        Quantity(
+            "k_compression", "N/(velocity unit)", "linear damper coefficient for dv <= 0 (eq. 3)", 0.008, -1e5, 1e5
+        ),  # fmt: skip
         Quantity("k4", "N/(velocity unit)^2", "quadratic damper coefficient (eq. 3)", 0.02, -1e5, 1e5),
         Quantity("k5", "-", "constant term of the damper's position factor (eq. 3)", -2.091, -100.0, 100.0),
         Quantity("k6", "-", "tanh term of the damper's position factor (eq. 3)", 0.0015, -100.0, 100.0),
