@@ -96,17 +96,16 @@ def test_realised_psd_of_harmonic_road_equals_target_band_average():
 
 
 def test_polyharmonic_good_asphalt_is_documented_class_a():
-    # Our model choice (docstring): ISO class A over 0.011..2.83 cycles/m, 400 harmonics.
+    # Our model choice (docstring): ISO class A over 0.011..2.83 cycles/m, 400 harmonics, each
+    # inside its own cell of equal frequency ratio and carrying Gd integrated over that cell.
     r = polyharmonic_good_asphalt(seed=0)
     n = np.array([0.05, 0.1, 1.0])
     np.testing.assert_allclose(r.psd(n), iso8608_psd(n, "A"), rtol=1e-14)
     assert r.spatial_frequencies.size == 400
-    # Variance sum a^2/2 ≈ ∫ Gd dn = Gd0 n0^2 (1/n_min - 1/n_max). The midpoint rule
-    # under-estimates the convex n^-2: the first cell (0.011..0.018 cycles/m, 39 % of the
-    # variance) has a deficit ≈ Δn^2/(4 n^2) ≈ 6 %, the rest far less, so ≈ 3 % in total.
+    # Variance sum a^2/2 = the cells' integrals = ∫ Gd dn = Gd0 n0^2 (1/n_min - 1/n_max), exact
+    # up to the quadrature's round-off.
     expected = 16e-6 * 0.01 * (1 / 0.011 - 1 / 2.83)
-    assert r.variance() < expected
-    assert r.variance() == pytest.approx(expected, rel=0.04)
+    assert r.variance() == pytest.approx(expected, rel=1e-12)
     assert r.psd(np.array([5.0]))[0] == 0.0  # outside the synthesis band
 
 

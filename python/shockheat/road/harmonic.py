@@ -19,6 +19,24 @@ __all__ = ["HarmonicRoad", "polyharmonic_good_asphalt"]
 _CHUNK_ELEMENTS = 1 << 20
 
 
+def _checked_psd(psd_function: Callable[[FloatArray], ArrayLike], n: FloatArray) -> FloatArray:
+    gd = np.asarray(psd_function(n), dtype=float)
+    if gd.shape != n.shape or not np.all(np.isfinite(gd)) or np.any(gd < 0.0):
+        raise InputError("from_psd: psd_function must return finite values >= 0, one per n")
+    return gd
+
+
+def _cell_integrals(psd_function: Callable[[FloatArray], ArrayLike], edges: FloatArray) -> FloatArray:
+    """∫ Gd dn [m^2] over each cell [e_k, e_k+1], by 8-point Gauss-Legendre in u = ln n
+    (dn = n du: exact to round-off for the power laws of ISO 8608 over cells of a few %)."""
+    nodes, weights = np.polynomial.legendre.leggauss(8)
+    lo, hi = np.log(edges[:-1]), np.log(edges[1:])
+    u = 0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * nodes[None, :]
+    n = np.exp(u)
+    gd = _checked_psd(psd_function, n.ravel()).reshape(n.shape)
+    return np.asarray(0.5 * (hi - lo) * ((gd * n) @ weights), dtype=float)
+
+
 class HarmonicRoad(Road):
     """Sum of sines: z(x) = sum_k a_k sin(2 pi n_k x + phi_k).
 
@@ -83,22 +101,28 @@ class HarmonicRoad(Road):
         """Harmonic sum whose expected PSD is ``psd_function`` over [n_min, n_max].
 
         The band is split into n_harmonics cells [e_k, e_k+1] (equal widths for
-        spacing="linear", equal ratios for "log"); harmonic k sits at the cell centre
-        (arithmetic for linear, geometric for log), with
+        spacing="linear", equal ratios for "log" and "log-jittered"). For "linear" and "log"
+        harmonic k sits at the cell centre (arithmetic, geometric) with
 
             a_k = sqrt(2 Gd(n_k) Δn_k),    phi_k ~ U[0, 2 pi)  (numpy default_rng(seed)),
 
         so each harmonic carries the variance a_k^2 / 2 = Gd(n_k) Δn_k of its cell and
         sum_k a_k^2/2 ≈ ∫ Gd dn (the random-phase harmonic synthesis of Shinozuka & Jan, J. Sound
-        Vib. 25 (1972) 111-128). The same seed gives the same bits.
+        Vib. 25 (1972) 111-128). Evenly spaced harmonics recur: z(x + 1/Δn) is z(x) with every
+        phase advanced by one angle (see :meth:`repeat_length`). For "log-jittered" harmonic k
+        sits at a point drawn log-uniformly inside its cell (after the phases, from the same
+        generator) and carries the PSD integrated over its own cell,
+        a_k = sqrt(2 ∫_{e_k}^{e_k+1} Gd dn) (8-point Gauss-Legendre in log n), so no two
+        harmonics keep a common spacing and the profile does not recur. The same seed gives the
+        same bits.
 
         Parameters
         ----------
         psd_function : Gd(n) [m^3] of n [cycles/m].
         n_min, n_max : band [cycles/m], 0 < n_min < n_max.
         n_harmonics : number of harmonics, >= 1.
-        seed : seed for ``numpy.random.default_rng`` (phases only).
-        spacing : "linear" or "log".
+        seed : seed for ``numpy.random.default_rng`` (phases, and the jitter of "log-jittered").
+        spacing : "linear", "log" or "log-jittered".
         """
         if not (math.isfinite(n_min) and math.isfinite(n_max) and 0.0 < n_min < n_max):
             raise InputError(f"from_psd: need 0 < n_min < n_max, got n_min={n_min}, n_max={n_max}")
@@ -108,18 +132,20 @@ class HarmonicRoad(Road):
         if spacing == "linear":
             edges = np.linspace(n_min, n_max, n_harmonics + 1)
             centres = 0.5 * (edges[:-1] + edges[1:])
-        elif spacing == "log":
+        elif spacing in ("log", "log-jittered"):
             edges = np.geomspace(n_min, n_max, n_harmonics + 1)
             centres = np.sqrt(edges[:-1] * edges[1:])
         else:
-            raise InputError(f"from_psd: spacing must be 'linear' or 'log', got {spacing!r}")
+            raise InputError(f"from_psd: spacing must be 'linear', 'log' or 'log-jittered', got {spacing!r}")
         widths = np.diff(edges)
-        gd = np.asarray(psd_function(centres), dtype=float)
-        if gd.shape != centres.shape or not np.all(np.isfinite(gd)) or np.any(gd < 0.0):
-            raise InputError("from_psd: psd_function must return finite values >= 0, one per n")
-        amplitudes = np.sqrt(2.0 * gd * widths)
         rng = np.random.default_rng(seed)
         phases = rng.uniform(0.0, 2.0 * np.pi, size=n_harmonics)
+        if spacing == "log-jittered":
+            centres = np.exp(rng.uniform(np.log(edges[:-1]), np.log(edges[1:])))
+            variances = _cell_integrals(psd_function, edges)
+        else:
+            variances = _checked_psd(psd_function, centres) * widths
+        amplitudes = np.sqrt(2.0 * variances)
 
         def target(n: FloatArray) -> FloatArray:
             return np.asarray(psd_function(n), dtype=float)
@@ -254,14 +280,42 @@ class HarmonicRoad(Road):
         power, _ = np.histogram(self.spatial_frequencies, bins=edges, weights=0.5 * self.amplitudes**2)
         return power / np.diff(edges)
 
-    def describe(self) -> str:
-        """Harmonics, band [cycles/m], rms [m]; a general harmonic sum is not periodic (its
-        frequencies are not chosen as multiples of one fundamental)."""
+    def autocorrelation(self, lag: ArrayLike) -> FloatArray:
+        """Autocorrelation coefficient [-] of z over a long distance at ``lag`` [m]:
+        sum_k (a_k^2/2) cos(2 pi n_k lag) / sum_k (a_k^2/2) (distinct n_k)."""
+        lags = np.asarray(lag, dtype=float)
+        weights = 0.5 * self.amplitudes**2
+        cos = np.cos(2.0 * np.pi * np.multiply.outer(lags, self.spatial_frequencies))
+        return np.asarray(cos @ weights / weights.sum(), dtype=float)
+
+    def repeat_length(self) -> float | None:
+        """Distance [m] after which the profile recurs, or None where it does not.
+
+        Harmonics evenly spaced by Δn (to 1e-9 relative) recur after 1/Δn: z(x + 1/Δn) is z(x)
+        with every phase advanced by the one angle 2 pi n_1/Δn, an exact repeat when the n_k
+        are multiples of Δn, otherwise one with the correlation :meth:`autocorrelation` (1/Δn).
+        """
         n = self.spatial_frequencies
-        return (
+        if n.size < 2:
+            return 1.0 / float(n[0])
+        spacing = np.diff(np.sort(n))
+        if np.ptp(spacing) <= 1e-9 * spacing.mean():
+            return float(1.0 / spacing.mean())
+        return None
+
+    def describe(self) -> str:
+        """Harmonics, band [cycles/m], rms [m], and the repeat length [m] with the correlation
+        at that lag where the harmonics are evenly spaced (:meth:`repeat_length`)."""
+        n = self.spatial_frequencies
+        head = (
             f"{n.size} harmonics, n = {n.min():.4g}..{n.max():.4g} cycles/m, rms elevation "
-            f"{1e3 * math.sqrt(self.variance()):.3g} mm; not periodic"
+            f"{1e3 * math.sqrt(self.variance()):.3g} mm; "
         )
+        length = self.repeat_length()
+        if length is None:
+            return head + "irregularly spaced: does not recur"
+        correlation = float(self.autocorrelation(length))
+        return head + f"evenly spaced: recurs every {length:.6g} m (correlation {correlation:.3f} at that lag)"
 
     def __repr__(self) -> str:
         n = self.spatial_frequencies
@@ -284,9 +338,16 @@ def polyharmonic_good_asphalt(seed: int | None = 0, n_harmonics: int = 400) -> H
     - band 0.011 .. 2.83 cycles/m (the ISO 8608 classification band: wavelengths 0.35 .. 91 m;
       at 10 m/s this is 0.11 .. 28 Hz, at 35 m/s 0.39 .. 99 Hz, covering both body and wheel
       modes);
-    - ``n_harmonics`` linearly spaced harmonics with a_k = sqrt(2 Gd Δn) and uniform phases
-      from ``numpy.random.default_rng(seed)``.
+    - ``n_harmonics`` harmonics in cells of equal frequency ratio (1.4 % apart for 400), each at
+      a log-uniform random point of its cell and carrying Gd integrated over its cell, with
+      uniform phases, all from ``numpy.random.default_rng(seed)`` (``spacing="log-jittered"`` of
+      :meth:`HarmonicRoad.from_psd`).
 
-    The resulting rms elevation is ≈ 3.8 mm (∫Gd dn ≈ Gd(n0) n0^2 / n_min).
+    The irregular spacing keeps the road from recurring: 400 evenly spaced harmonics 0.00705
+    cycles/m apart would recur (correlation 0.93) every 142 m, 14 s at 10 m/s, so an hour's
+    record would re-drive one short stretch. The rms elevation is the class integral over the
+    band, ≈ 3.8 mm (∫Gd dn = Gd(n0) n0^2 (1/n_min - 1/n_max)).
     """
-    return HarmonicRoad.iso8608("A", n_min=ISO8608_N_MIN, n_max=ISO8608_N_MAX, n_harmonics=n_harmonics, seed=seed)
+    return HarmonicRoad.iso8608(
+        "A", n_min=ISO8608_N_MIN, n_max=ISO8608_N_MAX, n_harmonics=n_harmonics, seed=seed, spacing="log-jittered"
+    )

@@ -5,7 +5,8 @@ name                        road
 ==========================  =============================================================
 ``flat``                    :class:`~shockheat.road.FlatRoad` (z = 0)
 ``good-asphalt``            :func:`~shockheat.road.polyharmonic_good_asphalt`: 400 random-phase
-                            harmonics of ISO 8608 class A over 0.011-2.83 cycles/m; not periodic
+                            harmonics of ISO 8608 class A over 0.011-2.83 cycles/m, irregularly
+                            spaced (log-spaced cells, jittered): does not recur
 ``iso-A`` .. ``iso-H``      :class:`~shockheat.road.PeriodicHarmonicRoad` of that ISO 8608 class
                             (waviness w = 2), harmonics 1/L apart; repeat length L = V dt N with
                             N = next_fast_len(ceil(T / dt) + 2) road-table steps dt, i.e. just
