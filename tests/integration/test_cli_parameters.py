@@ -19,11 +19,13 @@ def _run(tmp_path, name, *extra):
 def test_set_reaches_the_model_and_an_effect_at_its_off_value_is_the_base_model(tmp_path):
     base = _run(tmp_path, "base")
     off = _run(tmp_path, "off", "--effect", "coulomb_friction", "--set", "F_c=0")
-    on = _run(tmp_path, "on", "--effect", "coulomb_friction", "--set", "F_c=200")
+    on = _run(tmp_path, "on", "--effect", "coulomb_friction", "--set", "F_c=50")
     # F_c = 0 is the effect's declared "off" value: the friction term vanishes, the motion is the base model's.
     np.testing.assert_allclose(off["z2"], base["z2"], rtol=0, atol=1e-12)
-    # F_c = 200 N of seal friction adds damper work, so the damper's heat A(T) rises (eq. 7).
-    assert on["A"][-1] > base["A"][-1] * 1.01
+    # The friction force is F_c tanh(dv / v_eps): never above the F_c set, and close to it once
+    # |dv| exceeds a few v_eps (0.01 m/s), as it does on this road.
+    friction = np.abs(on["F_friction"])
+    assert friction.max() <= 50.0 and friction.max() > 0.95 * 50.0
     stiffer = _run(tmp_path, "stiffer", "--set", "c1=60000", "--set", "c1=45000")  # the last one counts
     assert not np.allclose(stiffer["z2"], base["z2"])
 

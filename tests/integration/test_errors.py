@@ -27,7 +27,9 @@ def test_bad_scenarios_are_refused(kwargs, message):
 
 
 def test_bad_parameter_values_are_refused():
-    with pytest.raises(ValueError, match=r"parameter m1 = -27.5 kg is below its lower bound: it must lie in \[1, 500\] kg"):
+    with pytest.raises(
+        ValueError, match=r"parameter m1 = -27.5 kg is below its lower bound: it must lie in \[1, 500\] kg"
+    ):
         simulate(Scenario(parameters={"m1": -27.5}))
     with pytest.raises(ValueError, match="parameter k4 must be a finite number"):
         simulate(Scenario(parameters={"k4": float("nan")}))

@@ -65,8 +65,12 @@ def test_energy_balance_road_work_equals_damper_work_plus_stored_energy(vehicle,
 
 
 def test_sensitivities_match_finite_differences():
+    # An evenly spaced class-A road on which dv crosses zero cleanly: where dv only grazes zero
+    # (a kink touched tangentially, as at t = 1.19 s of the default road with seed 1) a crossing
+    # appears in one perturbed run and not in the other, and no central difference follows that.
+    road = HarmonicRoad.iso8608("A", n_harmonics=400, seed=1, spacing="linear")
     base = Scenario(vehicle="zastava1100-consistent", speed=20.0, duration=3.0, rtol=1e-10, atol=1e-13,
-                    road=polyharmonic_good_asphalt(seed=1), parameters={"sigma_dz": 0.005})  # fmt: skip
+                    road=road, parameters={"sigma_dz": 0.005})  # fmt: skip
     names = ["c1", "k_rebound", "m2"]
     r = simulate(base, sensitivities=names)
     for j, name in enumerate(names):

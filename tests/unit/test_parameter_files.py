@@ -102,6 +102,12 @@ def test_wrong_values_and_missing_tables_name_the_file_and_key(tmp_path, text, k
     assert err.value.source == str(path) and err.value.key == key
 
 
+def test_a_misspelt_name_in_python_is_refused_too():
+    with pytest.raises(ParameterError, match="did you mean 'velocity_unit'") as err:
+        load_parameter_set("zastava1100-paper").replace(velocty_unit="cm/s")
+    assert err.value.key == "velocty_unit"
+
+
 def test_unreadable_files_name_the_file(tmp_path):
     with pytest.raises(InputFileNotFoundError) as missing:
         load_parameter_set(tmp_path / "none.toml")

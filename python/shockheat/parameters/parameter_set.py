@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import tomllib
 from collections.abc import Mapping
@@ -143,7 +144,14 @@ class ParameterSet:
 
     # ---------------------------------------------------------------- deriving
     def replace(self, **changes: Any) -> ParameterSet:
-        """A copy with fields (or, for names in :data:`FILE_VALUES`, values) replaced."""
+        """A copy with fields (or, for names in :data:`FILE_VALUES`, values) replaced; an
+        unknown name is a :class:`~shockheat.errors.ParameterError` naming the nearest one."""
+        fields = [f.name for f in dataclasses.fields(self)]
+        for key in changes:
+            if key not in fields and key not in FILE_VALUES:
+                nearest = difflib.get_close_matches(key, [*fields, *FILE_VALUES], n=1)
+                hint = f" (did you mean {nearest[0]!r}?)" if nearest else ""
+                raise ParameterError(f"a parameter set has no field or value {key!r}{hint}", key=key)
         values = dict(self.values)
         for key in [k for k in changes if k in FILE_VALUES]:
             values[key] = changes.pop(key)

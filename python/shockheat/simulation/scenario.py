@@ -24,8 +24,8 @@ class Scenario:
     """A drive to simulate.
 
     ``vehicle``: parameter-set name, TOML path or :class:`ParameterSet`; ``mileage_km`` [km];
-    ``speed`` [m/s] (at most :data:`~shockheat.road.MAX_SPEED`); ``road``: a :class:`~shockheat.road.Road` (default: the polyharmonic
-    good-asphalt road with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points
+    ``speed`` [m/s] (at most :data:`~shockheat.road.MAX_SPEED`); ``road``: a
+    :class:`~shockheat.road.Road` (default: the polyharmonic good-asphalt road with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points
     at 0.01 s); ``output_step`` [s]; ``effects``: effect instances or registered names, added to
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
     model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
