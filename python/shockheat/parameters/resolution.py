@@ -60,7 +60,7 @@ def model_parameter_values(
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise ParameterError(f"parameter {name} must be a finite number, got {value!r}", key=name)
         values[name] = float(value)
-        origins[name] = (None, name, "a parameter override")
+        origins[name] = (None, name, "a parameter override (Scenario.parameters, --set)")
     check_parameter_bounds(parameters, values, origins)
     return {n: values[n] for n in names}
 
