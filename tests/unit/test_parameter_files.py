@@ -65,13 +65,15 @@ def test_an_unknown_key_in_every_effect_table_is_refused(tmp_path, effect):
     with pytest.raises(ParameterError, match=f"did you mean {known[0]!r}") as err:
         load_parameter_set(path)
     assert err.value.source == str(path) and err.value.key == f"effects.{effect}.{wrong}"
+    assert err.value.line == _line_of(path.read_text(encoding="utf-8"), f"{wrong} = 1.0")
 
 
 def test_an_unknown_effect_table_is_refused_with_the_nearest_effect(tmp_path):
     path = _write(tmp_path, CONSISTENT + "\n[effects.damper_temprature]\nC_th = 1500.0\n")
     with pytest.raises(ParameterError, match="did you mean 'damper_temperature'") as err:
         load_parameter_set(path)
-    assert err.value.key == "effects.damper_temprature"
+    assert err.value.key == "effects.damper_temprature" and err.value.source == str(path)
+    assert err.value.line == _line_of(path.read_text(encoding="utf-8"), "[effects.damper_temprature]")
 
 
 def test_the_layout_names_every_key_the_shipped_sets_use():

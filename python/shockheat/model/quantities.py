@@ -11,8 +11,12 @@ class Quantity:
     """A named scalar of the model.
 
     ``default`` is the initial value of a state or the default value of a parameter; ``lower`` and
-    ``upper`` bound a parameter for fitting and design; ``off`` is the value of an effect
-    parameter for which the effect vanishes (so the base model nests inside the extended one).
+    ``upper`` are a parameter's physical bounds (inclusive, in ``unit``): every value a run is
+    given is checked against them before it starts
+    (:func:`~shockheat.parameters.check_parameter_bounds`), and fitting and design keep inside
+    them; a declaration states beside it where its bounds come from. ``off`` is the value of an
+    effect parameter for which the effect vanishes (so the base model nests inside the extended
+    one).
     """
 
     name: str

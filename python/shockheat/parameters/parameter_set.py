@@ -113,13 +113,11 @@ class ParameterSet:
         except tomllib.TOMLDecodeError as err:
             raise ParameterError(f"not valid TOML: {err}", source=source) from None
         check_file_layout(data, source, text)
-        check_effect_tables(data.get("effects", {}), source=source)
         try:
+            check_effect_tables(data.get("effects", {}))
             return cls._from_mapping(data, default_name=path.stem, path=source)
         except ParameterError as err:
-            table, _, key = (err.key or "").rpartition(".")
-            line = line_of_key(text, table or None, key) if err.key else None
-            raise ParameterError(err.reason, source=source, line=line, key=err.key) from None
+            raise ParameterError(err.reason, source=source, line=_line_of(text, err.key), key=err.key) from None
 
     @classmethod
     def _from_mapping(cls, data: Mapping[str, Any], default_name: str, path: str = "") -> ParameterSet:
@@ -186,6 +184,14 @@ class ParameterSet:
             "c3": v["c3"] * xi["tyre"], "c4": v["c4"] * xi["tyre"], "c5": v["c5"] * xi["tyre"],
             "g": v["g"],
         }  # fmt: skip
+
+
+def _line_of(text: str, dotted_key: str | None) -> int | None:
+    """The line of ``dotted_key`` (``table.key``, or a table ``effects.NAME``) in ``text``."""
+    if not dotted_key:
+        return None
+    table, _, key = dotted_key.rpartition(".")
+    return line_of_key(text, table or None, key) or line_of_key(text, dotted_key, None)
 
 
 def _check_choice(where: str, key: str, value: str, choices: tuple[str, ...]) -> None:
