@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 from shockheat import analysis
-from shockheat.road import HarmonicRoad, iso8608_gd0, polyharmonic_good_asphalt, road_from_name
+from shockheat.road import HarmonicRoad, TimeDefinedRoad, iso8608_gd0, polyharmonic_good_asphalt, road_from_name
 
 SPEED, DURATION, DT = 10.0, 3600.0, 0.01  # an hour at 10 m/s, sampled every 0.1 m
 N_MIN, N_MAX = 0.011, 2.83  # the ISO 8608 classification band [cycles/m]
@@ -128,3 +128,10 @@ def test_log_jittered_harmonics_stay_in_their_cells_and_carry_their_cells_integr
     np.testing.assert_allclose(road.amplitudes**2 / 2, exact, rtol=1e-12)
     again = HarmonicRoad.iso8608("C", n_harmonics=50, seed=4, spacing="log-jittered")
     assert np.array_equal(again.spatial_frequencies, n) and np.array_equal(again.phases, road.phases)
+
+
+def test_a_time_defined_road_states_its_repeat_time():
+    inner = HarmonicRoad.iso8608("A", n_harmonics=400, seed=0, spacing="linear")
+    period = 400 / (N_MAX - N_MIN) / 10.0  # 1/Δn [m] at the reference speed 10 m/s: 14.19 s
+    assert f"repeats every {period:.6g} s" in TimeDefinedRoad(inner, 10.0).describe()
+    assert "repeats" not in TimeDefinedRoad(polyharmonic_good_asphalt(seed=0), 10.0).describe()

@@ -101,6 +101,10 @@ class PeriodicHarmonicRoad(HarmonicRoad):
         index = (int(round(j0)) + np.arange(int(n_points))) % m
         return z_period[index], slope_period[index]
 
+    def repeat_length(self) -> float:
+        """The period L [m]: the profile repeats exactly."""
+        return self.length
+
     def describe(self) -> str:
         """Harmonics, band [cycles/m], rms [m] and the repeat length L [m]."""
         return (

@@ -5,7 +5,7 @@ from __future__ import annotations
 from numpy.typing import ArrayLike
 
 from .base import FloatArray, Road, RoadTable, check_speed
-from .periodic import PeriodicHarmonicRoad
+from .harmonic import HarmonicRoad
 
 __all__ = ["TimeDefinedRoad"]
 
@@ -41,8 +41,9 @@ class TimeDefinedRoad(Road):
     def describe(self) -> str:
         """The underlying road, its reference speed [m/s] and, if it repeats, its period [s]."""
         repeat = ""
-        if isinstance(self.road, PeriodicHarmonicRoad):
-            repeat = f"; repeats every {self.road.length / self.reference_speed:.6g} s"
+        length = self.road.repeat_length() if isinstance(self.road, HarmonicRoad) else None
+        if length is not None:
+            repeat = f"; repeats every {length / self.reference_speed:.6g} s"
         return (
             f"defined in time: {self.road.describe()}, driven at {self.reference_speed:g} m/s, the same zr(t) at "
             f"every speed{repeat}"
