@@ -116,7 +116,6 @@ def test_unwritable_output_path_is_an_error_message(tmp_path, target):
 
 
 @pytest.mark.parametrize("vehicle", ["", ".", "{tmp}"], ids=["empty", "dot", "a-directory"])
-@pytest.mark.xfail(strict=True, reason="a --vehicle naming a directory escapes main() as IsADirectoryError")
 def test_vehicle_naming_a_directory_is_an_error_message(tmp_path, vehicle):
     argv = ["simulate", "--duration", "0.05", "--road", "flat", "--vehicle", vehicle.format(tmp=tmp_path)]
     status, stderr = run_cli(argv)

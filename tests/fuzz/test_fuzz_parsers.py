@@ -128,17 +128,12 @@ def test_parameter_file_on_arbitrary_bytes(content):
 
 
 # ------------------------------------------------------------------------- messages
-_NOT_UTF8_PARAMETERS = pytest.mark.xfail(
-    strict=True, reason="a parameter file that is not UTF-8 raises a bare UnicodeDecodeError without the file's name"
-)
-
-
 @pytest.mark.parametrize(
     ("reader", "name", "content"),
     [
         (read_measurement, "m.csv", b"t [s],zr [m]\n0,\xff\n"),
         (MeasuredProfile.from_file, "road.csv", b"x [m],z [m]\n0,\xff\n"),
-        pytest.param(load_parameter_set, "car.toml", b"name = '\xff'\n", marks=_NOT_UTF8_PARAMETERS),
+        (load_parameter_set, "car.toml", b"name = '\xff'\n"),
     ],
     ids=["measurement", "road-profile", "parameters"],
 )
@@ -162,7 +157,6 @@ def test_sidecar_that_is_not_a_json_object_is_refused(tmp_path, sidecar):
 
 
 @pytest.mark.parametrize("section", ["values", "model", "damper", "degradation"])
-@pytest.mark.xfail(strict=True, reason="a parameter-file section that is not a table escapes as AttributeError")
 def test_parameter_section_that_is_not_a_table_is_refused(tmp_path, section):
     data = {k: dict(v) if isinstance(v, dict) else v for k, v in CONSISTENT.items()}
     data[section] = 3
@@ -193,9 +187,6 @@ def test_road_profile_error_is_an_input_error_with_its_line(tmp_path):
     assert (info.value.source, info.value.line) == (str(path), 3)
 
 
-@pytest.mark.xfail(
-    strict=True, raises=ValueError, reason="the parameter loader raises a plain ValueError without the key"
-)
 def test_parameter_error_is_an_input_error_naming_the_key(tmp_path):
     from shockheat.errors import ParameterError
 

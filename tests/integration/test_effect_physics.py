@@ -31,9 +31,10 @@ def test_coulomb_friction_saturates_at_plus_minus_F_c():
     np.testing.assert_allclose(friction[fast], F_c * np.sign(dv[fast]), rtol=0, atol=1e-6 * F_c)
     assert np.all(np.abs(friction) <= F_c * (1 + 1e-12))
     assert np.all(friction * dv >= 0)  # friction opposes the relative motion: it only dissipates
-    # Its power is damper heat: the damper's work exceeds the viscous part's by ∫ F_friction dv dt.
-    base = run((), {}, duration=2.0)
-    assert r["A"][-1] > base["A"][-1]
+    # Its power is damper heat: the friction's work ∫ F_friction dv dt is a positive part of the
+    # damper's work A (eq. 7), the rest being the (dissipative) viscous law's.
+    friction_work = cumulative_trapezoid(friction * dv, r.t)[-1]
+    assert 0.0 < friction_work < r["A"][-1] - r["A"][0]
 
 
 def test_tyre_damping_dissipates_c_t_times_D_dot_squared():
