@@ -36,10 +36,17 @@ def _set_origins(pset: ParameterSet, names: Sequence[str]) -> dict[str, Origin]:
 
 
 def model_parameter_values(
-    parameters: Sequence[Quantity], pset: ParameterSet, overrides: Mapping[str, float]
+    parameters: Sequence[Quantity],
+    pset: ParameterSet,
+    overrides: Mapping[str, float],
+    scenario_values: Mapping[str, float] | None = None,
 ) -> dict[str, float]:
     """Values [SI] of ``parameters`` (a model's, in order) for the set ``pset`` (at its mileage)
     and the ``overrides`` by name, every one checked by :func:`check_parameter_bounds`.
+
+    ``scenario_values`` are values a scenario sets from its own settings (e.g. ``vehicle_speed``
+    from its speed, for an effect that reads it): applied over the set's, under the overrides,
+    for the names the model has.
 
     An override naming no parameter of the model, or that is not a finite number, is a
     :class:`~shockheat.errors.ParameterError` naming it.
@@ -53,6 +60,10 @@ def model_parameter_values(
     for effect, table in pset.effects.items():
         values.update(table)
         origins.update({n: (pset.path or None, f"effects.{effect}.{n}", f"parameter set {pset.name!r}") for n in table})
+    for name, value in (scenario_values or {}).items():
+        if name in values:
+            values[name] = value
+            origins[name] = (None, name, "the scenario's own settings")
     unknown = sorted(set(overrides) - set(names))
     if unknown:
         raise ParameterError(f"unknown parameters {unknown}; this model has {names}", key=unknown[0])

@@ -94,7 +94,9 @@ class Scenario:
         ``[effects.NAME]``), then the scenario's overrides; each checked against its declared
         bounds (:func:`~shockheat.parameters.model_parameter_values`)."""
         model = model or self.model()
-        values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters)
+        # an effect that reads the speed (the damper's cooling) gets the scenario's
+        own = {"vehicle_speed": float(self.speed)}
+        values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters, own)
         return np.array(list(values.values()), dtype=float)
 
     def road_table(self) -> RoadTable:
