@@ -26,9 +26,10 @@ from seal_friction import WarmingSealFriction  # noqa: E402  (registers the effe
 from shockheat import Scenario, simulate  # noqa: E402
 from shockheat.road import polyharmonic_good_asphalt  # noqa: E402
 
-#: A small heat capacity (a thirtieth of a damper's) so a one-minute run warms the damper by a few
-#: kelvin; the physics is the same with a real capacity over a longer drive.
-THERMAL = {"C_th": 50.0, "h_conv": 30.0, "S_cool": 0.05, "T_amb": 293.15}
+#: A small heat capacity (100 J/K, the lowest the parameter's bounds accept, a fifteenth of a
+#: damper's) so a one-minute run warms the damper; the physics is the same with a real capacity
+#: over a longer drive.
+THERMAL = {"C_th": 100.0, "h_conv": 30.0, "S_cool": 0.05, "T_amb": 293.15}
 FRICTION = {"F_c_cold": 80.0, "T_cold": 293.15, "T_fric": 5.0, "v_fric": 0.005}
 
 
@@ -53,6 +54,10 @@ def main() -> int:
             np.max(np.abs(r["W_road"] - (r["A"] + r["A_other"] + r["E"] - r["E"][0])))
         ),
         "off value against the base run, max |dT_sh| (K)": float(np.max(np.abs(off["T_sh"] - base["T_sh"]))),
+        # the friction's own work, part of the damper's heat A (eq. 7) in the same run
+        "seal friction work (J)": float(
+            np.sum(0.5 * (r["F_seal"] * r["dv"])[1:] + 0.5 * (r["F_seal"] * r["dv"])[:-1]) * (r.t[1] - r.t[0])
+        ),
     }
     rows = [
         ("damper work A at 60 s [J]", base["A"][-1], r["A"][-1]),
@@ -74,7 +79,7 @@ def main() -> int:
     ok = (checks["friction level follows its law in T_sh (max error, N)"] < 1e-9
           and checks["energy balance W_road - (A + A_other + E - E0) (max, J)"] < 1e-5 * r["A"][-1]
           and checks["off value against the base run, max |dT_sh| (K)"] == 0.0
-          and r["A"][-1] > base["A"][-1])  # fmt: skip
+          and 0.0 < checks["seal friction work (J)"] < r["A"][-1] - r["A"][0])  # fmt: skip
     print("checks passed" if ok else "CHECKS FAILED")
     return 0 if ok else 1
 

@@ -28,7 +28,7 @@ def seal_friction():
 def test_the_study_effect_runs_and_follows_its_law(seal_friction):
     assert isinstance(effect_by_name("warming_seal_friction"), seal_friction)
     law = {"F_c_cold": 80.0, "T_cold": 293.15, "T_fric": 5.0, "v_fric": 0.005}
-    thermal = {"C_th": 20.0, "h_conv": 30.0, "S_cool": 0.05}
+    thermal = {"C_th": 100.0, "h_conv": 30.0, "S_cool": 0.05}  # the lowest heat capacity the bounds accept
 
     def run(effects, parameters):
         return simulate(Scenario(vehicle="zastava1100-consistent", speed=25.0, duration=2.0,
