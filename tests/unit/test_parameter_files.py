@@ -116,7 +116,7 @@ def test_unreadable_files_name_the_file(tmp_path):
     assert missing.value.source == str(tmp_path / "none.toml")
     binary = tmp_path / "binary.toml"
     binary.write_bytes(b"\xff\xfe\x00name")
-    with pytest.raises(ParameterError, match="not a UTF-8 text file") as err:
+    with pytest.raises(ParameterError, match="is not UTF-8 text") as err:
         load_parameter_set(binary)
     assert err.value.source == str(binary)
 

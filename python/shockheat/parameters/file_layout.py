@@ -9,8 +9,10 @@ scales the damper's linear term by 100). Every unknown name is refused with the 
 table              keys
 =================  ====================================================================
 (top level)        ``name``, ``description``, ``source`` (strings)
-``[model]``        ``tyre_reference``, ``damper_shape``
-``[damper]``       ``rebound_coefficient``, ``velocity_unit``, ``sigma_dz``, ``degradation``
+``[model]``        ``tyre_reference``, ``damper_shape``, ``damper`` (the damper law)
+``[damper]``       ``rebound_coefficient``, ``velocity_unit``, ``sigma_dz``, ``degradation``; with
+                   ``[model] damper = "piecewise_linear"`` the keys of
+                   :mod:`~shockheat.parameters.damper_tables` (checked there)
 ``[values]``       :data:`FILE_VALUES` (all required)
 ``[degradation]``  ``spring``, ``damper``, ``tyre``, ``reference_km``
 ``[effects.NAME]`` the parameters of the registered effect ``NAME``
@@ -27,6 +29,7 @@ from collections.abc import Iterable, Mapping
 from typing import Any
 
 from ..errors import ParameterError
+from .damper_tables import DAMPER_LAWS
 from .degradation import DegradationFactors
 
 __all__ = ["FILE_VALUES", "TABLE_KEYS", "TOP_LEVEL_KEYS", "check_file_layout", "line_of_key"]
@@ -37,7 +40,7 @@ FILE_VALUES = ("m1", "m2", "c1", "c2", "k1", "k2", "k3", "k4", "k5", "k6", "c3",
 TOP_LEVEL_KEYS = ("name", "description", "source")
 #: The keys of every table but [effects] (whose keys are the registered effects' names).
 TABLE_KEYS: Mapping[str, tuple[str, ...]] = {
-    "model": ("tyre_reference", "damper_shape"),
+    "model": ("tyre_reference", "damper_shape", "damper"),
     "damper": ("rebound_coefficient", "velocity_unit", "sigma_dz", "degradation"),
     "values": FILE_VALUES,
     "degradation": tuple(f.name for f in dataclasses.fields(DegradationFactors)),
@@ -83,6 +86,11 @@ def check_file_layout(data: Mapping[str, Any], source: str | None = None, text: 
     :func:`~shockheat.parameters.effect_tables.check_effect_tables`.
     """
     tables = (*TABLE_KEYS, "effects")
+    model = data.get("model")
+    law = model.get("damper", DAMPER_LAWS[0]) if isinstance(model, Mapping) else DAMPER_LAWS[0]
+    if law not in DAMPER_LAWS:  # before [damper], whose keys depend on the law
+        raise _refuse(f"model.damper must be one of {list(DAMPER_LAWS)}, got {law!r}{_nearest(str(law), DAMPER_LAWS)}",
+                      source, text, "model", "damper")  # fmt: skip
     for name, value in data.items():
         if name in TOP_LEVEL_KEYS:
             if not isinstance(value, str):
@@ -98,18 +106,18 @@ def check_file_layout(data: Mapping[str, Any], source: str | None = None, text: 
             )  # fmt: skip
         if not isinstance(value, Mapping):
             raise _refuse(f"{name} must be a table [{name}], got {value!r}", source, text, None, name)
-        if name == "effects":
+        if name == "effects" or (name == "damper" and law != DAMPER_LAWS[0]):
             continue
         known_keys = TABLE_KEYS[name]
         for key in value:
             if key not in known_keys:
                 raise _refuse(
-                    f"unknown key {key!r} in [{name}]{_nearest(str(key), known_keys)}; "
+                    f"unknown key {key!r} under [{name}]{_nearest(str(key), known_keys)}; "
                     f"[{name}] has the keys {', '.join(known_keys)}",
                     source, text, name, str(key),
                 )  # fmt: skip
     if "values" not in data:
         raise ParameterError(
-            f"no [values] table; a parameter file gives {', '.join(FILE_VALUES)} under [values]",
+            f"has no [values] table; a parameter file gives {', '.join(FILE_VALUES)} under [values]",
             source=source, key="values",
         )  # fmt: skip

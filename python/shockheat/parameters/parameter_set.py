@@ -12,11 +12,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputFileNotFoundError, ParameterError
-from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES
+from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES, Element
+from .damper_tables import DAMPER_LAWS, PiecewiseDamperTable
 from .degradation import DegradationFactors
 from .effect_tables import check_effect_tables
 from .file_layout import FILE_VALUES, check_file_layout, line_of_key
 
+#: The [values] keys of the Demić–Belingardi damper, absent when the set has another damper.
+DEMIC_BELINGARDI_VALUES = ("k1", "k2", "k3", "k4", "k5", "k6")
 REBOUND_CHOICES = ("k2", "k3")
 DAMPER_DEGRADATION_CHOICES = ("force", "all_coefficients")
 
@@ -31,6 +34,8 @@ class ParameterSet:
     ``"iterate"``; ``mileage_km`` the mileage the values are degraded to; ``effects`` maps the
     name of each effect the vehicle's model carries to its parameter values (SI), the file's
     ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model);
+    ``piecewise_damper``: the general damper replacing eq. 3 (``[model] damper =
+    "piecewise_linear"``, see :mod:`shockheat.parameters.damper_tables`), ``None`` for eq. 3;
     ``path`` the file the set was read from (empty for a set built in Python), named in errors.
     """
 
@@ -47,17 +52,19 @@ class ParameterSet:
     description: str = ""
     source: str = ""
     effects: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    piecewise_damper: PiecewiseDamperTable | None = None
     path: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         where = f"parameter set {self.name!r}"
         object.__setattr__(self, "effects", check_effect_tables(self.effects))
-        missing = [k for k in FILE_VALUES if k not in self.values]
+        expected = self.value_keys()
+        missing = [k for k in expected if k not in self.values]
         if missing:
             raise ParameterError(f"{where}: missing values {missing} under [values]", key=f"values.{missing[0]}")
-        unknown = sorted(set(self.values) - set(FILE_VALUES))
+        unknown = sorted(set(self.values) - set(expected))
         if unknown:
-            raise ParameterError(f"{where}: unknown values {unknown}; known: {list(FILE_VALUES)}",
+            raise ParameterError(f"{where}: unknown values {unknown}; known: {list(expected)}",
                                  key=f"values.{unknown[0]}")  # fmt: skip
         for key, value in self.values.items():
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
@@ -104,7 +111,7 @@ class ParameterSet:
         except FileNotFoundError:
             raise InputFileNotFoundError("parameter file does not exist", source=source) from None
         except UnicodeDecodeError as err:
-            raise ParameterError(f"not a UTF-8 text file (byte {err.start}): a parameter file is TOML",
+            raise ParameterError(f"is not UTF-8 text (byte {err.start + 1}); a parameter file is TOML",
                                  source=source) from None  # fmt: skip
         except OSError as err:
             raise ParameterError(f"cannot read the parameter file: {err.strerror}", source=source) from None
@@ -123,6 +130,12 @@ class ParameterSet:
     def _from_mapping(cls, data: Mapping[str, Any], default_name: str, path: str = "") -> ParameterSet:
         model, damper = data.get("model", {}), data.get("damper", {})
         degradation = DegradationFactors(**data.get("degradation", {}))  # keys checked by the layout
+        law = model.get("damper", DAMPER_LAWS[0])
+        if law not in DAMPER_LAWS:
+            raise ParameterError(f"model.damper must be one of {list(DAMPER_LAWS)}, got {law!r}", key="model.damper")
+        piecewise = None
+        if law == "piecewise_linear":
+            damper, piecewise = {}, PiecewiseDamperTable.from_table(data.get("damper"))
         return cls(
             name=data.get("name", default_name),
             values={k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
@@ -137,6 +150,7 @@ class ParameterSet:
             description=data.get("description", ""),
             source=data.get("source", ""),
             effects=data.get("effects", {}),
+            piecewise_damper=piecewise,
             path=path,
         )  # fmt: skip
 
@@ -159,6 +173,16 @@ class ParameterSet:
         """The set after ``mileage_km`` [km] of service (eq. 11; degrades from this set's values)."""
         return dataclasses.replace(self, mileage_km=float(mileage_km))
 
+    def value_keys(self) -> tuple[str, ...]:
+        """The keys this set's ``[values]`` holds (no ``k1``..``k6`` with a piecewise damper)."""
+        if self.piecewise_damper is None:
+            return FILE_VALUES
+        return tuple(k for k in FILE_VALUES if k not in DEMIC_BELINGARDI_VALUES)
+
+    def damper_element(self) -> Element | None:
+        """The damper element of a set with another damper than eq. 3 (``None``: eq. 3)."""
+        return None if self.piecewise_damper is None else self.piecewise_damper.element()
+
     def model_values(self) -> dict[str, float]:
         """Values of the base model's parameters (``shockheat.model.BASE_PARAMETERS``), SI.
 
@@ -167,6 +191,11 @@ class ParameterSet:
         """
         xi = self.degradation.at(self.mileage_km)
         v = dict(self.values)
+        if self.piecewise_damper is not None:
+            common = {k: v[k] * xi[e] for k, e in (("c1", "spring"), ("c2", "spring"), ("c3", "tyre"), ("c4", "tyre"),
+                                                     ("c5", "tyre"))}  # fmt: skip
+            return {"m1": v["m1"], "m2": v["m2"], "g": v["g"], **common,
+                    **self.piecewise_damper.model_values(xi["damper"])}  # fmt: skip
         rebound, compression = ("k2", "k3") if self.rebound_coefficient == "k2" else ("k3", "k2")
         damper_xi = xi["damper"]
         velocity_factor_scale = damper_xi  # F * xi: scale the velocity factor k1, k23, k4

@@ -76,7 +76,8 @@ def _confirm_with_cvodes(scenario: Scenario, err: BaseException, max_steps: int 
 
     match = re.search(r"t = ([0-9.eE+-]+) s", str(err))
     t_fail = float(match.group(1)) if match else scenario.duration
-    duration = min(scenario.duration, t_fail + 2.0)
+    steps = math.ceil((t_fail + 2.0) / scenario.output_step - 1e-9)  # a whole number of output steps
+    duration = min(scenario.duration, steps * scenario.output_step)
     trial = replace(scenario, method="cvodes", duration=duration, max_steps=max_steps)
     try:
         simulate(trial)
@@ -232,7 +233,8 @@ def summarise(letter: str, result: SimulationResult | BaseException, case: Paper
     i0 = int(round(config.settle / config.dt))
     n = int(round(duration / config.dt))
     failure, flags, fell = physical_check(result, i0)
-    out.failure, out.flags, out.fell_at, out.sigma_dz = failure, flags, fell, result.sigma_dz
+    out.failure, out.flags, out.fell_at = failure, flags, fell
+    out.sigma_dz = math.nan if result.sigma_dz is None else result.sigma_dz  # None: a damper without eq. 3
     out.runaway = any(f.startswith("runaway") for f in flags)
     if failure:
         return out

@@ -16,7 +16,9 @@ Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)
 - :mod:`~shockheat.road.plausibility`: bounds on the speed and the road's roughness that refuse
   mistyped input (:data:`MAX_SPEED`, :data:`MAX_ROUGHNESS_RMS`);
 - :mod:`~shockheat.road.names`: :func:`parse_road_name`, the one road-name grammar of the
-  command line and the reproduction study.
+  command line and the reproduction study;
+- :mod:`~shockheat.road.table_cache`: :func:`cached_time_table`, each road's table built once
+  per drive.
 """
 
 from .base import FlatRoad, Road, RoadTable
@@ -28,6 +30,7 @@ from .measured import MeasuredProfile
 from .names import RoadName, parse_road_name, road_from_name
 from .periodic import PeriodicHarmonicRoad
 from .plausibility import MAX_ROUGHNESS_RMS, MAX_SPEED, check_drive_speed, check_road_roughness, road_roughness
+from .table_cache import cached_time_table, clear_table_cache
 from .time_defined import TimeDefinedRoad
 
 __all__ = [
@@ -47,8 +50,10 @@ __all__ = [
     "RoadName",
     "RoadTable",
     "TimeDefinedRoad",
+    "cached_time_table",
     "check_drive_speed",
     "check_road_roughness",
+    "clear_table_cache",
     "enveloped",
     "iso8608_gd0",
     "iso8608_psd",

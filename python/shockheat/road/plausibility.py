@@ -50,9 +50,11 @@ def check_drive_speed(speed: float, key: str = "speed") -> float:
 
 def road_roughness(table: RoadTable, speed: float) -> float:
     """The rms [m] of the road elevation ``table.zr`` about its running mean over
-    :data:`ROUGHNESS_BASE_LENGTH` driven at ``speed`` [m/s] (about its mean on a shorter record)."""
-    z = table.zr
+    :data:`ROUGHNESS_BASE_LENGTH` driven at ``speed`` [m/s] (about its mean on a shorter record),
+    from about 1000 samples per running-mean window."""
     window = int(round(ROUGHNESS_BASE_LENGTH / (speed * table.dt)))
+    step = max(1, window // 1000)  # about 1000 samples a window: a plausibility bound, not a measurement
+    z, window = table.zr[::step], max(1, window // step)
     if window < 2 or window >= z.size:
         return float(np.std(z))
     cumulative = np.concatenate(([0.0], np.cumsum(z)))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -9,10 +10,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine import METHODS
+from ..engine import METHODS, shared_model
+from ..errors import InputError
 from ..model import Effect, QuarterCar, effect_by_name
 from ..parameters import ParameterSet, load_parameter_set, model_parameter_values
-from ..road import Road, RoadTable, check_drive_speed, check_road_roughness, polyharmonic_good_asphalt
+from ..road import (
+    Road,
+    RoadTable,
+    cached_time_table,
+    check_drive_speed,
+    check_road_roughness,
+    polyharmonic_good_asphalt,
+)  # fmt: skip
+from ..road.names import ROAD_NAMES_HELP, road_from_name
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
 #: against a mistyped step that would run for hours or exhaust memory).
@@ -25,8 +35,10 @@ class Scenario:
 
     ``vehicle``: parameter-set name, TOML path or :class:`ParameterSet`; ``mileage_km`` [km];
     ``speed`` [m/s] (at most :data:`~shockheat.road.MAX_SPEED`); ``road``: a
-    :class:`~shockheat.road.Road` (default: the polyharmonic good-asphalt road with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points
-    at 0.01 s); ``output_step`` [s]; ``effects``: effect instances or registered names, added to
+    :class:`~shockheat.road.Road` or a road name
+    (:func:`shockheat.road.road_from_name`, seed 0) (default: the polyharmonic good-asphalt road
+    with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points at 0.01 s), a whole
+    number of ``output_step`` [s]; ``effects``: effect instances or registered names (or one), added to
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
     model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
     ``atol`` (cvodes); ``fixed_step`` [s] (rk4); ``road_step`` [s], the step of the road table
@@ -36,7 +48,7 @@ class Scenario:
     vehicle: str | Path | ParameterSet = "zastava1100-paper"
     mileage_km: float = 0.0
     speed: float = 10.0
-    road: Road | None = None
+    road: Road | str | None = None
     duration: float = 10.24
     output_step: float = 0.01
     effects: tuple[Effect | str, ...] = ()
@@ -59,6 +71,15 @@ class Scenario:
         _positive("atol", self.atol)
         if self.output_step > self.duration:
             raise ValueError(f"output_step {self.output_step} s is longer than the duration {self.duration} s")
+        steps = self.duration / self.output_step
+        if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+            shorter, longer = math.floor(steps) * self.output_step, math.ceil(steps) * self.output_step
+            raise InputError(
+                f"duration {self.duration:g} s is not a whole number of output steps of {self.output_step:g} s "
+                f"({steps:.6g}); the last sample would fall at {shorter:.6g} s. Choose duration {shorter:.6g} s "
+                f"or {longer:.6g} s, or an output_step that divides it",
+                key="output_step",
+            )
         if not math.isfinite(self.mileage_km) or self.mileage_km < 0:
             raise ValueError(f"mileage_km must be a finite number >= 0, got {self.mileage_km!r}")
         for what, step in (
@@ -72,7 +93,14 @@ class Scenario:
             raise ValueError(f"max_steps must be an integer >= 1, got {self.max_steps!r}")
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; choose one of {METHODS}")
-        object.__setattr__(self, "effects", tuple(self.effects))
+        # A single effect name is that one effect (a str is not split into letters).
+        effects = (self.effects,) if isinstance(self.effects, (str, Effect)) else self.effects
+        object.__setattr__(self, "effects", tuple(effects))
+        if isinstance(self.road, str):  # a road name of the package's one grammar
+            road = road_from_name(self.road, self.speed, self.duration, self.road_step, seed=0)
+            object.__setattr__(self, "road", road)
+        elif self.road is not None and not isinstance(self.road, Road):
+            raise InputError(f"road must be a Road or a road name ({ROAD_NAMES_HELP}), got {self.road!r}", key="road")
 
     # ------------------------------------------------------------------ resolution
     def parameter_set(self) -> ParameterSet:
@@ -87,7 +115,7 @@ class Scenario:
             effect = effect_by_name(e) if isinstance(e, str) else e
             if effect.name not in pset.effects:  # a set's effect named again is the same effect
                 effects.append(effect)
-        return QuarterCar(pset.tyre_reference, pset.damper_shape, effects)
+        return shared_model(QuarterCar(pset.tyre_reference, pset.damper_shape, effects, damper=pset.damper_element()))
 
     def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
         """Model parameter values [SI]: the effects' defaults, the set's values (base and
@@ -100,12 +128,20 @@ class Scenario:
         return np.array(list(values.values()), dtype=float)
 
     def road_table(self) -> RoadTable:
-        road = self.road if self.road is not None else polyharmonic_good_asphalt(seed=0)
-        return check_road_roughness(road.time_table(self.speed, self.duration, dt=self.road_step), self.speed)
+        """The road under the tyre over the drive, built once per road and grid (read-only arrays),
+        checked for a plausible roughness (:func:`~shockheat.road.check_road_roughness`)."""
+        road = self.road if isinstance(self.road, Road) else _default_road()
+        return check_road_roughness(cached_time_table(road, self.speed, self.duration, dt=self.road_step), self.speed)
 
     def output_times(self) -> np.ndarray:
         n = int(math.floor(self.duration / self.output_step + 1e-9))
         return np.arange(n + 1) * self.output_step
+
+
+@functools.cache
+def _default_road() -> Road:
+    """The road of a scenario that names none: one object, so its table is cached."""
+    return polyharmonic_good_asphalt(seed=0)
 
 
 def _positive(what: str, value: float) -> None:
