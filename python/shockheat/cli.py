@@ -39,6 +39,24 @@ def _positive_int(option: str) -> Callable[[str], int]:
     return parse
 
 
+SET_HELP = (
+    "set the model parameter NAME to VALUE in its SI unit (repeatable): e.g. --set c1=45000 (N/m), "
+    "--set F_c=50 (N, with --effect coulomb_friction); 'shockheat list' shows every parameter with its unit "
+    "and bounds"
+)
+
+
+def parameter_setting(text: str) -> tuple[str, float]:
+    """``NAME=VALUE`` of ``--set`` as (name, value [SI]); argparse reports a malformed one."""
+    name, sep, value = text.partition("=")
+    try:
+        if not sep or not name.strip():
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .io.measurement import sidecar_path
     from .simulation import ProgressBar, Scenario, simulate, simulate_to_file
@@ -53,7 +71,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
-        label=f"road {args.road} (seed {args.seed})",
+        parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
         max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
     )  # fmt: skip
     provenance = {"road_name": args.road, "road_seed": args.seed}  # what only the command line knows
@@ -95,7 +113,8 @@ def _cmd_export_c(args: argparse.Namespace) -> int:
     from .simulation import Scenario
 
     check_output_directory(args.out, "--out")
-    scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect))
+    scenario = Scenario(vehicle=args.vehicle, mileage_km=args.mileage, effects=tuple(args.effect),
+                        parameters=dict(args.set))  # fmt: skip
     model = scenario.model()
     p = [float(v) for v in scenario.parameter_vector(model)]
     notes = []
@@ -185,7 +204,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    from .model import registered_effects
+    from .model import BASE_PARAMETERS, registered_effects
     from .parameters import available_parameter_sets, load_parameter_set
 
     print("parameter sets:")
@@ -194,6 +213,12 @@ def _cmd_list(args: argparse.Namespace) -> int:
     print("effects:")
     for name, cls in registered_effects().items():
         print(f"  {name}: {(cls.__doc__ or '').strip().splitlines()[0]}")
+    print("parameters (--set NAME=VALUE, SI units, bounds):")
+    for owner, quantities in [("base model", BASE_PARAMETERS)] + [
+        (n, c.parameters) for n, c in registered_effects().items()
+    ]:
+        for q in quantities:
+            print(f"  {q.name} [{q.unit}] in [{q.lower:g}, {q.upper:g}] ({owner}): {q.description}")
     return 0
 
 
@@ -225,6 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--duration", type=float, default=10.24, help="simulated time [s]")
     sim.add_argument("--dt", type=positive_float, default=0.01, help="output step [s]")
     sim.add_argument("--effect", action="append", default=[], help=effect_help)
+    sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
     sim.add_argument(
         "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
@@ -268,6 +294,7 @@ def build_parser() -> argparse.ArgumentParser:
     exp.add_argument("--vehicle", default=DEFAULT_VEHICLE, help="parameter-set name or TOML path")
     exp.add_argument("--mileage", type=float, default=0.0, help="mileage [km] of the embedded parameters")
     exp.add_argument("--effect", action="append", default=[], help=effect_help)
+    exp.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     exp.set_defaults(func=_cmd_export_c)
 
     # The study's options are judged by StudyConfig.validate (one place for the CLI and Python),

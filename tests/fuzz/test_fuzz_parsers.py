@@ -187,9 +187,6 @@ def test_road_profile_error_is_an_input_error_with_its_line(tmp_path):
     assert (info.value.source, info.value.line) == (str(path), 3)
 
 
-@pytest.mark.xfail(
-    strict=True, raises=ValueError, reason="the parameter loader raises a plain ValueError without the key"
-)
 def test_parameter_error_is_an_input_error_naming_the_key(tmp_path):
     from shockheat.errors import ParameterError
 

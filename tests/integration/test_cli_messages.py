@@ -37,9 +37,10 @@ def test_no_spring_stiffness_names_the_parameter_not_a_singular_matrix(tmp_path,
     text = _shipped_toml("zastava1100-consistent")
     lines = [("c1 = 0.0" if line.split("=")[0].strip() == "c1" else line) for line in text.splitlines()]
     path = _set_file(tmp_path, "\n".join(lines) + "\n")
-    with pytest.raises(ParameterError, match="no rest point") as err:
+    # c1 = 0 is below the spring's declared lower bound (1 kN/m): refused before the rest point.
+    with pytest.raises(ParameterError, match=r"c1 = 0 N/m is below its lower bound") as err:
         simulate(Scenario(vehicle=path, duration=0.5))
-    assert err.value.key == "c1" and "Singular matrix" not in str(err.value)
+    assert err.value.key == "values.c1" and "Singular matrix" not in str(err.value)
     assert main(["simulate", "--vehicle", str(path), "--duration", "0.5"]) == 2
     assert "c1" in capsys.readouterr().err
 

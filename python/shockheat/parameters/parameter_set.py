@@ -11,14 +11,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import ParameterError
+from ..errors import InputFileNotFoundError, ParameterError
 from ..model.elements import DAMPER_SHAPES, DAMPER_VELOCITY_UNITS, TYRE_REFERENCES, Element
 from .damper_tables import DAMPER_LAWS, PiecewiseDamperTable
 from .degradation import DegradationFactors
 from .effect_tables import check_effect_tables
+from .file_layout import FILE_VALUES, check_file_layout, line_of_key
 
-#: Keys a parameter file gives under [values] (SI; damper k's per damper velocity unit).
-FILE_VALUES = ("m1", "m2", "c1", "c2", "k1", "k2", "k3", "k4", "k5", "k6", "c3", "c4", "c5", "g")
 #: The [values] keys of the Demić–Belingardi damper, absent when the set has another damper.
 DEMIC_BELINGARDI_VALUES = ("k1", "k2", "k3", "k4", "k5", "k6")
 REBOUND_CHOICES = ("k2", "k3")
@@ -36,7 +35,8 @@ class ParameterSet:
     name of each effect the vehicle's model carries to its parameter values (SI), the file's
     ``[effects.NAME]`` tables (a table, even an empty one, adds that effect to the model);
     ``piecewise_damper``: the general damper replacing eq. 3 (``[model] damper =
-    "piecewise_linear"``, see :mod:`shockheat.parameters.damper_tables`), ``None`` for eq. 3.
+    "piecewise_linear"``, see :mod:`shockheat.parameters.damper_tables`), ``None`` for eq. 3;
+    ``path`` the file the set was read from (empty for a set built in Python), named in errors.
     """
 
     name: str
@@ -53,6 +53,7 @@ class ParameterSet:
     source: str = ""
     effects: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
     piecewise_damper: PiecewiseDamperTable | None = None
+    path: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         where = f"parameter set {self.name!r}"
@@ -60,86 +61,81 @@ class ParameterSet:
         expected = self.value_keys()
         missing = [k for k in expected if k not in self.values]
         if missing:
-            raise ValueError(f"{where}: missing values {missing}")
+            raise ParameterError(f"{where}: missing values {missing} under [values]", key=f"values.{missing[0]}")
         unknown = sorted(set(self.values) - set(expected))
         if unknown:
-            raise ValueError(f"{where}: unknown values {unknown}; known: {list(expected)}")
+            raise ParameterError(f"{where}: unknown values {unknown}; known: {list(expected)}",
+                                 key=f"values.{unknown[0]}")  # fmt: skip
         for key, value in self.values.items():
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"{where}: value {key} must be a finite number, got {value!r}")
+                raise ParameterError(f"{where}: value {key} must be a finite number, got {value!r}",
+                                     key=f"values.{key}")  # fmt: skip
         for key in ("m1", "m2"):
             if self.values[key] <= 0:
-                raise ValueError(f"{where}: mass {key} must be > 0 kg, got {self.values[key]!r}")
+                raise ParameterError(f"{where}: mass {key} must be > 0 kg, got {self.values[key]!r}",
+                                     key=f"values.{key}")  # fmt: skip
         if self.values["g"] < 0:
-            raise ValueError(f"{where}: g must be >= 0 m/s^2, got {self.values['g']!r}")
-        _check_choice(where, "tyre_reference", self.tyre_reference, TYRE_REFERENCES)
-        _check_choice(where, "damper_shape", self.damper_shape, DAMPER_SHAPES)
-        _check_choice(where, "rebound_coefficient", self.rebound_coefficient, REBOUND_CHOICES)
-        _check_choice(where, "velocity_unit", self.velocity_unit, tuple(DAMPER_VELOCITY_UNITS))
-        _check_choice(where, "damper_degradation", self.damper_degradation, DAMPER_DEGRADATION_CHOICES)
+            raise ParameterError(f"{where}: g must be >= 0 m/s^2, got {self.values['g']!r}", key="values.g")
+        _check_choice(where, "model.tyre_reference", self.tyre_reference, TYRE_REFERENCES)
+        _check_choice(where, "model.damper_shape", self.damper_shape, DAMPER_SHAPES)
+        _check_choice(where, "damper.rebound_coefficient", self.rebound_coefficient, REBOUND_CHOICES)
+        _check_choice(where, "damper.velocity_unit", self.velocity_unit, tuple(DAMPER_VELOCITY_UNITS))
+        _check_choice(where, "damper.degradation", self.damper_degradation, DAMPER_DEGRADATION_CHOICES)
         if isinstance(self.sigma_dz, str):
             if self.sigma_dz != "iterate":
-                raise ValueError(f"{where}: sigma_dz must be a length in m or 'iterate', got {self.sigma_dz!r}")
-        elif not (math.isfinite(self.sigma_dz) and self.sigma_dz > 0):
-            raise ValueError(f"{where}: sigma_dz must be > 0 m, got {self.sigma_dz!r}")
+                raise ParameterError(f"{where}: sigma_dz must be a length in m or 'iterate', got {self.sigma_dz!r}",
+                                     key="damper.sigma_dz")  # fmt: skip
+        elif (isinstance(self.sigma_dz, bool) or not isinstance(self.sigma_dz, (int, float))
+              or not (math.isfinite(self.sigma_dz) and self.sigma_dz > 0)):  # fmt: skip
+            raise ParameterError(f"{where}: sigma_dz must be > 0 m, got {self.sigma_dz!r}", key="damper.sigma_dz")
         if self.tyre_reference == "free_radius":
             c3, c4, c5 = (self.values[k] for k in ("c3", "c4", "c5"))
             if not (c3 > 0 and c4 >= 0 and c5 >= 0):
-                raise ValueError(f"{where}: the free-radius tyre needs c3 > 0, c4 >= 0, c5 >= 0")
+                raise ParameterError(f"{where}: the free-radius tyre needs c3 > 0, c4 >= 0, c5 >= 0, got "
+                                     f"{c3!r}, {c4!r}, {c5!r}", key="values.c3")  # fmt: skip
 
     # ------------------------------------------------------------------ loading
     @classmethod
     def from_file(cls, path: str | Path) -> ParameterSet:
-        """Read a parameter TOML file (the layout of the shipped sets)."""
+        """Read a parameter TOML file (the layout of :mod:`~shockheat.parameters.file_layout`).
+
+        Every mistake is a :class:`~shockheat.errors.ParameterError` naming the file, the dotted
+        key and, where found, the line: an unknown table or key (with the nearest valid one), a
+        missing value, a value of the wrong kind; a missing file is an
+        :class:`~shockheat.errors.InputFileNotFoundError`.
+        """
         path = Path(path)
+        source = str(path)
         try:
-            data = tomllib.loads(path.read_bytes().decode("utf-8"))
+            text = path.read_text(encoding="utf-8")
         except FileNotFoundError:
-            raise FileNotFoundError(f"parameter file {path} does not exist") from None
+            raise InputFileNotFoundError("parameter file does not exist", source=source) from None
         except UnicodeDecodeError as err:
-            raise ParameterError(
-                f"is not UTF-8 text (byte {err.start + 1}); a parameter file is TOML", source=str(path)
-            ) from None
-        except tomllib.TOMLDecodeError as err:
-            raise ValueError(f"parameter file {path}: {err}") from None
-        if not isinstance(data.get("values"), Mapping):
-            raise ParameterError(
-                f"has no [values] table; a parameter file gives {', '.join(FILE_VALUES)} there (SI)",
-                source=str(path),
-                key="values",
-            )
-        for section in ("model", "damper", "degradation", "effects"):
-            if not isinstance(data.get(section, {}), Mapping):
-                raise ParameterError(
-                    f"{section} must be a table [{section}], got {data[section]!r}", source=str(path), key=section
-                )
-        unknown = sorted(set(data.get("degradation", {})) - {f.name for f in dataclasses.fields(DegradationFactors)})
-        if unknown:
-            known = [f.name for f in dataclasses.fields(DegradationFactors)]
-            near = difflib.get_close_matches(unknown[0], known, n=1)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ParameterError(
-                f"unknown key {unknown[0]!r} under [degradation]{hint}; known: {', '.join(known)}",
-                source=str(path),
-                key=f"degradation.{unknown[0]}",
-            )
-        check_effect_tables(data.get("effects", {}), source=str(path))  # errors naming the file and key
+            raise ParameterError(f"is not UTF-8 text (byte {err.start + 1}); a parameter file is TOML",
+                                 source=source) from None  # fmt: skip
+        except OSError as err:
+            raise ParameterError(f"cannot read the parameter file: {err.strerror}", source=source) from None
         try:
-            return cls._from_mapping(data, default_name=path.stem)
-        except (KeyError, TypeError, ValueError) as err:
-            raise ValueError(f"parameter file {path}: {err}") from None
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise ParameterError(f"not valid TOML: {err}", source=source) from None
+        check_file_layout(data, source, text)
+        try:
+            check_effect_tables(data.get("effects", {}))
+            return cls._from_mapping(data, default_name=path.stem, path=source)
+        except ParameterError as err:
+            raise ParameterError(err.reason, source=source, line=_line_of(text, err.key), key=err.key) from None
 
     @classmethod
-    def _from_mapping(cls, data: Mapping[str, Any], default_name: str) -> ParameterSet:
+    def _from_mapping(cls, data: Mapping[str, Any], default_name: str, path: str = "") -> ParameterSet:
         model, damper = data.get("model", {}), data.get("damper", {})
-        degradation = dict(data.get("degradation", {}))
+        degradation = DegradationFactors(**data.get("degradation", {}))  # keys checked by the layout
         law = model.get("damper", DAMPER_LAWS[0])
         if law not in DAMPER_LAWS:
-            raise ValueError(f"model.damper must be one of {list(DAMPER_LAWS)}, got {law!r}")
+            raise ParameterError(f"model.damper must be one of {list(DAMPER_LAWS)}, got {law!r}", key="model.damper")
+        piecewise = None
         if law == "piecewise_linear":
             damper, piecewise = {}, PiecewiseDamperTable.from_table(data.get("damper"))
-        else:
-            piecewise = None
         return cls(
             name=data.get("name", default_name),
             values={k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
@@ -150,16 +146,24 @@ class ParameterSet:
             velocity_unit=damper.get("velocity_unit", "m/s"),
             sigma_dz=damper.get("sigma_dz", "iterate"),
             damper_degradation=damper.get("degradation", "force"),
-            degradation=DegradationFactors(**degradation),
+            degradation=degradation,
             description=data.get("description", ""),
             source=data.get("source", ""),
             effects=data.get("effects", {}),
             piecewise_damper=piecewise,
+            path=path,
         )  # fmt: skip
 
     # ---------------------------------------------------------------- deriving
     def replace(self, **changes: Any) -> ParameterSet:
-        """A copy with fields (or, for names in :data:`FILE_VALUES`, values) replaced."""
+        """A copy with fields (or, for names in :data:`FILE_VALUES`, values) replaced; an
+        unknown name is a :class:`~shockheat.errors.ParameterError` naming the nearest one."""
+        fields = [f.name for f in dataclasses.fields(self)]
+        for key in changes:
+            if key not in fields and key not in FILE_VALUES:
+                nearest = difflib.get_close_matches(key, [*fields, *FILE_VALUES], n=1)
+                hint = f" (did you mean {nearest[0]!r}?)" if nearest else ""
+                raise ParameterError(f"a parameter set has no field or value {key!r}{hint}", key=key)
         values = dict(self.values)
         for key in [k for k in changes if k in FILE_VALUES]:
             values[key] = changes.pop(key)
@@ -211,6 +215,14 @@ class ParameterSet:
         }  # fmt: skip
 
 
+def _line_of(text: str, dotted_key: str | None) -> int | None:
+    """The line of ``dotted_key`` (``table.key``, or a table ``effects.NAME``) in ``text``."""
+    if not dotted_key:
+        return None
+    table, _, key = dotted_key.rpartition(".")
+    return line_of_key(text, table or None, key) or line_of_key(text, dotted_key, None)
+
+
 def _check_choice(where: str, key: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
-        raise ValueError(f"{where}: {key} must be one of {list(choices)}, got {value!r}")
+        raise ParameterError(f"{where}: {key} must be one of {list(choices)}, got {value!r}", key=key)

@@ -13,6 +13,8 @@ Modules (all SI; spatial frequency n in cycles/m, PSD Gd in m^3 = m^2/(cycles/m)
   smoothing derivative);
 - :mod:`~shockheat.road.time_defined`: :class:`TimeDefinedRoad` (one zr(t) at every speed);
 - :mod:`~shockheat.road.envelope`: :class:`EnvelopedRoad`, :func:`enveloped` (tyre contact patch);
+- :mod:`~shockheat.road.plausibility`: bounds on the speed and the road's roughness that refuse
+  mistyped input (:data:`MAX_SPEED`, :data:`MAX_ROUGHNESS_RMS`);
 - :mod:`~shockheat.road.names`: :func:`parse_road_name`, the one road-name grammar of the
   command line and the reproduction study;
 - :mod:`~shockheat.road.table_cache`: :func:`cached_time_table`, each road's table built once
@@ -27,6 +29,7 @@ from .iso8608 import ISO8608_CLASSES, ISO8608_N0, ISO8608_N_MAX, ISO8608_N_MIN, 
 from .measured import MeasuredProfile
 from .names import RoadName, parse_road_name, road_from_name
 from .periodic import PeriodicHarmonicRoad
+from .plausibility import MAX_ROUGHNESS_RMS, MAX_SPEED, check_drive_speed, check_road_roughness, road_roughness
 from .table_cache import cached_time_table, clear_table_cache
 from .time_defined import TimeDefinedRoad
 
@@ -35,6 +38,8 @@ __all__ = [
     "ISO8608_N0",
     "ISO8608_N_MAX",
     "ISO8608_N_MIN",
+    "MAX_ROUGHNESS_RMS",
+    "MAX_SPEED",
     "EnvelopedRoad",
     "FlatRoad",
     "HarmonicRoad",
@@ -46,6 +51,8 @@ __all__ = [
     "RoadTable",
     "TimeDefinedRoad",
     "cached_time_table",
+    "check_drive_speed",
+    "check_road_roughness",
     "clear_table_cache",
     "enveloped",
     "iso8608_gd0",
@@ -53,6 +60,7 @@ __all__ = [
     "parse_road_name",
     "polyharmonic_good_asphalt",
     "road_from_name",
+    "road_roughness",
     "savgol_cutoff",
     "savgol_window",
 ]

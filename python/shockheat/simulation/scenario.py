@@ -11,10 +11,17 @@ from pathlib import Path
 import numpy as np
 
 from ..engine import METHODS, shared_model
-from ..errors import InputError, ParameterError
+from ..errors import InputError
 from ..model import Effect, QuarterCar, effect_by_name
-from ..parameters import ParameterSet, load_parameter_set
-from ..road import Road, RoadTable, cached_time_table, polyharmonic_good_asphalt
+from ..parameters import ParameterSet, load_parameter_set, model_parameter_values
+from ..road import (
+    Road,
+    RoadTable,
+    cached_time_table,
+    check_drive_speed,
+    check_road_roughness,
+    polyharmonic_good_asphalt,
+)  # fmt: skip
 from ..road.names import ROAD_NAMES_HELP, road_from_name
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
@@ -27,7 +34,8 @@ class Scenario:
     """A drive to simulate.
 
     ``vehicle``: parameter-set name, TOML path or :class:`ParameterSet`; ``mileage_km`` [km];
-    ``speed`` [m/s]; ``road``: a :class:`~shockheat.road.Road` or a road name
+    ``speed`` [m/s] (at most :data:`~shockheat.road.MAX_SPEED`); ``road``: a
+    :class:`~shockheat.road.Road` or a road name
     (:func:`shockheat.road.road_from_name`, seed 0) (default: the polyharmonic good-asphalt road
     with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points at 0.01 s), a whole
     number of ``output_step`` [s]; ``effects``: effect instances or registered names (or one), added to
@@ -66,7 +74,7 @@ class Scenario:
     label: str = ""
 
     def __post_init__(self) -> None:
-        _positive("speed [m/s]", self.speed)
+        check_drive_speed(self.speed)
         _positive("duration [s]", self.duration)
         _positive("output_step [s]", self.output_step)
         _positive("fixed_step [s]", self.fixed_step)
@@ -129,39 +137,27 @@ class Scenario:
 
     def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
         """Model parameter values [SI]: the effects' defaults, the set's values (base and
-        ``[effects.NAME]``), then the scenario's overrides."""
+        ``[effects.NAME]``), then the scenario's overrides; each checked against its declared
+        bounds (:func:`~shockheat.parameters.model_parameter_values`)."""
         model = model or self.model()
-        pset = self.parameter_set()
-        values = dict(zip(model.parameter_names, model.default_parameters().tolist()))
-        values.update(pset.model_values())
-        for table in pset.effects.values():
-            values.update(table)
-        if "vehicle_speed" in values:  # an effect that reads the speed (the damper's cooling)
-            values["vehicle_speed"] = float(self.speed)
-        unknown = sorted(set(self.parameters) - set(values))
-        if unknown:
-            raise ParameterError(
-                f"unknown parameters {unknown}; this model has {model.parameter_names}", key=unknown[0]
-            )
-        for name, value in self.parameters.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ParameterError(f"parameter {name} must be a finite number, got {value!r}", key=name)
-            values[name] = float(value)
-        for name in ("m1", "m2", "sigma_dz", "v_scale"):
-            if name in values and values[name] <= 0:
-                raise ParameterError(f"parameter {name} must be > 0, got {values[name]!r}", key=name)
-        return np.array([values[n] for n in model.parameter_names], dtype=float)
+        # an effect that reads the speed (the damper's cooling) gets the scenario's
+        own = {"vehicle_speed": float(self.speed)}
+        values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters, own)
+        return np.array(list(values.values()), dtype=float)
 
     def road_table(self, t0: float = 0.0, t_end: float | None = None) -> RoadTable:
-        """The road under the tyre as the core's table over [t0, t_end] [s] (default: the run).
+        """The road under the tyre as the core's table over [t0, t_end] [s] (default: the run),
+        checked for a plausible roughness (:func:`~shockheat.road.check_road_roughness`).
 
         The whole run's table is built once per road and grid and shared (read-only arrays);
         a segment's table is built for its segment only, so a long streamed run's memory stays
         flat in its duration."""
         road = self.road if isinstance(self.road, Road) else _default_road()
         if t0 == 0.0 and (t_end is None or t_end >= self.duration - 0.5 * self.output_step):  # the whole run
-            return cached_time_table(road, self.speed, self.duration, dt=self.road_step)
-        return road.time_table(self.speed, self.duration if t_end is None else t_end, dt=self.road_step, t0=t0)
+            table = cached_time_table(road, self.speed, self.duration, dt=self.road_step)
+        else:
+            table = road.time_table(self.speed, self.duration if t_end is None else t_end, dt=self.road_step, t0=t0)
+        return check_road_roughness(table, self.speed)
 
     def output_times(self) -> np.ndarray:
         """Output times [s], ``k * output_step`` for k = 0 .. floor(duration / output_step)."""

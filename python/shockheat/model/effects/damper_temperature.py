@@ -38,6 +38,12 @@ class DamperTemperature(Effect):
     """
 
     name = "damper_temperature"
+    # Bounds: a car damper with its oil weighs 1-4 kg at about 0.5 kJ/(kg K): C_th 100 J/K to
+    # 20 kJ/K (truck dampers); h_conv from still air (about 5) to fast airflow (a few hundred)
+    # W/(m^2 K); S_cool 10 cm^2 to 1 m^2; air and oil temperatures of -73 to 77 C and -73 to
+    # 177 C; beta >= 0 (damping fades as the oil heats) up to 1 %/K (oil viscosity falls 2-3 %/K,
+    # the damping force by less); air_speed_ratio from still air (0) to the full airstream (1);
+    # D_damper 10-200 mm (car dampers are 30-60 mm across).
     parameters = (
         Quantity("C_th", "J/K", "heat capacity of the damper and its oil", 1500.0, 100.0, 20000.0),
         Quantity("h_conv", "W/(m^2*K)", "heat-transfer coefficient in still air", 50.0, 1.0, 500.0),
@@ -47,7 +53,8 @@ class DamperTemperature(Effect):
         Quantity("beta", "1/K", "relative loss of damping force per kelvin", 0.0, 0.0, 0.01, off=0.0),
         Quantity("air_speed_ratio", "-", "air speed past the damper / vehicle speed", 0.0, 0.0, 1.0),
         Quantity("D_damper", "m", "outer diameter of the damper body (cross flow)", 0.05, 0.01, 0.2),
-        Quantity("vehicle_speed", "m/s", "vehicle speed (set from the scenario's speed)", 10.0, 0.0, 100.0),
+        # vehicle_speed up to 150 m/s, the plausibility bound on a drive's speed (road.plausibility)
+        Quantity("vehicle_speed", "m/s", "vehicle speed (set from the scenario's speed)", 10.0, 0.0, 150.0),
     )
     states = (Quantity("T_sh", "K", "damper temperature (starts at T_amb)", 293.15),)
 
