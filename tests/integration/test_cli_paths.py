@@ -109,6 +109,7 @@ def test_every_writing_command_refuses_a_bad_path_before_working(command, kind, 
 def test_an_unwritable_model_cache_is_named_before_compiling(kind, tmp_path, monkeypatch, capsys, restore_modes):
     cache = bad_path(tmp_path, kind, "folder", "")
     monkeypatch.setenv("SHOCKHEAT_CACHE", str(cache))
+    monkeypatch.setattr("shockheat.engine.models._models", {})  # no handle loaded earlier in this process
     compiled = []
     monkeypatch.setattr("shockheat.codegen.cache.c_compiler", lambda: compiled.append(1) or "cc")
     status = main(["simulate", "--effect", "coulomb_friction", "--duration", "0.5"])

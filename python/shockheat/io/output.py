@@ -92,7 +92,7 @@ def check_output_file(
         raise OutputPathError(
             f"cannot write {_where(path, option)}: it is an existing folder; give a file name", path=path, option=option
         )
-    if suffixes is not None and path.suffix.lower() not in suffixes:
+    if suffixes is not None and not path.name.lower().endswith(tuple(s.lower() for s in suffixes)):
         raise OutputPathError(
             f"cannot write {_where(path, option)}: a {what} ends in {' or '.join(suffixes)}", path=path, option=option
         )

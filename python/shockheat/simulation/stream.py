@@ -39,7 +39,7 @@ class StreamedRun:
 
     ``path``: the file written (None: none asked for); ``samples``: rows written; ``every``: the decimation;
     ``mean_heat_flux`` [W] (eq. 9, A(T)/T over the whole run, from the quadrature of eq. 7);
-    ``sigma_dz`` [m] the value used; ``warnings``: the physical-range findings
+    ``sigma_dz`` [m] the value used (``None`` for a damper without the position factor of eq. 3); ``warnings``: the physical-range findings
     (:mod:`~shockheat.simulation.physical`); ``stats``: the core's counters summed over segments.
     """
 
@@ -48,7 +48,7 @@ class StreamedRun:
     samples: int
     every: int
     mean_heat_flux: float
-    sigma_dz: float
+    sigma_dz: float | None
     warnings: list[str] = field(default_factory=list)
     stats: dict[str, Any] = field(default_factory=dict)
 
@@ -106,5 +106,6 @@ def _run(state: RunState, progress: Callable[[float, float], None] | None) -> fl
 
 def _summary(state: RunState, path: Path | None, rows: int, every: int, psr: float) -> StreamedRun:
     assert state.findings is not None
-    sigma = float(state.p[state.model.parameter_names.index("sigma_dz")])
+    names = state.model.parameter_names
+    sigma = float(state.p[names.index("sigma_dz")]) if "sigma_dz" in names else None
     return StreamedRun(state.scenario, path, rows, every, psr, sigma, state.findings.warnings(), state.stats)
