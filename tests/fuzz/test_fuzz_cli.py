@@ -96,6 +96,7 @@ def compiled_models() -> None:
 
 
 @given(argv=simulate_argv())
+@example(argv=["simulate", "--duration", "0.05", "--dt", "0.01", "--road", "flat", "--speed", "2.225073858507e-311"])
 def test_simulate_options_run_or_end_in_an_error_message(argv, compiled_models):
     with tempfile.TemporaryDirectory() as tmp:
         try:

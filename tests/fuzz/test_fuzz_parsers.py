@@ -67,6 +67,7 @@ def test_measurement_reader_parses_or_raises_its_own_error(csv, sidecar):
 
 
 @given(content=FILE_CONTENT)
+@example(content=b"\x01\n\x0b")  # found by make fuzz: a body of whitespace-only lines (IndexError before)
 def test_measurement_reader_on_arbitrary_bytes(content):
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "m.csv"
@@ -85,6 +86,7 @@ def check_profile(profile) -> None:
 
 @given(csv=st.one_of(csv_text(PROFILE_HEADERS, max_rows=10), st.text(max_size=80)))
 @example(csv="x [m],z [mm]\n0,0\n1,1\n2,0\n3,1\n")
+@example(csv="\n0.0,0.0\n\x0c")  # found by make fuzz: a form feed is a blank line to the reader
 def test_road_profile_reader_parses_or_raises_its_own_error(csv):
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "road.csv"

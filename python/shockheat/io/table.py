@@ -138,6 +138,8 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
         numbers = header_line + 1 + np.arange(data.shape[0], dtype=np.int64)
     else:
         kept = [(n, line) for n, line in enumerate(body.split("\n"), start=header_line + 1) if not _is_skipped(line)]
+        if not kept:  # only comments and blank (or whitespace-only) lines below the header
+            return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
         numbers = np.fromiter((n for n, _ in kept), dtype=np.int64, count=len(kept))
         body = "\n".join(line for _, line in kept)
         parsed = _parse_fast(body, len(header))

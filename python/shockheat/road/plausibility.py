@@ -52,6 +52,9 @@ def road_roughness(table: RoadTable, speed: float) -> float:
     """The rms [m] of the road elevation ``table.zr`` about its running mean over
     :data:`ROUGHNESS_BASE_LENGTH` driven at ``speed`` [m/s] (about its mean on a shorter record),
     from about 1000 samples per running-mean window."""
+    driven = speed * table.dt * max(table.zr.size - 1, 0)  # [m]
+    if not driven > ROUGHNESS_BASE_LENGTH:  # a record shorter than one window (also a speed near 0)
+        return float(np.std(table.zr))
     window = int(round(ROUGHNESS_BASE_LENGTH / (speed * table.dt)))
     step = max(1, window // 1000)  # about 1000 samples a window: a plausibility bound, not a measurement
     z, window = table.zr[::step], max(1, window // step)
