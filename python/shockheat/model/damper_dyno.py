@@ -28,7 +28,7 @@ import numpy as np
 
 from .effects import Effect, ModelContext
 from .elements import DemicBelingardiDamper, Element, ElementContext
-from .observables import Observable, observables_of
+from .named import NamedModel
 from .quantities import Quantity
 from .symbolic import SymbolicModel
 
@@ -45,7 +45,7 @@ class DynoEffectError(ValueError):
     """An effect that acts on something a damper dyno does not have (tyre, spring, masses)."""
 
 
-class DamperDyno:
+class DamperDyno(NamedModel):
     """The damper element plus its effects, driven by a measured stroke ``dz(t)``, ``dv(t)``.
 
     Parameters
@@ -80,29 +80,6 @@ class DamperDyno:
     @cached_property
     def states(self) -> tuple[Quantity, ...]:
         return DYNO_STATES + tuple(q for e in self.effects for q in e.states)
-
-    @property
-    def parameter_names(self) -> list[str]:
-        return [q.name for q in self.parameters]
-
-    @property
-    def state_names(self) -> list[str]:
-        return [q.name for q in self.states]
-
-    @property
-    def outputs(self) -> tuple[Quantity, ...]:
-        return self.symbolic().outputs
-
-    @property
-    def output_names(self) -> list[str]:
-        return [q.name for q in self.outputs]
-
-    @property
-    def observables(self) -> tuple[Observable, ...]:
-        return observables_of(self.output_names)
-
-    def default_parameters(self) -> np.ndarray:
-        return np.array([q.default for q in self.parameters], dtype=float)
 
     def key(self) -> str:
         return "dyno; " + "; ".join([self.damper.key()] + [e.key() for e in self.effects])

@@ -21,7 +21,7 @@ import numpy as np
 
 from .effects import Effect, ModelContext
 from .elements import CubicSpring, CubicTyre, DemicBelingardiDamper, Element, ElementContext
-from .observables import Observable, observables_of
+from .named import NamedModel
 from .quantities import Quantity
 from .rest_point import RestPointFunctions
 from .symbolic import SymbolicModel
@@ -65,7 +65,7 @@ _BASE_OUTPUT_UNITS = {
 }  # fmt: skip
 
 
-class QuarterCar:
+class QuarterCar(NamedModel):
     """Nonlinear two-mass quarter car with the paper's elements and optional effects.
 
     Parameters
@@ -124,31 +124,6 @@ class QuarterCar:
     @cached_property
     def states(self) -> tuple[Quantity, ...]:
         return BASE_STATES + tuple(q for e in self.effects for q in e.states)
-
-    @property
-    def parameter_names(self) -> list[str]:
-        return [q.name for q in self.parameters]
-
-    @property
-    def state_names(self) -> list[str]:
-        return [q.name for q in self.states]
-
-    @property
-    def outputs(self) -> tuple[Quantity, ...]:
-        return self.symbolic().outputs
-
-    @property
-    def output_names(self) -> list[str]:
-        return [q.name for q in self.outputs]
-
-    @property
-    def observables(self) -> tuple[Observable, ...]:
-        """The measurable channels among this model's outputs, with their sensor noise."""
-        return observables_of(self.output_names)
-
-    def default_parameters(self) -> np.ndarray:
-        """Default parameter vector (paper Table 1 and the effects' defaults), SI."""
-        return np.array([q.default for q in self.parameters], dtype=float)
 
     def key(self) -> str:
         """What distinguishes this model's structure: elements and effects."""
