@@ -114,7 +114,10 @@ def test_every_module_is_small(path: Path) -> None:
 
 
 #: Pointers that only make sense inside the team's own workspace, never in what users read.
-_INTERNAL = re.compile(r"\.\./shared|DESIGN\.md|DESIGN §|\bissue \d+|seeds/|[0-9a-f]{16}\.txt")
+#: Built from pieces so that this file does not itself hold the pointers it looks for.
+_POINTERS = (re.escape("../" + "shared"), re.escape("DESIGN" + ".md"), "DESIGN" + " §", r"\bissue \d+", "seeds" + "/",
+             r"[0-9a-f]{16}\.txt")  # fmt: skip
+_INTERNAL = re.compile("|".join(_POINTERS))
 
 
 def _user_facing_files() -> list[Path]:
@@ -124,7 +127,7 @@ def _user_facing_files() -> list[Path]:
     files += sorted((ROOT / "cpp").rglob("*.hpp")) + sorted((ROOT / "cpp").rglob("*.cpp"))
     files += sorted((ROOT / "tests").rglob("*.py")) + sorted((ROOT / "benchmarks").rglob("*.py"))
     files += [ROOT / "Makefile", ROOT / "CMakeLists.txt", ROOT / "pyproject.toml"]
-    return [f for f in files if f.is_file() and f != Path(__file__).resolve()]
+    return [f for f in files if f.is_file()]
 
 
 def test_nothing_points_outside_the_repository() -> None:
@@ -134,3 +137,9 @@ def test_nothing_points_outside_the_repository() -> None:
             if _INTERNAL.search(line):
                 offenders.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()[:100]}")
     assert not offenders, "internal pointers in user-facing files:\n" + "\n".join(offenders)
+
+
+def test_the_pointer_checker_finds_planted_pointers() -> None:
+    planted = ["see ../" + "shared/x", "DESIGN" + ".md §3", "DESIGN" + " §5", "fixes issue " + "12", "seeds" + "/a.txt"]
+    assert all(_INTERNAL.search(line) for line in planted)
+    assert not _INTERNAL.search("the design issue of a damper; the seed of the road")

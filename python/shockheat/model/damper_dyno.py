@@ -90,12 +90,8 @@ class DamperDyno(NamedModel):
 
     @cached_property
     def _symbolic(self) -> SymbolicModel:
-        t = ca.SX.sym("t")
-        x = ca.SX.sym("x", len(self.states))
-        u = ca.SX.sym("u", len(DYNO_INPUTS))
-        p = ca.SX.sym("p", len(self.parameters))
-        xs = {q.name: x[i] for i, q in enumerate(self.states)}
-        ps = {q.name: p[i] for i, q in enumerate(self.parameters)}
+        symbols = self._declare_symbols(len(DYNO_INPUTS))
+        t, x, u, p, xs, ps = symbols.t, symbols.x, symbols.u, symbols.p, symbols.states, symbols.parameters
         kinematics = {"dz": u[0], "dv": u[1]}
         element_ctx = ElementContext(kinematics=kinematics, p=ps, static_load=ca.SX(0))
         try:

@@ -8,12 +8,27 @@
 from __future__ import annotations
 
 import abc
+from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from .observables import Observable, observables_of
 from .quantities import Quantity
 from .symbolic import SymbolicModel
+
+
+@dataclass(frozen=True)
+class Symbols:
+    """The symbols a model's equations are written in: time ``t``, the vectors ``x``, ``u``,
+    ``p`` (CasADi SX), and the states and parameters by name."""
+
+    t: ca.SX
+    x: ca.SX
+    u: ca.SX
+    p: ca.SX
+    states: dict[str, ca.SX]
+    parameters: dict[str, ca.SX]
 
 
 class NamedModel(abc.ABC):
@@ -53,6 +68,19 @@ class NamedModel(abc.ABC):
     def observables(self) -> tuple[Observable, ...]:
         """The measurable channels among this model's outputs, with their sensor noise."""
         return observables_of(self.output_names)
+
+    def _declare_symbols(self, n_inputs: int) -> Symbols:
+        """Fresh symbols for ``symbolic()``: one per state, input (``n_inputs``) and parameter."""
+        x = ca.SX.sym("x", len(self.states))
+        p = ca.SX.sym("p", len(self.parameters))
+        return Symbols(
+            t=ca.SX.sym("t"),
+            x=x,
+            u=ca.SX.sym("u", n_inputs),
+            p=p,
+            states={q.name: x[i] for i, q in enumerate(self.states)},
+            parameters={q.name: p[i] for i, q in enumerate(self.parameters)},
+        )
 
     def default_parameters(self) -> np.ndarray:
         """Default parameter vector [SI]: every parameter at its declared default."""

@@ -136,12 +136,8 @@ class QuarterCar(NamedModel):
 
     @cached_property
     def _symbolic(self) -> SymbolicModel:
-        t = ca.SX.sym("t")
-        x = ca.SX.sym("x", len(self.states))
-        u = ca.SX.sym("u", len(INPUTS))
-        p = ca.SX.sym("p", len(self.parameters))
-        xs = {q.name: x[i] for i, q in enumerate(self.states)}
-        ps = {q.name: p[i] for i, q in enumerate(self.parameters)}
+        symbols = self._declare_symbols(len(INPUTS))
+        t, x, u, p, xs, ps = symbols.t, symbols.x, symbols.u, symbols.p, symbols.states, symbols.parameters
         zr, zr_dot = u[0], u[1]
 
         dz = xs["z2"] - xs["z1"]
