@@ -19,6 +19,7 @@ a dyno those of the vehicle set the damper belongs to.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import casadi as ca
@@ -117,6 +118,7 @@ def predict(
     effects: tuple[str, ...] = (),
     settle: float | None = None,
     method: str = "rk4",
+    parameters: Mapping[str, float] | None = None,
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
 
@@ -125,10 +127,14 @@ def predict(
     against CVODES) or ``"cvodes"``. The dyno always runs CVODES (no mechanical stiffness, cheap).
 
     ``vehicle``: a parameter-set name, TOML path or set; default the sidecar's ``vehicle``, else
-    :data:`DEFAULT_VEHICLE`."""
+    :data:`DEFAULT_VEHICLE`. ``parameters``: overrides of model parameter values by name [SI]
+    (as :attr:`~shockheat.simulation.Scenario.parameters`), checked against their bounds."""
     if vehicle is None:
         vehicle = str(experiment.metadata.get("vehicle", DEFAULT_VEHICLE))
-    scenario = Scenario(vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)))
+    scenario = Scenario(
+        vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)),
+        parameters=dict(parameters or {}),
+    )  # fmt: skip
     car = scenario.model()
     p_car = scenario.parameter_vector(car)
     modes = quarter_car_modes(car, p_car)

@@ -42,7 +42,8 @@ CHANNELS: dict[str, str] = {
 #: description (free text). A simulated file also states how it was made: road (the road's
 #: description), road_name (its name in the road-name grammar) and road_seed (the seed of its
 #: random phases), effects (names), parameters (overrides by name, SI), method (integrator),
-#: shockheat_version.
+#: shockheat_version. A synthetic file states the model that made it under truth (any JSON
+#: object; nothing that analyses a file reads it).
 SIDECAR_SCHEMA: dict[str, type] = {
     "speed_m_s": float,
     "mileage_km": float,
@@ -57,6 +58,7 @@ SIDECAR_SCHEMA: dict[str, type] = {
     "parameters": dict,
     "method": str,
     "shockheat_version": str,
+    "truth": object,
 }
 _KINDS = ("vehicle", "damper_dyno")
 
@@ -121,6 +123,10 @@ def _finite_number(value: object) -> bool:
 
 def _sidecar_value(key: str, value: object, want: type, source: str) -> Any:
     """``value`` of sidecar key ``key`` checked against its JSON type ``want``."""
+    if want is object:
+        if not isinstance(value, Mapping):
+            raise MeasurementFileError(f"{key} must be a JSON object, got {value!r}", source=source, key=key)
+        return dict(value)
     if want is float:
         if not _finite_number(value):
             raise MeasurementFileError(f"{key} must be a finite number, got {value!r}", source=source, key=key)

@@ -1,0 +1,1 @@
+"""Diagnosis: which physical effect a model lacks, found from measurements."""

@@ -1,0 +1,82 @@
+"""The candidate effects of a diagnosis: the registered effects that apply to a kind of test, and
+the parameters that switch each one on.
+
+An effect's *switch parameters* are those with an ``off`` value (at which the effect vanishes and
+the base model is recovered exactly); its other parameters shape the effect (a regularisation
+width, a gap, an exponent) and are held at their defaults while the switches are tested and
+fitted. A switch whose ``off`` lies on one of its bounds can only move one way from it: the
+effect's score is one-sided (:attr:`Switch.direction`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+from ..errors import InputError
+from ..model import effect_by_name, registered_effects
+from ..model.damper_dyno import DamperDyno, DynoEffectError
+from ..model.quantities import Quantity
+
+__all__ = ["Switch", "applicable_effects", "switches"]
+
+#: The test kinds a diagnosis knows (those of :mod:`shockheat.compare.experiment`).
+KINDS = ("vehicle", "damper_dyno")
+
+
+@dataclass(frozen=True)
+class Switch:
+    """A parameter that switches an effect on: ``name``, its ``off`` value, its bounds and
+    default [its unit], and ``direction``: +1 when ``off`` is the lower bound (the parameter can
+    only grow from it), -1 when it is the upper bound, 0 when it is inside the bounds."""
+
+    effect: str
+    name: str
+    unit: str
+    off: float
+    default: float
+    lower: float
+    upper: float
+
+    @property
+    def direction(self) -> int:
+        if self.off <= self.lower:
+            return 1
+        if self.off >= self.upper:
+            return -1
+        return 0
+
+
+def switches(effect: str) -> tuple[Switch, ...]:
+    """The switch parameters of the registered effect ``effect`` (unknown name: InputError)."""
+    instance = effect_by_name(effect)
+    out = tuple(_switch(effect, q) for q in instance.parameters if q.off is not None)
+    if not out:
+        raise InputError(f"effect {effect!r} declares no parameter with an off value: it cannot be tested", key=effect)
+    return out
+
+
+def _switch(effect: str, q: Quantity) -> Switch:
+    assert q.off is not None
+    return Switch(effect, q.name, q.unit, float(q.off), float(q.default), float(q.lower), float(q.upper))
+
+
+@cache
+def _applies_to_dyno(effect: str) -> bool:
+    try:
+        DamperDyno(effects=[effect_by_name(effect)])
+    except DynoEffectError:
+        return False
+    return True
+
+
+def applicable_effects(kind: str) -> tuple[str, ...]:
+    """Registered effects (sorted by name) that a ``kind`` test can show: every effect for a
+    vehicle; for a damper dyno those acting on the damper force alone. Effects without a switch
+    parameter are left out (nothing to test)."""
+    if kind not in KINDS:
+        raise InputError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}", key="kind")
+    names = [n for n, cls in registered_effects().items() if any(q.off is not None for q in cls.parameters)]
+    if kind == "damper_dyno":
+        names = [n for n in names if _applies_to_dyno(n)]
+    return tuple(names)

@@ -1,0 +1,232 @@
+"""Synthetic measurements with hidden effects: files to test a diagnosis on.
+
+A synthetic record is made by a *truth model* the diagnosis is not told:
+
+- **effects** at realistic magnitudes: each chosen effect at its declared default parameters
+  (:mod:`shockheat.model.effects`), or at values given by ``settings``; an effect whose switch
+  parameters default to ``off`` (nothing would be hidden) must be given a value;
+- **base parameters offset** from the nominal set: each parameter of :data:`OFFSET_PARAMETERS`
+  (per kind) is scaled by ``1 ± u`` with ``u`` uniform in :data:`OFFSET_RANGE` (5-10 %) and a
+  random sign, both from ``seed`` — the manufacturing spread a baseline fit has to absorb;
+- **sensor noise**: white Gaussian noise of each observable's typical sensor
+  (:mod:`shockheat.model.observables`) on every measured channel; the driving inputs (the road
+  ``zr`` of a vehicle, the stroke ``dz``, ``dv`` of a dyno) are exact, as a comparison takes them;
+- optional **sensor bias**: a constant offset per measured channel, uniform in ±3 noise
+  deviations (``bias=True``).
+
+Every record carries a damper thermocouple ``T_sh``: the truth model always holds the
+``damper_temperature`` effect, at its ``off`` value (no fade, ``beta = 0``: the base model's
+forces exactly) unless it is one of the chosen effects.
+
+The drive: a vehicle on an ISO 8608 road (``road``, seeded by ``seed``) at ``speed``; a dyno
+stroke that is a multi-sine of :data:`DYNO_FREQUENCIES` with equal velocity amplitudes
+:data:`DYNO_VELOCITY_AMPLITUDE` (strokes from about 40 mm at 0.5 Hz to about 1 mm at 16 Hz, peak
+speeds near 1 m/s) and seeded random phases.
+
+The sidecar states kind, vehicle, speed and, under ``truth``, the effects with their parameter
+values, the base parameters, the noise and the bias. A diagnosis never reads ``truth``.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..compare.experiment import Experiment
+from ..compare.prediction import DEFAULT_VEHICLE, predict
+from ..errors import InputError
+from ..io import Measurement, write_measurement
+from ..model import effect_by_name
+from ..model.observables import OBSERVABLES
+from ..road import road_from_name
+from ..simulation import Scenario
+from .candidates import KINDS, applicable_effects, switches
+
+__all__ = [
+    "DYNO_FREQUENCIES", "OFFSET_PARAMETERS", "OFFSET_RANGE", "Truth", "synthesize", "truth_model",
+    "write_synthetic",
+]  # fmt: skip
+
+#: Base parameters offset from the nominal set in a truth model, per kind.
+OFFSET_PARAMETERS: dict[str, tuple[str, ...]] = {
+    "vehicle": ("m2", "c1", "k_rebound", "k_compression", "c3"),
+    "damper_dyno": ("k_rebound", "k_compression"),
+}
+#: Range of the relative size of a base-parameter offset (its sign is random too).
+OFFSET_RANGE = (0.05, 0.10)
+#: Measured channels of a synthetic record, per kind (besides the inputs and T_sh).
+MEASURED: dict[str, tuple[str, ...]] = {"vehicle": ("a1", "a2", "dz", "F_sh"), "damper_dyno": ("F_sh",)}
+#: Frequencies [Hz] of the dyno's multi-sine stroke (log-spaced, 0.5-16 Hz).
+DYNO_FREQUENCIES = tuple(float(f) for f in np.geomspace(0.5, 16.0, 8))
+#: Velocity amplitude [m/s] of each sine of the dyno stroke.
+DYNO_VELOCITY_AMPLITUDE = 0.12
+#: Default record length [s] and sampling rate [Hz] per kind.
+DEFAULT_DURATION = {"vehicle": 60.0, "damper_dyno": 20.0}
+DEFAULT_RATE = {"vehicle": 200.0, "damper_dyno": 500.0}
+#: Bias of a sensor, in its noise deviations: uniform in ± this.
+BIAS_DEVIATIONS = 3.0
+THERMAL = "damper_temperature"
+_SIGMA = {o.name: o.sigma for o in OBSERVABLES}
+_UNITS = {o.name: o.unit for o in OBSERVABLES}
+
+
+@dataclass(frozen=True)
+class Truth:
+    """What made a synthetic record: ``effects`` (name → parameter values [SI]) hidden in it,
+    ``parameters`` every value given to the model [SI] (offset base parameters and the effects'),
+    ``offsets`` the relative base offsets [-], ``noise`` and ``bias`` per channel [its unit]."""
+
+    kind: str
+    vehicle: str
+    effects: dict[str, dict[str, float]]
+    parameters: dict[str, float]
+    offsets: dict[str, float]
+    noise: dict[str, float] = field(default_factory=dict)
+    bias: dict[str, float] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"effects": self.effects, "parameters": self.parameters, "offsets": self.offsets,
+                "noise": self.noise, "bias": self.bias}  # fmt: skip
+
+
+def truth_model(
+    kind: str,
+    effects: Sequence[str] = (),
+    seed: int = 0,
+    settings: Mapping[str, float] | None = None,
+    vehicle: str = DEFAULT_VEHICLE,
+) -> Truth:
+    """The truth of a synthetic record (see the module's description); ``settings`` override any
+    parameter by name [SI] (an effect's or a base one, after the offsets)."""
+    if kind not in KINDS:
+        raise InputError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}", key="kind")
+    settings = dict(settings or {})
+    allowed = applicable_effects(kind)
+    chosen: dict[str, dict[str, float]] = {}
+    for name in effects:
+        effect = effect_by_name(name)
+        if name not in allowed:
+            raise InputError(f"effect {name!r} does not act in a {kind} test; effects that do: {', '.join(allowed)}",
+                             key=name)  # fmt: skip
+        values = {q.name: float(settings.get(q.name, q.default)) for q in effect.parameters}
+        if all(values[s.name] == s.off for s in switches(name)):
+            names = ", ".join(s.name for s in switches(name))
+            raise InputError(
+                f"effect {name!r} at its default parameters is off ({names} at the off value): give a value with "
+                f"--set, e.g. --set {switches(name)[0].name}=VALUE", key=name,
+            )  # fmt: skip
+        chosen[name] = values
+    nominal = dict(zip(*_model_values(kind, vehicle, ())))
+    rng = np.random.default_rng(seed)
+    offsets = {}
+    for name in OFFSET_PARAMETERS[kind]:
+        size = rng.uniform(*OFFSET_RANGE)
+        offsets[name] = float(size if rng.random() < 0.5 else -size)
+    parameters = {n: nominal[n] * (1.0 + u) for n, u in offsets.items()}
+    for values in chosen.values():
+        parameters.update(values)
+    known = set(_model_values(kind, vehicle, tuple(chosen))[0])
+    unknown = sorted(set(settings) - known)
+    if unknown:
+        raise InputError(f"--set {unknown[0]}: not a parameter of the truth model (effects {list(chosen)})",
+                         key=unknown[0])  # fmt: skip
+    parameters.update({k: float(v) for k, v in settings.items()})
+    return Truth(kind, vehicle, chosen, parameters, offsets)
+
+
+def _model_values(kind: str, vehicle: str, effects: tuple[str, ...]) -> tuple[list[str], list[float]]:
+    scenario = Scenario(vehicle=vehicle, effects=effects)
+    model = scenario.model()
+    return list(model.parameter_names), scenario.parameter_vector(model).tolist()
+
+
+def _input_channels(kind: str, seed: int, duration: float, rate: float, speed: float, road: str) -> dict[str, Any]:
+    t = np.arange(int(round(duration * rate)) + 1) / rate
+    if kind == "vehicle":
+        table = road_from_name(road, speed=speed, duration=duration + 1.0, seed=seed).time_table(
+            speed, duration, 1.0 / rate
+        )
+        return {"t": t, "zr": np.asarray(table.zr[: t.size], dtype=float)}
+    rng = np.random.default_rng(10_000 + seed)
+    freqs = np.array(DYNO_FREQUENCIES)
+    phases = rng.uniform(0.0, 2.0 * np.pi, freqs.size)
+    arg = 2.0 * np.pi * freqs[:, None] * t[None, :] + phases[:, None]
+    amplitude = DYNO_VELOCITY_AMPLITUDE / (2.0 * np.pi * freqs)
+    dz = (amplitude[:, None] * np.sin(arg)).sum(axis=0)
+    dv = (DYNO_VELOCITY_AMPLITUDE * np.cos(arg)).sum(axis=0)
+    return {"t": t, "dz": dz, "dv": dv}
+
+
+def synthesize(
+    effects: Sequence[str] = (),
+    kind: str = "vehicle",
+    seed: int = 0,
+    *,
+    duration: float | None = None,
+    rate: float | None = None,
+    bias: bool = False,
+    settings: Mapping[str, float] | None = None,
+    vehicle: str = DEFAULT_VEHICLE,
+    speed: float = 15.0,
+    road: str = "iso-C",
+) -> Measurement:
+    """A synthetic measurement with the ``effects`` hidden in it (see the module's description).
+
+    ``duration`` [s] and ``rate`` [Hz] default per kind (:data:`DEFAULT_DURATION`,
+    :data:`DEFAULT_RATE`); ``speed`` [m/s] and ``road`` (a road name, e.g. ``"iso-C"``) are the
+    vehicle's drive. The sidecar metadata carries ``truth`` (:meth:`Truth.as_dict`).
+    """
+    truth = truth_model(kind, effects, seed, settings, vehicle)
+    duration = float(DEFAULT_DURATION[kind] if duration is None else duration)
+    rate = float(DEFAULT_RATE[kind] if rate is None else rate)
+    if not (np.isfinite(duration) and duration > 0 and np.isfinite(rate) and rate > 0):
+        raise InputError(f"duration {duration:g} s and rate {rate:g} Hz must be > 0", key="duration")
+    drive = _input_channels(kind, seed, duration, rate, speed, road)
+    t = drive.pop("t")
+    metadata: dict[str, Any] = {"kind": kind, "vehicle": vehicle}
+    if kind == "vehicle":
+        metadata |= {"speed_m_s": float(speed), "road_name": road, "road_seed": int(seed)}
+    measured = MEASURED[kind] + ("T_sh",)
+    placeholder = {n: np.zeros_like(t) for n in measured}
+    experiment = Experiment(
+        kind=kind, t=t, channels=drive | placeholder, units={}, inputs=tuple(drive), candidates=measured,
+        auxiliary=(), metadata=dict(metadata), source="synthetic truth", resampled=False,
+    )  # fmt: skip
+    hidden = tuple(truth.effects) + (() if THERMAL in truth.effects else (THERMAL,))
+    values = dict(truth.parameters)
+    if THERMAL not in truth.effects:
+        values["beta"] = 0.0
+    prediction = predict(experiment, vehicle, hidden, settle=0.0, method="cvodes", parameters=values)
+    rng = np.random.default_rng(20_000 + seed)
+    noise = {n: _SIGMA[n] for n in measured}
+    offsets = {n: float(rng.uniform(-BIAS_DEVIATIONS, BIAS_DEVIATIONS) * _SIGMA[n]) if bias else 0.0 for n in measured}
+    channels = dict(drive)
+    for n in measured:
+        channels[n] = prediction.channels[n] + offsets[n] + noise[n] * rng.standard_normal(t.size)
+    truth = Truth(truth.kind, truth.vehicle, truth.effects, truth.parameters, truth.offsets, noise,
+                  {n: b for n, b in offsets.items() if b != 0.0})  # fmt: skip
+    metadata["truth"] = truth.as_dict()
+    units = {n: _UNITS[n] for n in channels}
+    return Measurement(None, t, channels, units, metadata)
+
+
+def synthetic_name(kind: str, effects: Sequence[str], seed: int) -> str:
+    """The file stem of a synthetic record: ``<kind>-<effects joined by +, or none>-seed<N>``."""
+    return f"{kind}-{'+'.join(effects) or 'none'}-seed{seed}"
+
+
+def write_synthetic(
+    directory: str | os.PathLike[str], effects: Sequence[str] = (), kind: str = "vehicle", seed: int = 0,
+    **options: Any,
+) -> Path:  # fmt: skip
+    """Write :func:`synthesize`'s record as ``DIR/<kind>-<effects>-seed<N>.csv`` with its sidecar;
+    returns the CSV path (``options`` as :func:`synthesize`'s)."""
+    m = synthesize(effects, kind, seed, **options)
+    path = Path(directory) / f"{synthetic_name(kind, effects, seed)}.csv"
+    return write_measurement(path, m.t, m.channels, m.units, m.metadata)
+
