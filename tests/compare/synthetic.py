@@ -11,8 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from shockheat.compare.experiment import Experiment
-from shockheat.compare.prediction import predict
+from shockheat.diagnosis.synth import modelled_channels
 from shockheat.io import Measurement
 from shockheat.model.observables import OBSERVABLES
 from shockheat.road import road_from_name
@@ -44,13 +43,7 @@ def vehicle_measurement(
 
 
 def _clean_prediction(base: Measurement, kind: str, channels: tuple[str, ...]) -> dict[str, np.ndarray]:
-    placeholder = {n: np.zeros_like(base.t) for n in channels}
-    experiment = Experiment(
-        kind=kind, t=base.t, channels=dict(base.channels) | placeholder, units={}, inputs=tuple(base.channels),
-        candidates=channels, auxiliary=(), metadata=dict(base.metadata), source="synthetic", resampled=False,
-    )  # fmt: skip
-    prediction = predict(experiment, settle=0.0)
-    return {n: prediction.channels[n] for n in prediction.channels}
+    return modelled_channels(kind, base.t, base.channels, channels, base.metadata)
 
 
 def dyno_measurement(

@@ -37,19 +37,20 @@ from typing import Any
 
 import numpy as np
 
-from ..compare.experiment import Experiment
+from ..compare.experiment import Experiment, FloatArray
 from ..compare.prediction import DEFAULT_VEHICLE, predict
 from ..errors import InputError
 from ..io import Measurement, write_measurement
 from ..model import effect_by_name
 from ..model.observables import OBSERVABLES
+from ..parameters import ParameterSet
 from ..road import road_from_name
 from ..simulation import Scenario
 from .candidates import KINDS, applicable_effects, switches
 
 __all__ = [
-    "DYNO_FREQUENCIES", "OFFSET_PARAMETERS", "OFFSET_RANGE", "Truth", "synthesize", "truth_model",
-    "write_synthetic",
+    "DYNO_FREQUENCIES", "OFFSET_PARAMETERS", "OFFSET_RANGE", "Truth", "modelled_channels", "synthesize",
+    "synthetic_name", "truth_model", "write_synthetic",
 ]  # fmt: skip
 
 #: Base parameters offset from the nominal set in a truth model, per kind.
@@ -162,6 +163,31 @@ def _input_channels(kind: str, seed: int, duration: float, rate: float, speed: f
     return {"t": t, "dz": dz, "dv": dv}
 
 
+def modelled_channels(
+    kind: str,
+    t: FloatArray,
+    inputs: Mapping[str, FloatArray],
+    channels: Sequence[str],
+    metadata: Mapping[str, Any],
+    *,
+    vehicle: str | ParameterSet = DEFAULT_VEHICLE,
+    effects: Sequence[str] = (),
+    parameters: Mapping[str, float] | None = None,
+    method: str = "rk4",
+) -> dict[str, FloatArray]:
+    """The noise-free ``channels`` [SI] a ``kind`` test's model gives on the driving ``inputs``
+    (``zr`` of a vehicle; ``dz`` and ``dv`` of a dyno) at times ``t`` [s], by the comparison's own
+    path (:func:`~shockheat.compare.prediction.predict`, no settling window); ``metadata`` as a
+    sidecar's (the vehicle's ``speed_m_s``)."""
+    placeholder = {n: np.zeros_like(t) for n in channels}
+    experiment = Experiment(
+        kind=kind, t=t, channels=dict(inputs) | placeholder, units={}, inputs=tuple(inputs),
+        candidates=tuple(channels), auxiliary=(), metadata=dict(metadata), source="synthetic", resampled=False,
+    )  # fmt: skip
+    prediction = predict(experiment, vehicle, tuple(effects), settle=0.0, method=method, parameters=parameters)
+    return {n: prediction.channels[n] for n in prediction.channels}
+
+
 def synthesize(
     effects: Sequence[str] = (),
     kind: str = "vehicle",
@@ -192,22 +218,18 @@ def synthesize(
     if kind == "vehicle":
         metadata |= {"speed_m_s": float(speed), "road_name": road, "road_seed": int(seed)}
     measured = MEASURED[kind] + ("T_sh",)
-    placeholder = {n: np.zeros_like(t) for n in measured}
-    experiment = Experiment(
-        kind=kind, t=t, channels=drive | placeholder, units={}, inputs=tuple(drive), candidates=measured,
-        auxiliary=(), metadata=dict(metadata), source="synthetic truth", resampled=False,
-    )  # fmt: skip
     hidden = tuple(truth.effects) + (() if THERMAL in truth.effects else (THERMAL,))
     values = dict(truth.parameters)
     if THERMAL not in truth.effects:
         values["beta"] = 0.0
-    prediction = predict(experiment, vehicle, hidden, settle=0.0, method="cvodes", parameters=values)
+    clean = modelled_channels(kind, t, drive, measured, metadata, vehicle=vehicle, effects=hidden,
+                              parameters=values, method="cvodes")  # fmt: skip
     rng = np.random.default_rng(20_000 + seed)
     noise = {n: _SIGMA[n] for n in measured}
     offsets = {n: float(rng.uniform(-BIAS_DEVIATIONS, BIAS_DEVIATIONS) * _SIGMA[n]) if bias else 0.0 for n in measured}
     channels = dict(drive)
     for n in measured:
-        channels[n] = prediction.channels[n] + offsets[n] + noise[n] * rng.standard_normal(t.size)
+        channels[n] = clean[n] + offsets[n] + noise[n] * rng.standard_normal(t.size)
     truth = Truth(truth.kind, truth.vehicle, truth.effects, truth.parameters, truth.offsets, noise,
                   {n: b for n, b in offsets.items() if b != 0.0})  # fmt: skip
     metadata["truth"] = truth.as_dict()
@@ -229,4 +251,3 @@ def write_synthetic(
     m = synthesize(effects, kind, seed, **options)
     path = Path(directory) / f"{synthetic_name(kind, effects, seed)}.csv"
     return write_measurement(path, m.t, m.channels, m.units, m.metadata)
-
