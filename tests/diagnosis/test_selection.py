@@ -130,7 +130,13 @@ def test_agreement_ratio_above_one_when_the_fall_is_where_the_failure_was_locate
     located[200:300] = True
     noise = np.random.default_rng(0).standard_normal(n)
     before = noise + np.where(located, 2.0, 0.0)
-    assert agreement([before], [noise], [located]) == pytest.approx(10.0, rel=0.3)  # all the fall in 10 %
+    assert agreement([before], [noise], [located]) == float("inf")  # nothing fell outside
+    both = noise + np.where(located, 2.0, 0.5)  # falls of 4 per sample inside, 0.25 outside
+    ratio = agreement([both], [noise], [located])
+    assert ratio is not None and ratio > 4.0
     elsewhere = noise + np.where(~located, 0.5, 0.0)
-    assert agreement([elsewhere], [noise], [located]) < 0.5
+    assert agreement([elsewhere], [noise], [located]) is None  # nothing fell inside
+    mostly = noise + np.where(located, 0.3, 0.6)
+    ratio = agreement([mostly], [noise], [located])
+    assert ratio is not None and ratio < 1.0
     assert agreement([before], [noise], [np.zeros(n, dtype=bool)]) is None

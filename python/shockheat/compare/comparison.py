@@ -11,6 +11,7 @@ settling window (:mod:`shockheat.compare.prediction`).
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -87,6 +88,7 @@ def compare(
     settle: float | None = None,
     nonuniform: str = "error",
     method: str = "rk4",
+    parameters: Mapping[str, float] | None = None,
 ) -> Comparison:
     """Compare the model of ``vehicle`` (with ``effects``) with a measurement file.
 
@@ -95,11 +97,12 @@ def compare(
     ``kind`` ``"vehicle"`` or ``"damper_dyno"`` (default: the sidecar's, else vehicle);
     ``settle`` [s] the settling window excluded from the start (default: ten time constants of
     the slowest mode for a vehicle, 0 for a dyno); ``nonuniform`` ``"error"`` or ``"resample"``;
-    ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`).
+    ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`);
+    ``parameters`` overrides of model parameter values by name [SI] (a fit's values).
     Nothing passed in is modified.
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
-    prediction = predict(experiment, vehicle, tuple(effects), settle, method)
+    prediction = predict(experiment, vehicle, tuple(effects), settle, method, parameters)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
         from ..errors import MeasurementFileError
@@ -124,7 +127,7 @@ def compare(
         windows[name] = window_errors(t, residual, noise[name], prediction.modes, fs)
         bands[name] = residual_bands(residual, measured, noise[name], prediction.modes, fs)
         white[name] = whiteness(residual, model_input, max_lag)
-    states = _states(experiment, prediction)
+    states = state_coordinates(experiment, prediction)
     auxiliary = auxiliary_dependence(
         residuals, {n: experiment.channels[n][keep] for n in experiment.auxiliary}, states["dv"]
     )
@@ -152,7 +155,7 @@ def compare(
                       settings)  # fmt: skip
 
 
-def _states(experiment: Experiment, prediction: Prediction) -> dict[str, FloatArray]:
+def state_coordinates(experiment: Experiment, prediction: Prediction) -> dict[str, FloatArray]:
     """The state coordinates of the bin maps: measured where the file has them, else modelled."""
     keep = prediction.keep
     out: dict[str, FloatArray] = {}

@@ -39,6 +39,9 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 #: Blocks per record of the held-out split (alternately training and held-out).
 SPLIT_BLOCKS = 8
+#: Least share of the record inside (and outside) the located failure for the agreement to say
+#: anything: a region of nearly the whole record (or of almost nothing) cannot tell where a fall is.
+AGREEMENT_MIN_SHARE = 0.05
 
 
 def blocked_split(n_samples: int, blocks: int = SPLIT_BLOCKS) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
@@ -137,21 +140,26 @@ def heldout_improvement(before: Sequence[FloatArray], after: Sequence[FloatArray
 def agreement(
     before: Sequence[FloatArray], after: Sequence[FloatArray], located: Sequence[NDArray[np.bool_]]
 ) -> float | None:
-    """How much a candidate's fall of the squared error concentrates where the failure was located.
+    """Whether a candidate's fall of the squared error lies where the failure was located.
 
     ``located`` marks, per series, the samples of the located failure (flagged windows and marked
-    state bins). Returns the ratio of the fall per sample inside the located samples to the fall
-    per sample over all samples: > 1 when the candidate removes error preferentially where the
-    failure is; ``None`` when nothing was located or nothing fell (no evidence either way).
+    state bins). Returns the fall per sample inside the located samples over the fall per sample
+    outside them: about 1 for a fall spread evenly, above 1 when the candidate removes error
+    preferentially where the failure is, below 1 when it removes error elsewhere (``inf`` when
+    nothing falls outside). ``None`` (no evidence either way) when the located samples are under
+    :data:`AGREEMENT_MIN_SHARE` or over ``1 -`` that of the record, or nothing fell inside.
     """
-    inside = total = 0.0
+    fall_in = fall_out = 0.0
     n_in = n_all = 0
     for b, a, mask in zip(before, after, located, strict=True):
         fall = np.asarray(b, dtype=float) ** 2 - np.asarray(a, dtype=float) ** 2
-        inside += float(fall[mask].sum())
-        total += float(fall.sum())
+        fall_in += float(fall[mask].sum())
+        fall_out += float(fall[~mask].sum())
         n_in += int(mask.sum())
         n_all += mask.size
-    if n_in == 0 or n_in == n_all or total <= 0.0:
+    share = n_in / n_all if n_all else 0.0
+    if not (AGREEMENT_MIN_SHARE <= share <= 1.0 - AGREEMENT_MIN_SHARE) or fall_in <= 0.0:
         return None
-    return (inside / n_in) / (total / n_all)
+    if fall_out <= 0.0:
+        return float("inf")
+    return (fall_in / n_in) / (fall_out / (n_all - n_in))
