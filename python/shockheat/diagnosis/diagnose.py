@@ -1,0 +1,221 @@
+"""Which physical effect the model lacks: baseline fit, failure location, screen, refits, verdict.
+
+>>> from shockheat.diagnosis import diagnose
+>>> result = diagnose(["rig.csv"])                       # doctest: +SKIP
+>>> result.as_dict()["verdict"]["effects"]               # doctest: +SKIP
+
+The steps, every decision a test at the false-alarm probability α = :data:`ALPHA`:
+
+1. **baseline**: the base model's free parameters (:data:`DEFAULT_FREE` per kind, or ``free``)
+   fitted on the training blocks of every record (contiguous blocks, alternately training and
+   held out, :func:`~shockheat.diagnosis.selection.blocked_split`); then the failure location of
+   :func:`~shockheat.compare.compare` at the fitted values.
+2. **screen**: the score test (:mod:`~shockheat.diagnosis.score`) of every registered effect that
+   applies to the kind, at its ``off`` values, from one simulation with sensitivities for every
+   candidate's switch parameters at once. A switch whose Jacobian column vanishes at ``off`` (a
+   law switched by an if-else, a gap not reached) is tested at a small step from off,
+   :data:`SMALL_STEP` of the way to its default, in one more simulation. The screen is a cheap
+   filter: candidates with a score p-value under :data:`SCREEN_ALPHA` are refitted, the
+   :data:`MAX_REFITS` largest first.
+3. **refits and acceptance**: each promising effect is added and refitted (its switches free,
+   started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
+   when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
+   candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
+   falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
+   ``off``; and the fall agrees with the located failure (agreement ratio ≥ 1, or no evidence).
+   The accepted candidate with the lowest BIC joins the model, and the screen runs again on the
+   remaining effects (greedy forward addition), up to :data:`MAX_EFFECTS`.
+4. **verdict**: the effects found with their parameters ± 95 % CI and the held-out error before
+   and after; or no missing effect; or, when the baseline's held-out error exceeds the noise
+   floor (a one-sided test of the weighted mean square against 1 with n_eff, p < α) and the
+   comparison flagged a view but no effect was accepted, "a located failure no registered effect
+   explains" with the residual characterised (:func:`~shockheat.diagnosis.located.characterise`).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..compare.comparison import Comparison, compare
+from ..compare.experiment import Experiment, load_experiment
+from ..compare.prediction import DEFAULT_VEHICLE
+from ..errors import InputError
+from ..io import Measurement, read_measurement
+from .candidates import applicable_effects
+from .fitting import ModelFit, fit_model, model_problem, noise_floor_nrmse
+from .located import located_samples
+from .steps import (
+    ALPHA,
+    MAX_EFFECTS,
+    MAX_REFITS,
+    SCREEN_ALPHA,
+    SMALL_STEP,
+    Candidate,
+    free_values,
+    model_bounds,
+    model_start,
+    refit,
+    screen,
+    verdict,
+)
+
+__all__ = ["DEFAULT_FREE", "Diagnosis", "diagnose", "load_records"]
+
+#: Base parameters fitted by default, per kind: the body mass, spring, damper slopes and tyre
+#: stiffness a vehicle's channels tell apart; a dyno's damper slopes and its force at rest k1
+#: (which also takes up a load-cell offset).
+DEFAULT_FREE: dict[str, tuple[str, ...]] = {
+    "vehicle": ("m2", "c1", "k_rebound", "k_compression", "c3"),
+    "damper_dyno": ("k_rebound", "k_compression", "k1"),
+}
+
+Progress = Callable[[str], None]
+
+
+@dataclass
+class Diagnosis:
+    """The outcome of :func:`diagnose` (see :meth:`as_dict` for the JSON layout)."""
+
+    kind: str
+    sources: list[str]
+    baseline: ModelFit
+    sequence: list[ModelFit]
+    candidates: list[Candidate]
+    comparisons: list[Comparison]
+    verdict: dict[str, Any]
+    timings: dict[str, float]
+    noise_floor: float
+
+    def as_dict(self) -> dict[str, Any]:
+        """``{"baseline": {"nrmse": ..}, "candidates": [{"effect", "accepted", "params", "ci95",
+        "heldout_nrmse", "delta_bic", ..}], "verdict": {"effects", "error_before", "error_after",
+        ..}}`` plus the model sequence, the noise floor, timings and the method's constants; NRMSEs
+        are held-out unless named ``train_``, values SI."""
+        b = self.baseline
+        return {
+            "baseline": {"nrmse": b.combined_nrmse("held"), "train_nrmse": b.combined_nrmse("train"),
+                         "nrmse_by_channel": b.nrmse("held"), "free": list(b.free), "values": dict(free_values(b)),
+                         "ci95": {n: list(b.ci95[n]) for n in b.free if n in b.ci95}},
+            "candidates": [c.as_dict() for c in self.candidates],
+            "verdict": self.verdict,
+            "kind": self.kind,
+            "sources": self.sources,
+            "sequence": [{"effects": list(m.effects), "train_nrmse": m.combined_nrmse("train"),
+                          "heldout_nrmse": m.combined_nrmse("held")} for m in self.sequence],
+            "noise_floor_nrmse": self.noise_floor,
+            "timings_s": self.timings,
+            "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
+                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP},
+        }  # fmt: skip
+
+
+def load_records(
+    data: Sequence[str | os.PathLike[str] | Measurement], kind: str | None
+) -> tuple[list[Measurement], list[Experiment]]:
+    """Every record read and checked before any work; all of one kind."""
+    if not data:
+        raise InputError("diagnose needs at least one measurement file", key="data")
+    measurements = [d if isinstance(d, Measurement) else read_measurement(d) for d in data]
+    experiments = [load_experiment(m, kind=kind) for m in measurements]
+    kinds = {e.kind for e in experiments}
+    if len(kinds) > 1:
+        raise InputError(f"the files are of different kinds ({', '.join(sorted(kinds))}); give one kind", key="kind")
+    return measurements, experiments
+
+
+def diagnose(
+    data: Sequence[str | os.PathLike[str] | Measurement],
+    vehicle: Any = None,
+    free: Sequence[str] | None = None,
+    *,
+    kind: str | None = None,
+    candidates: Sequence[str] | None = None,
+    progress: Progress | None = None,
+) -> Diagnosis:
+    """Diagnose the model of ``vehicle`` (default: the first sidecar's, else the consistent set)
+    against the measurement files ``data`` (see the module's description). ``free``: the base
+    parameters fitted (default :data:`DEFAULT_FREE` of the kind); ``candidates``: the effects
+    tried (default: every registered effect that applies to the kind)."""
+    say = progress or (lambda message: None)
+    clock = {"baseline_fit": 0.0, "locate": 0.0, "screen": 0.0, "refits": 0.0}
+    measurements, experiments = load_records(data, kind)
+    kind = experiments[0].kind
+    vehicle = vehicle if vehicle is not None else experiments[0].metadata.get("vehicle", DEFAULT_VEHICLE)
+    free = tuple(free) if free is not None else DEFAULT_FREE[kind]
+    pool = list(candidates) if candidates is not None else list(applicable_effects(kind))
+    speed = float(experiments[0].metadata.get("speed_m_s", 10.0))
+    start = model_start(vehicle, (), speed)
+    unknown = [n for n in free if n not in start]
+    if unknown:
+        raise InputError(f"--free {unknown[0]}: not a parameter of the base model ({', '.join(start)})", key="free")
+
+    tic = time.perf_counter()
+    say(f"baseline: fitting {', '.join(free)} on the training blocks of {len(experiments)} record(s)")
+    problem = model_problem(experiments, vehicle, (), None)
+    baseline = fit_model(problem, (), start, free, model_bounds(vehicle, ()))
+    channels = tuple(dict.fromkeys(s.channel for s in baseline.series))
+    clock["baseline_fit"] = time.perf_counter() - tic
+
+    tic = time.perf_counter()
+    say("baseline: locating the failure (compare's windows, bands, state bins, auxiliary channels)")
+    comparisons = [compare(m, vehicle, (), kind=kind, parameters=free_values(baseline)) for m in measurements]
+    located = _located(comparisons, baseline)
+    clock["locate"] = time.perf_counter() - tic
+
+    current, sequence, tried = baseline, [baseline], []
+    for round_number in range(1, MAX_EFFECTS + 1):
+        remaining = [e for e in pool if e not in current.effects]
+        if not remaining:
+            break
+        tic = time.perf_counter()
+        say(f"round {round_number}: screening {len(remaining)} effects by their score at off")
+        screened = screen(experiments, vehicle, channels, current, remaining, speed, round_number)
+        clock["screen"] += time.perf_counter() - tic
+        tried.extend(screened)
+        promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA), key=lambda c: c.score.p_value)
+        promising = promising[:MAX_REFITS]
+        if not promising:
+            break
+        tic = time.perf_counter()
+        for c in promising:
+            say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
+            refit(c, experiments, vehicle, channels, current, speed, len(promising), located)
+        clock["refits"] += time.perf_counter() - tic
+        accepted = [c for c in promising if c.accepted]
+        if not accepted:
+            break
+        best = min(accepted, key=lambda c: float(c.tests["delta_bic"]))
+        for c in accepted:
+            if c is not best:
+                c.accepted = False
+                c.failed.append(f"not the lowest BIC of the round ({best.effect})")
+        assert best.fit is not None
+        say(f"round {round_number}: accepted {best.effect}")
+        current = best.fit
+        sequence.append(current)
+
+    floor = noise_floor_nrmse(baseline.series)
+    result = verdict(baseline, current, tried, comparisons, floor)
+    say(f"verdict: {result['finding']}")
+    return Diagnosis(kind, [e.source for e in experiments], baseline, sequence, tried, comparisons, result,
+                     clock, floor)  # fmt: skip
+
+
+def _located(comparisons: Sequence[Comparison], fit: ModelFit) -> list[np.ndarray]:
+    """Per series of ``fit``, the samples of the located failure (none for a channel the
+    comparison lacks or whose samples do not line up)."""
+    masks = {}
+    for c in comparisons:
+        for channel, mask in located_samples(c).items():
+            masks[(c.experiment.source, channel)] = mask
+    out = []
+    for s in fit.series:
+        mask = masks.get((s.source, s.channel))
+        out.append(mask if mask is not None and mask.size == s.measured.size else np.zeros(s.measured.size, bool))
+    return out

@@ -1,0 +1,154 @@
+"""The diagnosis's view of a fit: the one place that talks to the estimation layer.
+
+A :class:`ModelFit` is a model (base plus effects) fitted on the training blocks of every record
+(:func:`~shockheat.diagnosis.selection.blocked_split`), with its weighted residual over the whole
+record, series by series (one series per file and compared channel), so that training and
+held-out statistics are read from the same run. :func:`jacobian_series` gives the weighted residual
+and its Jacobian with respect to any parameters, for the score test.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..compare.experiment import Experiment
+from ..compare.metrics import norm
+from .selection import blocked_split, effective_sample_size
+
+__all__ = ["ModelFit", "Series", "fit_model", "jacobian_series", "model_problem"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Series:
+    """One compared channel of one file: ``source``, ``channel``, the ``measured`` values over the
+    compared samples [channel unit], its noise level ``sigma`` [channel unit], the training and
+    held-out masks, and the slice of the problem's stacked residual."""
+
+    source: str
+    channel: str
+    measured: FloatArray
+    sigma: float
+    train: NDArray[np.bool_]
+    held: NDArray[np.bool_]
+    rows: slice
+
+
+@dataclass
+class ModelFit:
+    """A fitted model: its ``effects``, ``free`` parameters, fitted ``values`` and ``ci95`` [SI],
+    and the weighted residual of each series over the whole record (``residuals``)."""
+
+    effects: tuple[str, ...]
+    free: tuple[str, ...]
+    values: dict[str, float]
+    ci95: dict[str, tuple[float, float]]
+    series: list[Series]
+    residuals: list[FloatArray]
+    extra: dict[str, Any]
+
+    def train_residuals(self) -> list[FloatArray]:
+        return [r[s.train] for r, s in zip(self.residuals, self.series)]
+
+    def held_residuals(self) -> list[FloatArray]:
+        return [r[s.held] for r, s in zip(self.residuals, self.series)]
+
+    @property
+    def train_rss(self) -> float:
+        return float(sum(float(r @ r) for r in self.train_residuals()))
+
+    @property
+    def train_size(self) -> int:
+        return int(sum(int(s.train.sum()) for s in self.series))
+
+    def train_n_eff(self) -> float:
+        return effective_sample_size(self.train_residuals())
+
+    def nrmse(self, which: str) -> dict[str, float]:
+        """NRMSE [-] per channel (``channel`` or ``source:channel`` with several files) over the
+        ``"train"`` or ``"held"`` samples: ||measured - model|| / ||measured - mean||."""
+        return _nrmse(self.series, self.residuals, which)
+
+    def combined_nrmse(self, which: str) -> float:
+        """Root mean square over the series of :meth:`nrmse`."""
+        values = list(self.nrmse(which).values())
+        return float(np.sqrt(np.mean(np.square(values))))
+
+
+def _nrmse(series: Sequence[Series], residuals: Sequence[FloatArray], which: str) -> dict[str, float]:
+    several = len({s.source for s in series}) > 1
+    out = {}
+    for s, r in zip(series, residuals):
+        mask = s.train if which == "train" else s.held
+        y = s.measured[mask]
+        key = f"{s.source}:{s.channel}" if several else s.channel
+        out[key] = norm(r[mask] * s.sigma) / max(norm(y - y.mean()), 1e-300)
+    return out
+
+
+def noise_floor_nrmse(series: Sequence[Series], which: str = "held") -> float:
+    """The combined NRMSE [-] of a perfect model: each series' noise level over its spread."""
+    values = []
+    for s in series:
+        y = s.measured[s.held if which == "held" else s.train]
+        values.append(s.sigma * np.sqrt(y.size) / max(norm(y - y.mean()), 1e-300))
+    return float(np.sqrt(np.mean(np.square(values))))
+
+
+def model_problem(
+    experiments: Sequence[Experiment], vehicle: Any, effects: Sequence[str], channels: Sequence[str] | None
+) -> Any:
+    """The estimation layer's problem for ``experiments`` with ``effects``, comparing ``channels``
+    (default: every channel the model predicts)."""
+    from shockheat_devfit import Problem  # type: ignore[import-not-found]
+
+    return Problem(experiments, vehicle, tuple(effects), channels=channels)
+
+
+def problem_series(problem: Any) -> list[Series]:
+    """The series of a problem, with their training and held-out masks."""
+    out = []
+    for i, channel, rows in problem.slices:
+        e = problem.experiments[i]
+        keep = problem._keep[i]
+        measured = np.asarray(e.channels[channel][keep], dtype=float)
+        train, held = blocked_split(measured.size)
+        from shockheat_devfit import SIG
+
+        out.append(Series(e.source, channel, measured, float(SIG[channel]), train, held, rows))
+    return out
+
+
+def jacobian_series(
+    problem: Any, values: Mapping[str, float], wrt: Sequence[str]
+) -> tuple[list[FloatArray], list[FloatArray]]:
+    """Weighted residual series and Jacobian blocks ``∂r/∂θ`` (n_i × len(wrt)) at ``values``."""
+    r, jac = problem.evaluate(dict(values), list(wrt))
+    series = problem_series(problem)
+    return [r[s.rows] for s in series], [jac[s.rows] for s in series]
+
+
+def fit_model(
+    problem: Any,
+    effects: Sequence[str],
+    start: Mapping[str, float],
+    free: Sequence[str],
+    bounds: Mapping[str, tuple[float, float]],
+) -> ModelFit:
+    """Fit ``free`` from ``start`` on the training blocks; the residual over the whole record."""
+    from shockheat_devfit import least_squares
+
+    series = problem_series(problem)
+    mask = np.zeros(problem.size, dtype=bool)
+    for s in series:
+        mask[s.rows] = s.train
+    result = least_squares(problem, dict(start), list(free), bounds, mask=mask)
+    full = problem.residual(result.values)
+    return ModelFit(tuple(effects), tuple(free), dict(result.values), dict(result.ci95), series,
+                    [full[s.rows] for s in series], {})  # fmt: skip

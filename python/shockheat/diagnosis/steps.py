@@ -1,0 +1,276 @@
+"""The steps of a diagnosis after the baseline: screen, refit and acceptance, verdict.
+
+See :mod:`shockheat.diagnosis.diagnose` for what each step decides and on which statistic.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from ..compare.comparison import Comparison
+from ..compare.experiment import Experiment
+from ..compare.metrics import FALSE_ALARM
+from ..simulation import Scenario
+from .candidates import Switch, switches
+from .fitting import ModelFit, fit_model, jacobian_series, model_problem
+from .located import characterise
+from .score import ScoreTest, orthogonal_to, score_test
+from .selection import (
+    agreement,
+    effective_sample_size,
+    heldout_improvement,
+    information_criteria,
+    likelihood_ratio_test,
+)
+
+__all__ = ["ALPHA", "Candidate", "ordered", "refit", "screen", "verdict"]
+
+#: False-alarm probability of every acceptance test (that of the comparison's views).
+ALPHA = FALSE_ALARM
+#: Score p-value under which a screened effect is refitted (a loose filter: acceptance decides).
+SCREEN_ALPHA = 0.05
+#: Effects refitted per round, and effects added in all.
+MAX_REFITS = 3
+MAX_EFFECTS = 3
+#: Where a switch's Jacobian column vanishes at off, the fraction of the way from off to the
+#: default at which it is evaluated instead.
+SMALL_STEP = 0.01
+#: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
+VANISHING = 1e-9
+#: Effects that lag the force of the effects before them go last in a model's effect list.
+_LAST = ("damper_compliance",)
+
+
+@dataclass
+class Candidate:
+    """One effect tried: the screen's score test and, once refitted, its acceptance tests."""
+
+    effect: str
+    round: int
+    score: ScoreTest
+    screened_at: str
+    refitted: bool = False
+    accepted: bool = False
+    fit: ModelFit | None = None
+    tests: dict[str, Any] = field(default_factory=dict)
+    failed: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "effect": self.effect, "accepted": self.accepted, "round": self.round, "refitted": self.refitted,
+            "score": {"statistic": self.score.statistic, "p_value": self.score.p_value, "at": self.screened_at},
+            "params": {}, "ci95": {}, "heldout_nrmse": None, "delta_bic": None, "tests": self.tests,
+            "failed": self.failed,
+        }  # fmt: skip
+        if self.fit is not None:
+            names = [s.name for s in switches(self.effect)]
+            out["params"] = {n: self.fit.values[n] for n in names}
+            out["ci95"] = {n: list(self.fit.ci95[n]) for n in names if n in self.fit.ci95}
+            out["heldout_nrmse"] = self.fit.combined_nrmse("held")
+            out["delta_bic"] = self.tests.get("delta_bic")
+        return out
+
+
+def ordered(effects: Sequence[str]) -> tuple[str, ...]:
+    """``effects`` with those that lag the others' force (:data:`_LAST`) at the end."""
+    return tuple(sorted(effects, key=lambda n: n in _LAST))
+
+
+def model_start(vehicle: Any, effects: Sequence[str], speed: float) -> dict[str, float]:
+    """Every parameter's value [SI] for ``vehicle`` with ``effects`` at their defaults."""
+    scenario = Scenario(vehicle=vehicle, effects=tuple(effects), speed=speed)
+    model = scenario.model()
+    return dict(zip(model.parameter_names, scenario.parameter_vector(model).tolist()))
+
+
+def model_bounds(vehicle: Any, effects: Sequence[str]) -> dict[str, tuple[float, float]]:
+    """Declared bounds [SI] of every parameter of ``vehicle`` with ``effects``."""
+    model = Scenario(vehicle=vehicle, effects=tuple(effects)).model()
+    return {q.name: (float(q.lower), float(q.upper)) for q in model.parameters}
+
+
+def _stack(blocks: Sequence[np.ndarray]) -> np.ndarray:
+    return np.concatenate(list(blocks), axis=0)
+
+
+def _split(stacked: np.ndarray, like: Sequence[np.ndarray]) -> list[np.ndarray]:
+    edges = np.cumsum([b.shape[0] for b in like])[:-1]
+    return list(np.split(stacked, edges, axis=0))
+
+
+def screen(
+    experiments: Sequence[Experiment],
+    vehicle: Any,
+    channels: Sequence[str],
+    current: ModelFit,
+    remaining: Sequence[str],
+    speed: float,
+    round_number: int,
+) -> list[Candidate]:
+    """The score test of every effect in ``remaining`` at its off values, at ``current``'s fit:
+    one evaluation with every candidate's switches, one more for those whose columns vanish."""
+    effects = ordered(tuple(current.effects) + tuple(remaining))
+    problem = model_problem(experiments, vehicle, effects, channels)
+    values = model_start(vehicle, effects, speed) | current.values
+    table = {e: switches(e) for e in remaining}
+    for e in remaining:
+        values.update({s.name: s.off for s in table[e]})
+    names = [s.name for e in remaining for s in table[e]]
+    wrt = list(current.free) + names
+    residuals, jacobians = jacobian_series(problem, values, wrt)
+    nb = len(current.free)
+    stacked = _stack(jacobians)
+    base_scale = float(np.sqrt(np.mean(np.sum(stacked[:, :nb] ** 2, axis=0)))) if nb else 1.0
+    columns = {e: [wrt.index(s.name) for s in table[e]] for e in remaining}
+    vanished = [e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)]
+    stepped: tuple[list[np.ndarray], np.ndarray] | None = None
+    if vanished:
+        near = dict(values)
+        for e in vanished:
+            near.update({s.name: s.off + SMALL_STEP * (s.default - s.off) for s in table[e]})
+        r_near, j_near = jacobian_series(problem, near, wrt)
+        stepped = (r_near, _stack(j_near))
+    out = []
+    for e in remaining:
+        r, jac, where = (residuals, stacked, "off") if e not in vanished or stepped is None else (
+            stepped[0], stepped[1], f"a step of {SMALL_STEP:g} of the way from off to the default")  # fmt: skip
+        perpendicular = orthogonal_to(jac[:, :nb], jac[:, columns[e]])
+        test = score_test(r, _split(perpendicular, r), [s.direction for s in table[e]])
+        out.append(Candidate(e, round_number, test, where))
+    return out
+
+
+def _start_switch(s: Switch, step: float, bounds: tuple[float, float]) -> float:
+    """A refit's start of switch ``s``: off plus the screen's Gauss–Newton step, inside the bounds
+    and at least a small step from off (where the Jacobian may vanish)."""
+    value = s.off + step if np.isfinite(step) else s.off
+    minimum = SMALL_STEP * (s.default - s.off)
+    if abs(value - s.off) < abs(minimum) or (s.direction != 0 and np.sign(value - s.off) != s.direction):
+        value = s.off + minimum
+    lo, hi = bounds
+    return float(min(max(value, lo), hi))
+
+
+def refit(
+    candidate: Candidate,
+    experiments: Sequence[Experiment],
+    vehicle: Any,
+    channels: Sequence[str],
+    current: ModelFit,
+    speed: float,
+    refits: int,
+    located: Sequence[np.ndarray],
+) -> None:
+    """Refit with ``candidate``'s effect added and run the acceptance tests (in place)."""
+    effects = ordered(tuple(current.effects) + (candidate.effect,))
+    problem = model_problem(experiments, vehicle, effects, channels)
+    table = switches(candidate.effect)
+    bounds = model_bounds(vehicle, effects)
+    start = model_start(vehicle, effects, speed) | current.values
+    for k, s in enumerate(table):
+        start[s.name] = _start_switch(s, float(candidate.score.step[k]), bounds[s.name])
+    free = tuple(current.free) + tuple(s.name for s in table)
+    fit = fit_model(problem, effects, start, free, bounds)
+    candidate.fit, candidate.refitted = fit, True
+    candidate.tests = acceptance_tests(current, fit, table, refits, located)
+    candidate.failed = [name for name, passed in candidate.tests["passed"].items() if not passed]
+    candidate.accepted = not candidate.failed
+
+
+def acceptance_tests(
+    smaller: ModelFit, larger: ModelFit, table: Sequence[Switch], refits: int, located: Sequence[np.ndarray]
+) -> dict[str, Any]:
+    """The statistics that decide whether ``larger`` (with the switches ``table``) is accepted."""
+    n = larger.train_size
+    n_eff = larger.train_n_eff()
+    k_small, k_large = len(smaller.free), len(larger.free)
+    small = information_criteria(smaller.train_rss, n, n_eff, k_small)
+    large = information_criteria(larger.train_rss, n, n_eff, k_large)
+    on_bound = all(s.direction != 0 for s in table)
+    lr = likelihood_ratio_test(smaller.train_rss, larger.train_rss, n_eff, k_large - k_small, on_bound=on_bound)
+    z, p_held = heldout_improvement(smaller.held_residuals(), larger.held_residuals())
+    excludes = {s.name: not (larger.ci95[s.name][0] <= s.off <= larger.ci95[s.name][1]) for s in table
+                if s.name in larger.ci95}  # fmt: skip
+    ratio = agreement(smaller.residuals, larger.residuals, located) if _aligned(larger, located) else None
+    passed = {
+        "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
+        "delta_bic": large.bic - small.bic < 0.0,
+        "heldout_falls": p_held < ALPHA,
+        "ci_excludes_off": any(excludes.values()),
+        "agreement": ratio is None or ratio >= 1.0,
+    }
+    return {
+        "n": n, "n_eff": n_eff, "delta_bic": large.bic - small.bic, "delta_aicc": large.aicc - small.aicc,
+        "likelihood_ratio": {"statistic": lr.statistic, "degrees": lr.degrees, "p_value": lr.p_value,
+                             "null": lr.null, "level": ALPHA / max(1, refits)},
+        "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
+                    "nrmse_after": larger.combined_nrmse("held")},
+        "ci_excludes_off": excludes, "agreement_ratio": ratio, "passed": passed,
+    }  # fmt: skip
+
+
+def _aligned(fit: ModelFit, located: Sequence[np.ndarray]) -> bool:
+    return len(located) == len(fit.series) and all(m.size == s.measured.size for m, s in zip(located, fit.series))
+
+
+def excess_over_noise(fit: ModelFit) -> tuple[float, float]:
+    """One-sided test that the held-out weighted mean square exceeds 1 (the noise's): under the
+    noise alone r² has mean 1 and variance 2; ``z = (mean r² - 1) / sqrt(2 / n_eff)``. (z, p)."""
+    held = fit.held_residuals()
+    flat = np.concatenate(held)
+    n_eff = effective_sample_size(held)
+    z = float((np.mean(flat**2) - 1.0) / np.sqrt(2.0 / max(n_eff, 1.0)))
+    return z, float(stats.norm.sf(z))
+
+
+def _any_flag(comparisons: Sequence[Comparison]) -> bool:
+    for c in comparisons:
+        for name in c.compared:
+            if any(w["flagged"] for w in c.windows[name]) or any(b["flagged"] for b in c.bands[name].values()):
+                return True
+            if any(m["n_significant"] for m in c.state_bins[name].values()):
+                return True
+        if any(a.get("significant") for a in c.auxiliary.values()):
+            return True
+    return False
+
+
+def verdict(
+    baseline: ModelFit, final: ModelFit, candidates: Sequence[Candidate], comparisons: Sequence[Comparison],
+    floor: float,
+) -> dict[str, Any]:  # fmt: skip
+    """The verdict: effects found (parameters ± 95 % CI), no missing effect, or a located failure
+    no registered effect explains (with the residual characterised)."""
+    found = [c for c in candidates if c.accepted]
+    out: dict[str, Any] = {
+        "effects": [c.effect for c in found],
+        "error_before": baseline.combined_nrmse("held"),
+        "error_after": final.combined_nrmse("held"),
+        "noise_floor": floor,
+        "parameters": {},
+    }
+    for c in found:
+        assert c.fit is not None
+        for s in switches(c.effect):
+            out["parameters"][s.name] = {"value": final.values[s.name], "ci95": list(final.ci95.get(s.name, ())),
+                                         "unit": s.unit, "effect": c.effect}  # fmt: skip
+    z, p = excess_over_noise(final)
+    out["remaining_excess"] = {"z": z, "p_value": p}
+    if found:
+        out["finding"] = "missing effect(s) found: " + ", ".join(out["effects"])
+    elif p < ALPHA and _any_flag(comparisons):
+        out["finding"] = "a located failure no registered effect explains"
+        out["residual"] = [characterise(c) for c in comparisons]
+    else:
+        out["finding"] = "no missing effect"
+    return out
+
+
+def free_values(fit: ModelFit) -> Mapping[str, float]:
+    """The fitted values of ``fit``'s free parameters [SI]."""
+    return {n: fit.values[n] for n in fit.free}
