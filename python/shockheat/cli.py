@@ -345,9 +345,10 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--json", help="JSON file of every number")
     cmp.set_defaults(func=_cmd_compare)
 
-    from .diagnosis.command import add_synth_parser
+    from .diagnosis.command import add_diagnose_parser, add_synth_parser
 
     add_synth_parser(sub, parameter_setting, SET_HELP)
+    add_diagnose_parser(sub)
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)

@@ -3,6 +3,11 @@
 ``shockheat synth --effect coulomb_friction --kind damper_dyno --seed 3 --out DIR`` writes a
 synthetic record with hidden effects (:mod:`shockheat.diagnosis.synth`) as
 ``DIR/<kind>-<effects>-seed<N>.csv`` and its sidecar.
+
+``shockheat diagnose DATA.csv [MORE.csv ...] --json OUT.json [--out DIR]`` finds which registered
+effect the model lacks (:mod:`shockheat.diagnosis.diagnose`): every file is read and every output
+path checked before the work; the verdict and the candidate table are printed, the JSON and the
+figures written atomically (an interrupted diagnosis leaves no partial file).
 """
 
 from __future__ import annotations
@@ -36,6 +41,63 @@ def add_synth_parser(subparsers: Any, setting: Callable[[str], tuple[str, float]
     syn.add_argument("--speed", type=positive_float, default=15.0, help="vehicle speed [m/s]")
     syn.add_argument("--road", default="iso-C", help="road name of the vehicle drive")
     syn.set_defaults(func=run_synth)
+
+
+DIAGNOSE_HELP = (
+    "find which physical effect the model lacks: baseline fit, failure location, a score screen of every "
+    "registered effect, refits and acceptance on held-out data, a verdict"
+)
+
+
+def add_diagnose_parser(subparsers: Any) -> None:
+    """Add ``diagnose`` to ``subparsers``."""
+    dia: argparse.ArgumentParser = subparsers.add_parser(
+        "diagnose", help=DIAGNOSE_HELP, description=DIAGNOSE_HELP, formatter_class=DefaultsHelpFormatter
+    )
+    dia.add_argument("data", nargs="+", help="measurement CSV files (with sidecars), of one kind")
+    dia.add_argument("--vehicle", help="parameter-set name or TOML path (default: the sidecar's)")
+    dia.add_argument("--free", help="comma-separated base parameters of the baseline fit (default per kind: "
+                     "m2,c1,k_rebound,k_compression,c3 for a vehicle; k_rebound,k_compression,k1 for a dyno)")  # fmt: skip
+    dia.add_argument("--effect", action="append", default=None,
+                     help="a candidate effect (repeatable; default: every registered effect of the kind)")  # fmt: skip
+    dia.add_argument("--kind", choices=("vehicle", "damper_dyno"), help="test kind (default: the sidecar's)")
+    dia.add_argument("--json", required=True, help="JSON file of the verdict, the candidates and every statistic")
+    dia.add_argument("--report", help="HTML report to write (the figures go to --out until it is built)")
+    dia.add_argument("--out", help="folder for the figures and summary.txt")
+    dia.set_defaults(func=run_diagnose)
+
+
+def run_diagnose(args: argparse.Namespace) -> int:
+    """The ``diagnose`` command."""
+    import sys
+
+    from ..errors import InputError
+    from ..io.output import check_output_file
+    from .diagnose import diagnose, load_records
+    from .outputs import summary, write_figures, write_json
+
+    check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")
+    if args.out:
+        check_output_directory(args.out, "--out")
+    if args.report:
+        raise InputError("--report: the HTML report is not built yet; use --out DIR for the figures", key="--report")
+    load_records(args.data, args.kind)  # every file read and checked before the work
+    free = [n.strip() for n in args.free.split(",") if n.strip()] if args.free else None
+    result = diagnose(args.data, args.vehicle, free, kind=args.kind, candidates=args.effect,
+                      progress=lambda message: print(f"diagnose: {message}", file=sys.stderr, flush=True))  # fmt: skip
+    text = summary(result)
+    print(text, end="")
+    write_json(result, args.json)
+    print(f"wrote {args.json}")
+    if args.out:
+        from pathlib import Path
+
+        from ..io.output import write_text_atomic
+
+        written = write_figures(result, args.out)
+        write_text_atomic(Path(args.out) / "summary.txt", text)
+        print(f"wrote {len(written)} figures and summary.txt to {args.out}")
+    return 0
 
 
 def run_synth(args: argparse.Namespace) -> int:

@@ -48,7 +48,7 @@ from ..compare.prediction import DEFAULT_VEHICLE
 from ..errors import InputError
 from ..io import Measurement, read_measurement
 from .candidates import applicable_effects
-from .fitting import ModelFit, fit_model, model_problem, noise_floor_nrmse
+from .fitting import ModelFit, fit_model, model_problem, noise_floor_nrmse, noise_levels
 from .located import located_samples
 from .steps import (
     ALPHA,
@@ -58,8 +58,6 @@ from .steps import (
     SMALL_STEP,
     Candidate,
     free_values,
-    model_bounds,
-    model_start,
     refit,
     screen,
     verdict,
@@ -149,16 +147,12 @@ def diagnose(
     vehicle = vehicle if vehicle is not None else experiments[0].metadata.get("vehicle", DEFAULT_VEHICLE)
     free = tuple(free) if free is not None else DEFAULT_FREE[kind]
     pool = list(candidates) if candidates is not None else list(applicable_effects(kind))
-    speed = float(experiments[0].metadata.get("speed_m_s", 10.0))
-    start = model_start(vehicle, (), speed)
-    unknown = [n for n in free if n not in start]
-    if unknown:
-        raise InputError(f"--free {unknown[0]}: not a parameter of the base model ({', '.join(start)})", key="free")
 
     tic = time.perf_counter()
     say(f"baseline: fitting {', '.join(free)} on the training blocks of {len(experiments)} record(s)")
-    problem = model_problem(experiments, vehicle, (), None)
-    baseline = fit_model(problem, (), start, free, model_bounds(vehicle, ()))
+    problem = model_problem(experiments, vehicle, (), free, {})
+    noise = noise_levels(problem)
+    baseline = fit_model(problem, None)
     channels = tuple(dict.fromkeys(s.channel for s in baseline.series))
     clock["baseline_fit"] = time.perf_counter() - tic
 
@@ -175,7 +169,7 @@ def diagnose(
             break
         tic = time.perf_counter()
         say(f"round {round_number}: screening {len(remaining)} effects by their score at off")
-        screened = screen(experiments, vehicle, channels, current, remaining, speed, round_number)
+        screened = screen(experiments, vehicle, channels, current, remaining, noise, round_number)
         clock["screen"] += time.perf_counter() - tic
         tried.extend(screened)
         promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA), key=lambda c: c.score.p_value)
@@ -185,7 +179,7 @@ def diagnose(
         tic = time.perf_counter()
         for c in promising:
             say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
-            refit(c, experiments, vehicle, channels, current, speed, len(promising), located)
+            refit(c, experiments, vehicle, channels, current, noise, len(promising), located)
         clock["refits"] += time.perf_counter() - tic
         accepted = [c for c in promising if c.accepted]
         if not accepted:

@@ -10,7 +10,7 @@ and its Jacobian with respect to any parameters, for the score test.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -20,19 +20,20 @@ from ..compare.experiment import Experiment
 from ..compare.metrics import norm
 from .selection import blocked_split, effective_sample_size
 
-__all__ = ["ModelFit", "Series", "fit_model", "jacobian_series", "model_problem"]
+__all__ = ["ModelFit", "Series", "fit_model", "jacobian_series", "model_problem", "noise_floor_nrmse", "noise_levels"]
 
 FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
 class Series:
-    """One compared channel of one file: ``source``, ``channel``, the ``measured`` values over the
-    compared samples [channel unit], its noise level ``sigma`` [channel unit], the training and
+    """One compared channel of one file: ``source``, ``channel``, the times ``t`` [s] and the
+    ``measured`` values of the compared samples [channel unit], its noise level ``sigma`` [channel unit], the training and
     held-out masks, and the slice of the problem's stacked residual."""
 
     source: str
     channel: str
+    t: FloatArray
     measured: FloatArray
     sigma: float
     train: NDArray[np.bool_]
@@ -102,53 +103,67 @@ def noise_floor_nrmse(series: Sequence[Series], which: str = "held") -> float:
 
 
 def model_problem(
-    experiments: Sequence[Experiment], vehicle: Any, effects: Sequence[str], channels: Sequence[str] | None
+    experiments: Sequence[Experiment],
+    vehicle: Any,
+    effects: Sequence[str],
+    free: Sequence[str],
+    fixed: Mapping[str, float],
+    noise: Sequence[Mapping[str, float]] | None = None,
 ) -> Any:
-    """The estimation layer's problem for ``experiments`` with ``effects``, comparing ``channels``
-    (default: every channel the model predicts)."""
-    from shockheat_devfit import Problem  # type: ignore[import-not-found]
+    """The estimation layer's problem for ``experiments`` with ``effects``, fitting ``free`` from
+    ``fixed`` [SI]. ``noise``: per file, the noise level [channel unit] of each channel, stated to
+    the problem as a sidecar states it, so that every model of a diagnosis is weighted alike (the
+    baseline's levels, :func:`noise_levels`)."""
+    from shockheat_devfit import FitProblem  # type: ignore[import-not-found]
 
-    return Problem(experiments, vehicle, tuple(effects), channels=channels)
+    if noise is not None:
+        experiments = [replace(e, metadata=dict(e.metadata) | {"noise": dict(n)}) for e, n in zip(experiments, noise)]
+    return FitProblem(list(experiments), tuple(free), vehicle=vehicle, effects=tuple(effects), fixed=dict(fixed))
 
 
-def problem_series(problem: Any) -> list[Series]:
-    """The series of a problem, with their training and held-out masks."""
+def noise_levels(problem: Any) -> list[dict[str, float]]:
+    """Per file of ``problem``, the noise level [channel unit] it weights each channel by."""
+    return [{c: float(level.sigma) for c, level in f.noise.items()} for f in problem.files]
+
+
+def problem_series(problem: Any, channels: Sequence[str] | None) -> list[Series]:
+    """The series of ``problem`` whose channel is in ``channels`` (all when None), with their
+    training and held-out masks."""
     out = []
-    for i, channel, rows in problem.slices:
-        e = problem.experiments[i]
-        keep = problem._keep[i]
-        measured = np.asarray(e.channels[channel][keep], dtype=float)
+    for block in problem.blocks:
+        if channels is not None and block.channel not in channels:
+            continue
+        f = problem.files[block.file]
+        measured = np.asarray(f.measured(block.channel), dtype=float)
         train, held = blocked_split(measured.size)
-        from shockheat_devfit import SIG
-
-        out.append(Series(e.source, channel, measured, float(SIG[channel]), train, held, rows))
+        sigma = float(f.noise[block.channel].sigma)
+        t = np.asarray(f.experiment.t[f.keep], dtype=float)
+        out.append(Series(f.source, block.channel, t, measured, sigma, train, held, block.slice))
     return out
 
 
 def jacobian_series(
-    problem: Any, values: Mapping[str, float], wrt: Sequence[str]
+    problem: Any, values: Mapping[str, float], wrt: Sequence[str], channels: Sequence[str] | None
 ) -> tuple[list[FloatArray], list[FloatArray]]:
     """Weighted residual series and Jacobian blocks ``∂r/∂θ`` (n_i × len(wrt)) at ``values``."""
-    r, jac = problem.evaluate(dict(values), list(wrt))
-    series = problem_series(problem)
+    evaluation = problem.evaluate(dict(values), list(wrt))
+    series = problem_series(problem, channels)
+    r, jac = evaluation.residual, evaluation.jacobian
     return [r[s.rows] for s in series], [jac[s.rows] for s in series]
 
 
-def fit_model(
-    problem: Any,
-    effects: Sequence[str],
-    start: Mapping[str, float],
-    free: Sequence[str],
-    bounds: Mapping[str, tuple[float, float]],
-) -> ModelFit:
-    """Fit ``free`` from ``start`` on the training blocks; the residual over the whole record."""
+def fit_model(problem: Any, channels: Sequence[str] | None) -> ModelFit:
+    """Fit the problem's free parameters on the training blocks of the series of ``channels``;
+    the residual over the whole record at the fitted values."""
     from shockheat_devfit import least_squares
 
-    series = problem_series(problem)
+    series = problem_series(problem, channels)
     mask = np.zeros(problem.size, dtype=bool)
     for s in series:
         mask[s.rows] = s.train
-    result = least_squares(problem, dict(start), list(free), bounds, mask=mask)
-    full = problem.residual(result.values)
-    return ModelFit(tuple(effects), tuple(free), dict(result.values), dict(result.ci95), series,
+    result = least_squares(problem, mask=mask)
+    evaluation = problem.evaluate(result.values, ())
+    values = dict(evaluation.values)
+    full = evaluation.residual
+    return ModelFit(tuple(problem.effects), tuple(problem.free), values, dict(result.ci95), series,
                     [full[s.rows] for s in series], {})  # fmt: skip

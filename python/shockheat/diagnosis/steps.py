@@ -15,7 +15,6 @@ from scipy import stats
 from ..compare.comparison import Comparison
 from ..compare.experiment import Experiment
 from ..compare.metrics import FALSE_ALARM
-from ..simulation import Scenario
 from .candidates import Switch, switches
 from .fitting import ModelFit, fit_model, jacobian_series, model_problem
 from .located import characterise
@@ -81,19 +80,6 @@ def ordered(effects: Sequence[str]) -> tuple[str, ...]:
     return tuple(sorted(effects, key=lambda n: n in _LAST))
 
 
-def model_start(vehicle: Any, effects: Sequence[str], speed: float) -> dict[str, float]:
-    """Every parameter's value [SI] for ``vehicle`` with ``effects`` at their defaults."""
-    scenario = Scenario(vehicle=vehicle, effects=tuple(effects), speed=speed)
-    model = scenario.model()
-    return dict(zip(model.parameter_names, scenario.parameter_vector(model).tolist()))
-
-
-def model_bounds(vehicle: Any, effects: Sequence[str]) -> dict[str, tuple[float, float]]:
-    """Declared bounds [SI] of every parameter of ``vehicle`` with ``effects``."""
-    model = Scenario(vehicle=vehicle, effects=tuple(effects)).model()
-    return {q.name: (float(q.lower), float(q.upper)) for q in model.parameters}
-
-
 def _stack(blocks: Sequence[np.ndarray]) -> np.ndarray:
     return np.concatenate(list(blocks), axis=0)
 
@@ -109,20 +95,20 @@ def screen(
     channels: Sequence[str],
     current: ModelFit,
     remaining: Sequence[str],
-    speed: float,
+    noise: Sequence[Mapping[str, float]],
     round_number: int,
 ) -> list[Candidate]:
     """The score test of every effect in ``remaining`` at its off values, at ``current``'s fit:
     one evaluation with every candidate's switches, one more for those whose columns vanish."""
     effects = ordered(tuple(current.effects) + tuple(remaining))
-    problem = model_problem(experiments, vehicle, effects, channels)
-    values = model_start(vehicle, effects, speed) | current.values
     table = {e: switches(e) for e in remaining}
+    values = dict(current.values)
     for e in remaining:
         values.update({s.name: s.off for s in table[e]})
+    problem = model_problem(experiments, vehicle, effects, current.free, values, noise)
     names = [s.name for e in remaining for s in table[e]]
     wrt = list(current.free) + names
-    residuals, jacobians = jacobian_series(problem, values, wrt)
+    residuals, jacobians = jacobian_series(problem, values, wrt, channels)
     nb = len(current.free)
     stacked = _stack(jacobians)
     base_scale = float(np.sqrt(np.mean(np.sum(stacked[:, :nb] ** 2, axis=0)))) if nb else 1.0
@@ -133,7 +119,7 @@ def screen(
         near = dict(values)
         for e in vanished:
             near.update({s.name: s.off + SMALL_STEP * (s.default - s.off) for s in table[e]})
-        r_near, j_near = jacobian_series(problem, near, wrt)
+        r_near, j_near = jacobian_series(problem, near, wrt, channels)
         stepped = (r_near, _stack(j_near))
     out = []
     for e in remaining:
@@ -162,20 +148,19 @@ def refit(
     vehicle: Any,
     channels: Sequence[str],
     current: ModelFit,
-    speed: float,
+    noise: Sequence[Mapping[str, float]],
     refits: int,
     located: Sequence[np.ndarray],
 ) -> None:
     """Refit with ``candidate``'s effect added and run the acceptance tests (in place)."""
     effects = ordered(tuple(current.effects) + (candidate.effect,))
-    problem = model_problem(experiments, vehicle, effects, channels)
     table = switches(candidate.effect)
-    bounds = model_bounds(vehicle, effects)
-    start = model_start(vehicle, effects, speed) | current.values
+    start = dict(current.values)
     for k, s in enumerate(table):
-        start[s.name] = _start_switch(s, float(candidate.score.step[k]), bounds[s.name])
+        start[s.name] = _start_switch(s, float(candidate.score.step[k]), (s.lower, s.upper))
     free = tuple(current.free) + tuple(s.name for s in table)
-    fit = fit_model(problem, effects, start, free, bounds)
+    problem = model_problem(experiments, vehicle, effects, free, start, noise)
+    fit = fit_model(problem, channels)
     candidate.fit, candidate.refitted = fit, True
     candidate.tests = acceptance_tests(current, fit, table, refits, located)
     candidate.failed = [name for name, passed in candidate.tests["passed"].items() if not passed]

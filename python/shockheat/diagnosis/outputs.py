@@ -1,0 +1,145 @@
+"""The outputs of a diagnosis: its JSON, a text summary, and the figures, written atomically.
+
+Figures (PNG, units on every axis): ``error_sequence.png``, the training and held-out NRMSE
+across the model sequence (baseline, then each effect added) with the noise floor;
+``screen.png``, the score test of every candidate of the first round (-log10 p against the
+refit threshold); ``overlay_<channel>.png``, measured against the baseline and the final model
+over the first held-out block of the first file, with both residuals.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..io.output import write_text_atomic
+from ..plots import new_figure, save_figure
+from .diagnose import Diagnosis
+from .fitting import ModelFit
+from .steps import SCREEN_ALPHA
+
+__all__ = ["plain", "summary", "write_figures", "write_json"]
+
+
+def plain(value: Any) -> Any:
+    """``value`` made JSON-ready: numpy scalars and arrays as Python numbers and lists, tuples as
+    lists, NaN and infinities as null."""
+    if isinstance(value, np.ndarray):
+        return plain(value.tolist())
+    if isinstance(value, np.generic):
+        return plain(value.item())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    return value
+
+
+def write_json(diagnosis: Diagnosis, path: str | os.PathLike[str]) -> Path:
+    """The diagnosis's numbers (:meth:`Diagnosis.as_dict`) as JSON at ``path``, atomically."""
+    return write_text_atomic(path, json.dumps(plain(diagnosis.as_dict()), indent=1, allow_nan=False) + "\n")
+
+
+def summary(diagnosis: Diagnosis) -> str:
+    """The verdict and the candidate table as text."""
+    v = diagnosis.verdict
+    lines = [f"verdict: {v['finding']}",
+             f"held-out NRMSE {v['error_before']:.4g} -> {v['error_after']:.4g} (noise floor {v['noise_floor']:.4g})"]  # fmt: skip
+    for name, p in v["parameters"].items():
+        lo, hi = p["ci95"] if len(p["ci95"]) == 2 else (float("nan"), float("nan"))
+        lines.append(f"  {p['effect']}: {name} = {p['value']:.4g} {p['unit']} (95 % CI {lo:.4g} .. {hi:.4g})")
+    for suggestion in {s for r in v.get("residual", []) for s in r["suggested_terms"]}:
+        lines.append(f"  suggested missing term: {suggestion}")
+    lines.append(f"{'round':>5}  {'effect':<20} {'score p':>9}  {'refit':>5}  {'dBIC':>10}  {'held-out':>9}  outcome")
+    for c in diagnosis.candidates:
+        d = c.as_dict()
+        bic = f"{d['delta_bic']:.4g}" if d["delta_bic"] is not None else "-"
+        held = f"{d['heldout_nrmse']:.4g}" if d["heldout_nrmse"] is not None else "-"
+        outcome = "accepted" if c.accepted else ("failed: " + ", ".join(c.failed) if c.refitted else "not promising")
+        lines.append(f"{c.round:>5}  {c.effect:<20} {c.score.p_value:>9.2g}  {'yes' if c.refitted else 'no':>5}  "
+                     f"{bic:>10}  {held:>9}  {outcome}")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def _error_sequence(d: Diagnosis) -> Figure:
+    fig = new_figure(6, 3.5)
+    ax = fig.add_subplot(1, 1, 1)
+    labels = ["baseline"] + [f"+ {m.effects[-1]}" for m in d.sequence[1:]]
+    x = np.arange(len(d.sequence))
+    ax.plot(x, [m.combined_nrmse("train") for m in d.sequence], "o-", label="training blocks")
+    ax.plot(x, [m.combined_nrmse("held") for m in d.sequence], "s-", label="held-out blocks")
+    ax.axhline(d.noise_floor, color="0.4", ls="--", lw=1, label="noise floor")
+    ax.set_xticks(x, labels)
+    ax.set_ylabel("NRMSE [-]")
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _screen(d: Diagnosis) -> Figure:
+    first = [c for c in d.candidates if c.round == 1]
+    fig = new_figure(7, 0.4 * len(first) + 1.5)
+    ax = fig.add_subplot(1, 1, 1)
+    values = [-math.log10(max(c.score.p_value, 1e-300)) for c in first]
+    colours = ["tab:green" if c.accepted else "tab:blue" if c.refitted else "0.6" for c in first]
+    ax.barh([c.effect for c in first], values, color=colours)
+    ax.axvline(-math.log10(SCREEN_ALPHA), color="k", ls="--", lw=1, label=f"refit threshold p = {SCREEN_ALPHA:g}")
+    ax.set_xlabel("score test -log10 p [-]")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _overlay(d: Diagnosis, channel: int) -> Figure:
+    base, final = d.baseline, d.sequence[-1]
+    s = base.series[channel]
+    held = np.flatnonzero(s.held)
+    first_block = held[: np.argmax(np.diff(held) > 1) + 1] if np.any(np.diff(held) > 1) else held
+    t = s.t[first_block]
+    fig = new_figure(10, 5)
+    top, bottom = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    unit = _unit(s.channel)
+    for label, fit in (("baseline", base), ("final: " + (" + ".join(final.effects) or "baseline"), final)):
+        model = _modelled(fit, channel)
+        top.plot(t, model[first_block], lw=0.8, label=label)
+        bottom.plot(t, (s.measured - model)[first_block], lw=0.6, label=label)
+    top.plot(t, s.measured[first_block], lw=0.5, color="k", alpha=0.6, label="measured")
+    top.set_ylabel(f"{s.channel} [{unit}]")
+    bottom.set_ylabel(f"residual [{unit}]")
+    bottom.set_xlabel("t [s] (first held-out block)")
+    top.legend(fontsize=7)
+    top.set_title(f"{Path(s.source).name}: {s.channel}")
+    return fig
+
+
+def _modelled(fit: ModelFit, index: int) -> np.ndarray:
+    s = fit.series[index]
+    return np.asarray(s.measured - fit.residuals[index] * s.sigma, dtype=float)
+
+
+def _unit(channel: str) -> str:
+    from ..model.observables import OBSERVABLES
+
+    return {o.name: o.unit for o in OBSERVABLES}.get(channel, "-")
+
+
+def write_figures(diagnosis: Diagnosis, directory: str | os.PathLike[str]) -> list[Path]:
+    """Write the figures into ``directory``; returns the paths written."""
+    out = Path(directory)
+    views = {"error_sequence.png": _error_sequence(diagnosis), "screen.png": _screen(diagnosis)}
+    sources = diagnosis.baseline.series[0].source
+    for i, s in enumerate(diagnosis.baseline.series):
+        if s.source == sources:
+            views[f"overlay_{s.channel}.png"] = _overlay(diagnosis, i)
+    paths = []
+    for name, fig in views.items():
+        fig.tight_layout()
+        paths.append(save_figure(fig, out / name, dpi=100))
+    return paths
