@@ -42,6 +42,7 @@ python_add_library(_core MODULE WITH_SOABI
   cpp/src/json_lite.cpp
   cpp/src/model.cpp
   cpp/src/rk4_integrator.cpp
+  cpp/src/rk4_sensitivities.cpp
   cpp/src/road_table.cpp
   cpp/src/simulation.cpp
   "${_gen_dir}/builtin_models.cpp" ${SHOCKHEAT_BUILTIN_SOURCES})

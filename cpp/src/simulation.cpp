@@ -72,30 +72,28 @@ void validate(const Model& model, const Request& r) {
       throw RequestError("initial_step must be >= 0 (0 = CVODES's estimate)");
     if (r.max_steps < 0) throw RequestError("max_steps must be > 0 (0 = from max_steps_per_second)");
     require_positive(r.max_steps_per_second, "max_steps_per_second");
-    for (std::size_t k = 0; k < r.sens_params.size(); ++k) {
-      const int i = r.sens_params[k];
-      if (i < 0 || i >= model.np())
-        throw RequestError("sens_params[" + std::to_string(k) + "] = " + std::to_string(i) +
-                           " is not a parameter index (np = " + std::to_string(model.np()) + ")");
-      for (std::size_t j = 0; j < k; ++j)
-        if (r.sens_params[j] == i)
-          throw RequestError("sens_params lists parameter " + std::to_string(i) + " twice");
-    }
-    if (!r.sx0.empty()) {
-      const std::size_t want = static_cast<std::size_t>(model.nx()) * r.sens_params.size();
-      if (r.sx0.size() != want)
-        throw RequestError("sx0 must have shape (nx, ns) = (" + std::to_string(model.nx()) + ", " +
-                           std::to_string(r.sens_params.size()) + ")");
-      require_finite(r.sx0, "sx0");
-    }
   } else {
     require_positive(r.fixed_step, "fixed_step");
     if (model.ng() > 0)
       throw RequestError("model '" + model.identifier() + "' has " + std::to_string(model.ng()) +
                          " switching function(s); the fixed-step integrator does not locate "
                          "discontinuities; use method='cvodes'");
-    if (!r.sens_params.empty() || !r.sx0.empty())
-      throw RequestError("sens_params and sx0 need method='cvodes' (forward sensitivities are CVODES's)");
+  }
+  for (std::size_t k = 0; k < r.sens_params.size(); ++k) {
+    const int i = r.sens_params[k];
+    if (i < 0 || i >= model.np())
+      throw RequestError("sens_params[" + std::to_string(k) + "] = " + std::to_string(i) +
+                         " is not a parameter index (np = " + std::to_string(model.np()) + ")");
+    for (std::size_t j = 0; j < k; ++j)
+      if (r.sens_params[j] == i)
+        throw RequestError("sens_params lists parameter " + std::to_string(i) + " twice");
+  }
+  if (!r.sx0.empty()) {
+    const std::size_t want = static_cast<std::size_t>(model.nx()) * r.sens_params.size();
+    if (r.sx0.size() != want)
+      throw RequestError("sx0 must have shape (nx, ns) = (" + std::to_string(model.nx()) + ", " +
+                         std::to_string(r.sens_params.size()) + ")");
+    require_finite(r.sx0, "sx0");
   }
 }
 
@@ -108,8 +106,9 @@ long step_budget(const Request& r) {
 
 Result simulate(const Model& model, const Request& request, Workspace& ws) {
   validate(model, request);
-  return request.method == Method::rk4 ? integrate_rk4(model, request, ws)
-                                       : integrate_cvodes(model, request, ws);
+  if (request.method == Method::cvodes) return integrate_cvodes(model, request, ws);
+  return request.sens_params.empty() ? integrate_rk4(model, request, ws)
+                                     : integrate_rk4_sensitivities(model, request, ws);
 }
 
 }  // namespace shockheat

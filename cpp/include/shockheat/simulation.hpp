@@ -31,7 +31,8 @@ struct Request {
   long max_steps = 0;                     // explicit cap; 0 = from max_steps_per_second
   double max_steps_per_second = 20000.0;  // steps per simulated second [1/s]
   double fixed_step = 1e-3;     // RK4 step [s]
-  std::vector<int> sens_params; // parameter indices for forward sensitivities (CVODES only)
+  std::vector<int> sens_params; // parameter indices for forward sensitivities (CVODES: of the ODE;
+                                // RK4: the exact derivative of the discrete scheme)
   std::vector<double> sx0;      // nx x ns, row-major: sx0[i*ns + k] = d x0_i / d p[sens_params[k]];
                                 // empty = zeros (x0 independent of p)
 };
@@ -63,6 +64,8 @@ Result simulate(const Model& model, const Request& request, Workspace& ws);
 // The integrators (requests already validated).
 Result integrate_cvodes(const Model& model, const Request& request, Workspace& ws);
 Result integrate_rk4(const Model& model, const Request& request, Workspace& ws);
+// RK4 with forward sensitivities (sens_params non-empty): the derivative of the discrete map.
+Result integrate_rk4_sensitivities(const Model& model, const Request& request, Workspace& ws);
 
 // Many requests on one model across n_threads threads (0 = hardware concurrency), one
 // workspace per thread; results in request order. A failure is rethrown with the request index
