@@ -19,7 +19,8 @@ a dyno those of the vehicle set the damper belongs to.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -68,7 +69,10 @@ class Prediction:
 
     ``settle`` [s] the excluded settling window; ``keep`` the boolean mask of the compared
     samples; ``derivative_cutoff`` [Hz] the Savitzky–Golay cut-off of the input's derivative;
-    ``model_description`` one line.
+    ``model_description`` one line. When asked for, ``sensitivities[channel]`` (time,
+    parameter) are d channel / d parameter [channel unit per parameter unit] for the names
+    ``sensitivity_parameters`` (a name the model of the kind does not have, e.g. a mass on a
+    dyno, has a zero column); ``parameters`` the model's values [SI] of the run.
     """
 
     channels: dict[str, FloatArray]
@@ -78,6 +82,9 @@ class Prediction:
     modes: Modes
     derivative_cutoff: float
     model_description: str
+    sensitivities: dict[str, FloatArray] = field(default_factory=dict)
+    sensitivity_parameters: tuple[str, ...] = ()
+    parameters: dict[str, float] = field(default_factory=dict)
 
 
 def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
@@ -117,6 +124,9 @@ def predict(
     effects: tuple[str, ...] = (),
     settle: float | None = None,
     method: str = "rk4",
+    *,
+    parameters: Mapping[str, float] | None = None,
+    sensitivities: Sequence[str] = (),
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
 
@@ -125,18 +135,30 @@ def predict(
     against CVODES) or ``"cvodes"``. The dyno always runs CVODES (no mechanical stiffness, cheap).
 
     ``vehicle``: a parameter-set name, TOML path or set; default the sidecar's ``vehicle``, else
-    :data:`DEFAULT_VEHICLE`."""
+    :data:`DEFAULT_VEHICLE`. ``parameters``: overrides of model parameter values by name [SI]
+    (as :attr:`Scenario.parameters`; a ``sigma_dz`` given here is used as it is, not iterated).
+    ``sensitivities``: model parameter names for forward sensitivities of every channel (the
+    core's: RK4's are the exact derivative of its discrete scheme, CVODES's those of the ODE; the
+    vehicle's start from the rest point's ``dx0/dp``, the dyno's from the initial state's)."""
     if vehicle is None:
         vehicle = str(experiment.metadata.get("vehicle", DEFAULT_VEHICLE))
-    scenario = Scenario(vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)))
+    scenario = Scenario(
+        vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)),
+        parameters=dict(parameters or {}),
+    )  # fmt: skip
     car = scenario.model()
     p_car = scenario.parameter_vector(car)
     modes = quarter_car_modes(car, p_car)
     cutoff = derivative_cutoff(modes, experiment.sample_rate)
+    wrt = tuple(sensitivities)
+    unknown = [n for n in wrt if n not in car.parameter_names]
+    if unknown:
+        raise InputError(f"no parameter {unknown[0]!r} for sensitivities; the model has {car.parameter_names}",
+                         key=unknown[0])  # fmt: skip
     if experiment.kind == "vehicle":
-        channels, units, description = _predict_vehicle(experiment, scenario, cutoff, method)
+        channels, units, description, sens, used = _predict_vehicle(experiment, scenario, cutoff, method, wrt)
     else:
-        channels, units, description = _predict_dyno(experiment, scenario, car, p_car, cutoff)
+        channels, units, description, sens, used = _predict_dyno(experiment, scenario, car, p_car, cutoff, wrt)
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
     default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
     window = default_settle if settle is None else float(settle)
@@ -154,12 +176,17 @@ def predict(
             key="settle",
         )
     keep = (experiment.t - experiment.t[0]) >= window
-    return Prediction(channels, units, window, keep, modes, cutoff, description)
+    return Prediction(channels, units, window, keep, modes, cutoff, description, sens, wrt, used)
+
+
+#: What a model run of an experiment gives: channels, units, description, sensitivities by
+#: channel (time, parameter) and the parameter values [SI] used.
+_Run = tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float]]
 
 
 def _predict_vehicle(
-    experiment: Experiment, scenario: Scenario, cutoff: float, method: str
-) -> tuple[dict[str, FloatArray], dict[str, str], str]:
+    experiment: Experiment, scenario: Scenario, cutoff: float, method: str, wrt: tuple[str, ...]
+) -> _Run:
     n = experiment.t.size
     step = experiment.sample_step
     duration = step * (n - 1)
@@ -176,16 +203,19 @@ def _predict_vehicle(
         scenario, road=road, duration=duration, output_step=step, road_step=min(1e-3, step),
         method=method, fixed_step=step / substeps, max_steps=max(500_000, int(2000 * duration)),
     )  # fmt: skip
-    result = simulate(run_scenario)
+    result = simulate(run_scenario, sensitivities=wrt)
     if result.t.size < n:
         raise InputError(f"the simulation gave {result.t.size} samples for the record's {n}", source=experiment.source)
     channels = {name: np.asarray(v[:n], dtype=float) for name, v in result.channels.items()}
-    return channels, dict(result.units), f"quarter car {run_scenario.model()!r} driven by {road.describe()}"
+    sens = {name: np.asarray(v[:n], dtype=float) for name, v in result.sensitivities.items()}
+    description = f"quarter car {run_scenario.model()!r} driven by {road.describe()}"
+    return channels, dict(result.units), description, sens, dict(result.parameters)
 
 
 def _predict_dyno(
-    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float
-) -> tuple[dict[str, FloatArray], dict[str, str], str]:
+    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float,
+    wrt: tuple[str, ...],
+) -> _Run:  # fmt: skip
     pset = scenario.parameter_set()
     names = list(pset.effects) + [e for e in scenario.effects if isinstance(e, str) and e not in pset.effects]
     try:
@@ -194,7 +224,7 @@ def _predict_dyno(
         raise InputError(str(err), key="effect") from None
     values = dict(zip(car.parameter_names, p_car.tolist()))
     dz = experiment.channels["dz"]
-    if "sigma_dz" in values and pset.sigma_dz == "iterate":
+    if "sigma_dz" in values and pset.sigma_dz == "iterate" and "sigma_dz" not in scenario.parameters:
         values["sigma_dz"] = max(float(np.std(dz)), 1e-9)
     p = np.array([values[n] for n in dyno.parameter_names], dtype=float)
     if "dv" in experiment.channels:
@@ -203,13 +233,24 @@ def _predict_dyno(
         dv = MeasuredExcitation(experiment.t, dz, cutoff_frequency=cutoff, source=experiment.source).zr_dot
         how = f"dv by Savitzky-Golay derivative of dz (cut-off {cutoff:g} Hz)"
     t = experiment.t - experiment.t[0]
+    own = [n for n in wrt if n in dyno.parameter_names]  # a mass or a spring is not on a dyno
+    indices = [dyno.parameter_names.index(n) for n in own]
     request = CoreRequest(
         p=p, x0=dyno.initial_state(p), t_out=t, road_t0=0.0, road_dt=experiment.sample_step,
         road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv),
-        max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size),
+        max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size), sens_params=indices,
+        sx0=dyno.initial_state_sensitivity(p)[:, indices] if indices else None,
     )  # fmt: skip
     out = run(load_core_model(dyno), [request])[0]
     y = np.asarray(out["y"], dtype=float)
     channels = {q.name: y[:, j].copy() for j, q in enumerate(dyno.outputs)}
     units = {q.name: q.unit for q in dyno.outputs}
-    return channels, units, f"{dyno!r} driven by the measured dz, {how}"
+    sens: dict[str, FloatArray] = {}
+    if wrt:
+        dy = np.asarray(out["sens"], dtype=float) if indices else np.zeros((t.size, len(dyno.outputs), 0))
+        for j, q in enumerate(dyno.outputs):
+            column = np.zeros((t.size, len(wrt)))
+            column[:, [wrt.index(n) for n in own]] = dy[:, j, :]
+            sens[q.name] = column
+    used = dict(zip(dyno.parameter_names, p.tolist()))
+    return channels, units, f"{dyno!r} driven by the measured dz, {how}", sens, used

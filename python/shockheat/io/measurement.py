@@ -42,7 +42,8 @@ CHANNELS: dict[str, str] = {
 #: description (free text). A simulated file also states how it was made: road (the road's
 #: description), road_name (its name in the road-name grammar) and road_seed (the seed of its
 #: random phases), effects (names), parameters (overrides by name, SI), method (integrator),
-#: shockheat_version.
+#: shockheat_version. ``noise`` maps channel names to the standard deviation of their sensor
+#: noise in the channel's SI unit (a sensor's data sheet; ``shockheat fit`` weights by it).
 SIDECAR_SCHEMA: dict[str, type] = {
     "speed_m_s": float,
     "mileage_km": float,
@@ -57,6 +58,7 @@ SIDECAR_SCHEMA: dict[str, type] = {
     "parameters": dict,
     "method": str,
     "shockheat_version": str,
+    "noise": dict,
 }
 _KINDS = ("vehicle", "damper_dyno")
 
@@ -111,6 +113,13 @@ def validate_sidecar(metadata: object, source: str) -> dict[str, Any]:
             raise MeasurementFileError(
                 f"kind must be one of {', '.join(_KINDS)}, got {value!r}", source=source, key=key
             )
+        if key == "noise":
+            for name, sigma in value.items():
+                if sigma <= 0:
+                    raise MeasurementFileError(
+                        f"noise of channel {name} must be a standard deviation > 0 (SI unit of the channel), "
+                        f"got {sigma!r}", source=source, key=f"noise.{name}",
+                    )  # fmt: skip
         out[key] = value
     return out
 
