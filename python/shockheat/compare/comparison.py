@@ -102,7 +102,7 @@ def compare(
     Nothing passed in is modified.
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
-    prediction = predict(experiment, vehicle, tuple(effects), settle, method, parameters)
+    prediction = predict(experiment, vehicle, tuple(effects), settle, method, parameters=parameters)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
         from ..errors import MeasurementFileError
