@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from ..compare.experiment import Experiment
 from ..compare.metrics import norm
+from ..fit import FitProblem
 from .selection import blocked_split, effective_sample_size
 
 __all__ = ["ModelFit", "Series", "fit_model", "jacobian_series", "model_problem", "noise_floor_nrmse", "noise_levels"]
@@ -114,8 +115,6 @@ def model_problem(
     ``fixed`` [SI]. ``noise``: per file, the noise level [channel unit] of each channel, stated to
     the problem as a sidecar states it, so that every model of a diagnosis is weighted alike (the
     baseline's levels, :func:`noise_levels`)."""
-    from shockheat_devfit import FitProblem  # type: ignore[import-not-found]
-
     if noise is not None:
         experiments = [replace(e, metadata=dict(e.metadata) | {"noise": dict(n)}) for e, n in zip(experiments, noise)]
     return FitProblem(list(experiments), tuple(free), vehicle=vehicle, effects=tuple(effects), fixed=dict(fixed))

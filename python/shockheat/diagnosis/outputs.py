@@ -22,6 +22,7 @@ from ..io.output import write_text_atomic
 from ..plots import new_figure, save_figure
 from .diagnose import Diagnosis
 from .fitting import ModelFit
+from .sequence import ModelSequence, error_figure
 from .steps import SCREEN_ALPHA
 
 __all__ = ["plain", "summary", "write_figures", "write_json"]
@@ -67,21 +68,6 @@ def summary(diagnosis: Diagnosis) -> str:
         lines.append(f"{c.round:>5}  {c.effect:<20} {c.score.p_value:>9.2g}  {'yes' if c.refitted else 'no':>5}  "
                      f"{bic:>10}  {held:>9}  {outcome}")  # fmt: skip
     return "\n".join(lines) + "\n"
-
-
-def _error_sequence(d: Diagnosis) -> Figure:
-    fig = new_figure(6, 3.5)
-    ax = fig.add_subplot(1, 1, 1)
-    labels = ["baseline"] + [f"+ {m.effects[-1]}" for m in d.sequence[1:]]
-    x = np.arange(len(d.sequence))
-    ax.plot(x, [m.combined_nrmse("train") for m in d.sequence], "o-", label="training blocks")
-    ax.plot(x, [m.combined_nrmse("held") for m in d.sequence], "s-", label="held-out blocks")
-    ax.axhline(d.noise_floor, color="0.4", ls="--", lw=1, label="noise floor")
-    ax.set_xticks(x, labels)
-    ax.set_ylabel("NRMSE [-]")
-    ax.set_yscale("log")
-    ax.legend(fontsize=8)
-    return fig
 
 
 def _screen(d: Diagnosis) -> Figure:
@@ -133,7 +119,10 @@ def _unit(channel: str) -> str:
 def write_figures(diagnosis: Diagnosis, directory: str | os.PathLike[str]) -> list[Path]:
     """Write the figures into ``directory``; returns the paths written."""
     out = Path(directory)
-    views = {"error_sequence.png": _error_sequence(diagnosis), "screen.png": _screen(diagnosis)}
+    added = [next(e for e in m.effects if e not in before.effects)
+             for before, m in zip(diagnosis.sequence, diagnosis.sequence[1:])]  # fmt: skip
+    sequence = ModelSequence(diagnosis.sequence, added, diagnosis.noise_floor)
+    views = {"error_sequence.png": error_figure(sequence), "screen.png": _screen(diagnosis)}
     sources = diagnosis.baseline.series[0].source
     for i, s in enumerate(diagnosis.baseline.series):
         if s.source == sources:

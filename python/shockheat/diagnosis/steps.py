@@ -37,8 +37,10 @@ SCREEN_ALPHA = 0.05
 MAX_REFITS = 3
 MAX_EFFECTS = 3
 #: Where a switch's Jacobian column vanishes at off, the fraction of the way from off to the
-#: default at which it is evaluated instead.
-SMALL_STEP = 0.01
+#: default at which it is evaluated instead (a tenth: small against the effect's realistic size,
+#: large enough that a stiff law, e.g. a series compliance, keeps a time step the integrator can
+#: afford).
+SMALL_STEP = 0.1
 #: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
 VANISHING = 1e-9
 #: Effects that lag the force of the effects before them go last in a model's effect list.
@@ -114,18 +116,26 @@ def screen(
     base_scale = float(np.sqrt(np.mean(np.sum(stacked[:, :nb] ** 2, axis=0)))) if nb else 1.0
     columns = {e: [wrt.index(s.name) for s in table[e]] for e in remaining}
     vanished = [e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)]
-    stepped: tuple[list[np.ndarray], np.ndarray] | None = None
+    stepped: tuple[list[np.ndarray], np.ndarray, list[str]] | None = None
     if vanished:
-        near = dict(values)
+        # the vanishing effects alone, at their small step: a model without the other candidates
+        # and with only their columns costs less than the whole screen's
+        near_effects = ordered(tuple(current.effects) + tuple(vanished))
+        near = dict(current.values)
         for e in vanished:
             near.update({s.name: s.off + SMALL_STEP * (s.default - s.off) for s in table[e]})
-        r_near, j_near = jacobian_series(problem, near, wrt, channels)
-        stepped = (r_near, _stack(j_near))
+        near_wrt = list(current.free) + [s.name for e in vanished for s in table[e]]
+        near_problem = model_problem(experiments, vehicle, near_effects, current.free, near, noise)
+        r_near, j_near = jacobian_series(near_problem, near, near_wrt, channels)
+        stepped = (r_near, _stack(j_near), near_wrt)
     out = []
     for e in remaining:
-        r, jac, where = (residuals, stacked, "off") if e not in vanished or stepped is None else (
-            stepped[0], stepped[1], f"a step of {SMALL_STEP:g} of the way from off to the default")  # fmt: skip
-        perpendicular = orthogonal_to(jac[:, :nb], jac[:, columns[e]])
+        if e in vanished and stepped is not None:
+            r, jac, where = stepped[0], stepped[1], f"a step of {SMALL_STEP:g} of the way from off to the default"
+            cols = [stepped[2].index(s.name) for s in table[e]]
+        else:
+            r, jac, where, cols = residuals, stacked, "off", columns[e]
+        perpendicular = orthogonal_to(jac[:, :nb], jac[:, cols])
         test = score_test(r, _split(perpendicular, r), [s.direction for s in table[e]])
         out.append(Candidate(e, round_number, test, where))
     return out

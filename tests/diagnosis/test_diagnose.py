@@ -1,0 +1,82 @@
+"""diagnose on synthetic damper-dyno records with hidden effects (diagnosis.synth).
+
+What the numbers rest on: the truth of each record is in its sidecar (never read by diagnose);
+the acceptance tests run at α = 0.01, so clean data should give at most one false acceptance in
+20 runs (binomial(20, 0.01): P(≥ 2) = 1.7 %); a perfect model's held-out NRMSE is the noise
+floor (each channel's noise level over its spread).
+"""
+
+from __future__ import annotations
+
+import functools
+
+import pytest
+from shockheat.diagnosis import diagnose
+from shockheat.diagnosis.diagnose import Diagnosis
+from shockheat.diagnosis.synth import synthesize
+
+#: Short dyno records: 5 s at 400 Hz (eight sines of 0.5-16 Hz).
+DURATION, RATE = 5.0, 400.0
+
+
+@functools.cache
+def _diagnosed(effects: tuple[str, ...], seed: int) -> tuple[dict, Diagnosis]:
+    m = synthesize(effects, "damper_dyno", seed, duration=DURATION, rate=RATE)
+    return m.metadata["truth"], diagnose([m])
+
+
+def test_one_hidden_effect_is_named_and_its_interval_holds_the_truth() -> None:
+    named = covered = 0
+    for seed in range(10):
+        truth, d = _diagnosed(("coulomb_friction",), seed)
+        verdict = d.verdict
+        if verdict["effects"] == ["coulomb_friction"]:
+            named += 1
+            lo, hi = verdict["parameters"]["F_c"]["ci95"]
+            covered += lo <= truth["effects"]["coulomb_friction"]["F_c"] <= hi
+        print(seed, verdict["effects"], verdict["parameters"].get("F_c"))
+    assert named >= 9
+    assert covered >= 9
+
+
+def test_clean_data_accepts_nothing() -> None:
+    false_alarms = sum(bool(_diagnosed((), seed)[1].verdict["effects"]) for seed in range(100, 120))
+    assert false_alarms <= 1
+
+
+def test_two_hidden_effects_are_both_found() -> None:
+    both = sum(
+        set(_diagnosed(("coulomb_friction", "digressive_valve"), seed)[1].verdict["effects"])
+        == {"coulomb_friction", "digressive_valve"}
+        for seed in range(200, 203)
+    )
+    assert both >= 2
+
+
+def test_heldout_error_after_the_accepted_effect_is_within_ten_percent_of_the_noise_floor() -> None:
+    for seed in range(3):
+        _, d = _diagnosed(("coulomb_friction",), seed)
+        v = d.verdict
+        assert v["effects"], seed
+        assert v["error_after"] <= 1.1 * v["noise_floor"], (seed, v["error_after"], v["noise_floor"])
+        assert v["error_before"] > 1.5 * v["error_after"]  # the baseline misses the friction
+
+
+def test_the_json_layout() -> None:
+    _, d = _diagnosed(("coulomb_friction",), 0)
+    out = d.as_dict()
+    assert set(out["baseline"]) >= {"nrmse"}
+    assert set(out["verdict"]) >= {"effects", "error_before", "error_after"}
+    for c in out["candidates"]:
+        assert set(c) >= {"effect", "accepted", "params", "ci95", "heldout_nrmse", "delta_bic"}
+    accepted = [c for c in out["candidates"] if c["accepted"]]
+    assert [c["effect"] for c in accepted] == ["coulomb_friction"]
+    assert accepted[0]["delta_bic"] < 0
+
+
+@pytest.mark.parametrize("bad", ["missing.csv"])
+def test_an_unreadable_file_stops_before_any_work(bad: str) -> None:
+    from shockheat.errors import InputError
+
+    with pytest.raises(InputError, match="missing.csv"):
+        diagnose([bad])
