@@ -48,7 +48,7 @@ from ..compare.prediction import DEFAULT_VEHICLE
 from ..errors import InputError
 from ..io import Measurement, read_measurement
 from .candidates import applicable_effects
-from .fitting import ModelFit, fit_model, model_problem, noise_floor_nrmse, noise_levels
+from .fitting import ModelFit, base_records, fit_model, noise_floor_nrmse
 from .located import located_samples
 from .steps import (
     ALPHA,
@@ -150,10 +150,8 @@ def diagnose(
 
     tic = time.perf_counter()
     say(f"baseline: fitting {', '.join(free)} on the training blocks of {len(experiments)} record(s)")
-    problem = model_problem(experiments, vehicle, (), free, {})
-    noise = noise_levels(problem)
-    baseline = fit_model(problem, None)
-    channels = tuple(dict.fromkeys(s.channel for s in baseline.series))
+    records, problem = base_records(experiments, vehicle, free)
+    baseline = fit_model(problem, records.channels)
     clock["baseline_fit"] = time.perf_counter() - tic
 
     tic = time.perf_counter()
@@ -169,7 +167,7 @@ def diagnose(
             break
         tic = time.perf_counter()
         say(f"round {round_number}: screening {len(remaining)} effects by their score at off")
-        screened = screen(experiments, vehicle, channels, current, remaining, noise, round_number)
+        screened = screen(records, current, remaining, round_number)
         clock["screen"] += time.perf_counter() - tic
         tried.extend(screened)
         promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA), key=lambda c: c.score.p_value)
@@ -179,7 +177,7 @@ def diagnose(
         tic = time.perf_counter()
         for c in promising:
             say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
-            refit(c, experiments, vehicle, channels, current, noise, len(promising), located)
+            refit(c, records, current, len(promising), located)
         clock["refits"] += time.perf_counter() - tic
         accepted = [c for c in promising if c.accepted]
         if not accepted:

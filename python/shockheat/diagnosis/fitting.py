@@ -21,7 +21,16 @@ from ..compare.metrics import norm
 from ..fit import FitProblem
 from .selection import blocked_split, effective_sample_size
 
-__all__ = ["ModelFit", "Series", "fit_model", "jacobian_series", "model_problem", "noise_floor_nrmse", "noise_levels"]
+__all__ = [
+    "ModelFit",
+    "Records",
+    "Series",
+    "base_records",
+    "fit_model",
+    "jacobian_series",
+    "noise_floor_nrmse",
+    "noise_levels",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -103,21 +112,40 @@ def noise_floor_nrmse(series: Sequence[Series], which: str = "held") -> float:
     return float(np.sqrt(np.mean(np.square(values))))
 
 
-def model_problem(
-    experiments: Sequence[Experiment],
-    vehicle: Any,
-    effects: Sequence[str],
-    free: Sequence[str],
-    fixed: Mapping[str, float],
-    noise: Sequence[Mapping[str, float]] | None = None,
-) -> Any:
-    """The estimation layer's problem for ``experiments`` with ``effects``, fitting ``free`` from
-    ``fixed`` [SI]. ``noise``: per file, the noise level [channel unit] of each channel, stated to
-    the problem as a sidecar states it, so that every model of a diagnosis is weighted alike (the
-    baseline's levels, :func:`noise_levels`)."""
-    if noise is not None:
-        experiments = [replace(e, metadata=dict(e.metadata) | {"noise": dict(n)}) for e, n in zip(experiments, noise)]
-    return FitProblem(list(experiments), tuple(free), vehicle=vehicle, effects=tuple(effects), fixed=dict(fixed))
+@dataclass(frozen=True)
+class Records:
+    """The records of a diagnosis and what every model fitted to them shares, so that their
+    residuals compare sample for sample: the ``vehicle``, the ``noise`` level of each channel per
+    file [channel unit] (stated to each problem as a sidecar states it), the settling window
+    ``settle`` [s] and the compared ``channels`` (those of the base model)."""
+
+    experiments: tuple[Experiment, ...]
+    vehicle: Any
+    noise: tuple[dict[str, float], ...] | None = None
+    settle: float | None = None
+    channels: tuple[str, ...] | None = None
+
+    def problem(self, effects: Sequence[str], free: Sequence[str], fixed: Mapping[str, float]) -> FitProblem:
+        """The estimation problem of the model with ``effects``, fitting ``free`` from ``fixed`` [SI]."""
+        experiments = list(self.experiments)
+        if self.noise is not None:
+            experiments = [replace(e, metadata=dict(e.metadata) | {"noise": dict(n)})
+                           for e, n in zip(experiments, self.noise)]  # fmt: skip
+        return FitProblem(experiments, tuple(free), vehicle=self.vehicle, effects=tuple(effects), fixed=dict(fixed),
+                          settle=self.settle)  # fmt: skip
+
+
+def base_records(experiments: Sequence[Experiment], vehicle: Any, free: Sequence[str]) -> tuple[Records, FitProblem]:
+    """The shared settings from the base model's problem, and that problem: its noise levels, its
+    compared channels and the longest of its files' settling windows (for every file, so that the
+    window does not move with the damping of a later model)."""
+    problem = FitProblem(list(experiments), tuple(free), vehicle=vehicle)
+    settle = max(f.settle for f in problem.files)
+    records = Records(tuple(experiments), vehicle, None, settle, None)
+    if any(f.settle != settle for f in problem.files):
+        problem = records.problem((), free, {})
+    channels = tuple(dict.fromkeys(b.channel for b in problem.blocks))
+    return replace(records, noise=tuple(noise_levels(problem)), channels=channels), problem
 
 
 def noise_levels(problem: Any) -> list[dict[str, float]]:

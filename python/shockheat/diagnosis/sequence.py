@@ -17,13 +17,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 from matplotlib.figure import Figure
 
 from ..io import Measurement
 from ..plots import new_figure, save_figure
 from .candidates import switches
-from .fitting import ModelFit, fit_model, model_problem, noise_floor_nrmse, noise_levels
+from .fitting import ModelFit, base_records, fit_model, noise_floor_nrmse
 from .steps import SMALL_STEP, ordered
 
 __all__ = ["ModelSequence", "error_figure", "model_sequence", "sequence_figure"]
@@ -65,10 +64,8 @@ def model_sequence(
     for name in add:
         switches(name)  # an unknown or untestable effect stops here, before any work
     say(f"fitting {', '.join(free)} (base model)")
-    problem = model_problem(experiments, vehicle, (), free, {})
-    noise = noise_levels(problem)
-    fits = [fit_model(problem, None)]
-    channels = tuple(dict.fromkeys(s.channel for s in fits[0].series))
+    records, problem = base_records(experiments, vehicle, free)
+    fits = [fit_model(problem, records.channels)]
     for name in add:
         before = fits[-1]
         effects = ordered((*before.effects, name))
@@ -76,7 +73,7 @@ def model_sequence(
         start.update({s.name: s.off + SMALL_STEP * (s.default - s.off) for s in switches(name)})
         names = tuple(before.free) + tuple(s.name for s in switches(name))
         say(f"fitting with {' + '.join(effects)}")
-        fits.append(fit_model(model_problem(experiments, vehicle, effects, names, start, noise), channels))
+        fits.append(fit_model(records.problem(effects, names, start), records.channels))
     return ModelSequence(fits, list(add), noise_floor_nrmse(fits[0].series))
 
 

@@ -13,10 +13,12 @@ import numpy as np
 from scipy import stats
 
 from ..compare.comparison import Comparison
-from ..compare.experiment import Experiment
 from ..compare.metrics import FALSE_ALARM
+from ..engine import SolverError
+from ..errors import ParameterError
+from ..simulation.batch import SigmaDzConvergenceError
 from .candidates import Switch, switches
-from .fitting import ModelFit, fit_model, jacobian_series, model_problem
+from .fitting import ModelFit, Records, fit_model, jacobian_series
 from .located import characterise
 from .score import ScoreTest, orthogonal_to, score_test
 from .selection import (
@@ -36,13 +38,17 @@ SCREEN_ALPHA = 0.05
 #: Effects refitted per round, and effects added in all.
 MAX_REFITS = 3
 MAX_EFFECTS = 3
-#: Where a switch's Jacobian column vanishes at off, the fraction of the way from off to the
-#: default at which it is evaluated instead (a tenth: small against the effect's realistic size,
-#: large enough that a stiff law, e.g. a series compliance, keeps a time step the integrator can
-#: afford).
-SMALL_STEP = 0.1
+#: Where a switch's Jacobian column vanishes at off, the fractions of the way from off to the
+#: default at which it is evaluated instead: the first at which the model runs (a tenth is small
+#: against the effect's realistic size; a stiff law, e.g. a series compliance, may need a larger
+#: step before a fixed-step integrator is stable).
+STEP_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
+SMALL_STEP = STEP_FRACTIONS[0]
 #: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
 VANISHING = 1e-9
+#: How a run fails where the model does not run: the integrator gives up, the deflection's
+#: standard deviation does not settle, the output is not finite.
+RUN_FAILURES = (SolverError, SigmaDzConvergenceError, ParameterError)
 #: Effects that lag the force of the effects before them go last in a model's effect list.
 _LAST = ("damper_compliance",)
 
@@ -55,6 +61,7 @@ class Candidate:
     round: int
     score: ScoreTest
     screened_at: str
+    step_fraction: float = 0.0
     refitted: bool = False
     accepted: bool = False
     fit: ModelFit | None = None
@@ -91,15 +98,7 @@ def _split(stacked: np.ndarray, like: Sequence[np.ndarray]) -> list[np.ndarray]:
     return list(np.split(stacked, edges, axis=0))
 
 
-def screen(
-    experiments: Sequence[Experiment],
-    vehicle: Any,
-    channels: Sequence[str],
-    current: ModelFit,
-    remaining: Sequence[str],
-    noise: Sequence[Mapping[str, float]],
-    round_number: int,
-) -> list[Candidate]:
+def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_number: int) -> list[Candidate]:
     """The score test of every effect in ``remaining`` at its off values, at ``current``'s fit:
     one evaluation with every candidate's switches, one more for those whose columns vanish."""
     effects = ordered(tuple(current.effects) + tuple(remaining))
@@ -107,7 +106,8 @@ def screen(
     values = dict(current.values)
     for e in remaining:
         values.update({s.name: s.off for s in table[e]})
-    problem = model_problem(experiments, vehicle, effects, current.free, values, noise)
+    problem = records.problem(effects, current.free, values)
+    channels = records.channels
     names = [s.name for e in remaining for s in table[e]]
     wrt = list(current.free) + names
     residuals, jacobians = jacobian_series(problem, values, wrt, channels)
@@ -115,62 +115,68 @@ def screen(
     stacked = _stack(jacobians)
     base_scale = float(np.sqrt(np.mean(np.sum(stacked[:, :nb] ** 2, axis=0)))) if nb else 1.0
     columns = {e: [wrt.index(s.name) for s in table[e]] for e in remaining}
-    vanished = [e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)]
-    stepped: tuple[list[np.ndarray], np.ndarray, list[str]] | None = None
+    vanished = [
+        e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)
+    ]
+    stepped: tuple[list[np.ndarray], np.ndarray, list[str], float] | None = None
     if vanished:
         # the vanishing effects alone, at their small step: a model without the other candidates
         # and with only their columns costs less than the whole screen's
         near_effects = ordered(tuple(current.effects) + tuple(vanished))
-        near = dict(current.values)
-        for e in vanished:
-            near.update({s.name: s.off + SMALL_STEP * (s.default - s.off) for s in table[e]})
         near_wrt = list(current.free) + [s.name for e in vanished for s in table[e]]
-        near_problem = model_problem(experiments, vehicle, near_effects, current.free, near, noise)
-        r_near, j_near = jacobian_series(near_problem, near, near_wrt, channels)
-        stepped = (r_near, _stack(j_near), near_wrt)
+        for fraction in STEP_FRACTIONS:
+            near = dict(current.values)
+            for e in vanished:
+                near.update({s.name: s.off + fraction * (s.default - s.off) for s in table[e]})
+            try:
+                near_problem = records.problem(near_effects, current.free, near)
+                r_near, j_near = jacobian_series(near_problem, near, near_wrt, channels)
+            except RUN_FAILURES:  # a law too stiff for the integrator this close to off
+                continue
+            stepped = (r_near, _stack(j_near), near_wrt, fraction)
+            break
     out = []
     for e in remaining:
+        fraction = 0.0
         if e in vanished and stepped is not None:
-            r, jac, where = stepped[0], stepped[1], f"a step of {SMALL_STEP:g} of the way from off to the default"
+            r, jac, fraction = stepped[0], stepped[1], stepped[3]
+            where = f"a step of {fraction:g} of the way from off to the default"
             cols = [stepped[2].index(s.name) for s in table[e]]
         else:
             r, jac, where, cols = residuals, stacked, "off", columns[e]
         perpendicular = orthogonal_to(jac[:, :nb], jac[:, cols])
         test = score_test(r, _split(perpendicular, r), [s.direction for s in table[e]])
-        out.append(Candidate(e, round_number, test, where))
+        out.append(Candidate(e, round_number, test, where, fraction))
     return out
 
 
-def _start_switch(s: Switch, step: float, bounds: tuple[float, float]) -> float:
+def _start_switch(s: Switch, step: float, fraction: float) -> float:
     """A refit's start of switch ``s``: off plus the screen's Gauss–Newton step, inside the bounds
-    and at least a small step from off (where the Jacobian may vanish)."""
+    and at least ``fraction`` (at least :data:`SMALL_STEP`) of the way from off to the default
+    (where the Jacobian may vanish, or a stiff law need a larger step)."""
     value = s.off + step if np.isfinite(step) else s.off
-    minimum = SMALL_STEP * (s.default - s.off)
+    minimum = max(fraction, SMALL_STEP) * (s.default - s.off)
     if abs(value - s.off) < abs(minimum) or (s.direction != 0 and np.sign(value - s.off) != s.direction):
         value = s.off + minimum
-    lo, hi = bounds
-    return float(min(max(value, lo), hi))
+    return float(min(max(value, s.lower), s.upper))
 
 
 def refit(
-    candidate: Candidate,
-    experiments: Sequence[Experiment],
-    vehicle: Any,
-    channels: Sequence[str],
-    current: ModelFit,
-    noise: Sequence[Mapping[str, float]],
-    refits: int,
-    located: Sequence[np.ndarray],
+    candidate: Candidate, records: Records, current: ModelFit, refits: int, located: Sequence[np.ndarray]
 ) -> None:
     """Refit with ``candidate``'s effect added and run the acceptance tests (in place)."""
     effects = ordered(tuple(current.effects) + (candidate.effect,))
     table = switches(candidate.effect)
     start = dict(current.values)
     for k, s in enumerate(table):
-        start[s.name] = _start_switch(s, float(candidate.score.step[k]), (s.lower, s.upper))
+        start[s.name] = _start_switch(s, float(candidate.score.step[k]), candidate.step_fraction)
     free = tuple(current.free) + tuple(s.name for s in table)
-    problem = model_problem(experiments, vehicle, effects, free, start, noise)
-    fit = fit_model(problem, channels)
+    try:
+        fit = fit_model(records.problem(effects, free, start), records.channels)
+    except RUN_FAILURES as err:  # the refit went where the model does not run
+        candidate.refitted = True
+        candidate.failed = [f"refit: {err}"]
+        return
     candidate.fit, candidate.refitted = fit, True
     candidate.tests = acceptance_tests(current, fit, table, refits, located)
     candidate.failed = [name for name, passed in candidate.tests["passed"].items() if not passed]
