@@ -1,4 +1,5 @@
-"""Command line: ``shockheat simulate``, ``shockheat reproduce-paper``, ``shockheat demo`` and listings.
+"""Command line: ``shockheat simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``,
+``fit`` and listings.
 
 Every command that writes checks its output paths before any work starts
 (:mod:`shockheat.io.output`); a user's mistake ends in one line ``shockheat: error: ...`` and
@@ -344,6 +345,11 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")
     cmp.add_argument("--json", help="JSON file of every number")
     cmp.set_defaults(func=_cmd_compare)
+
+    from .fit.command import add_parser as add_fit_parser
+
+    fit = add_fit_parser(sub, SET_HELP, parameter_setting)
+    fit.formatter_class = DefaultsHelpFormatter
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)

@@ -127,6 +127,7 @@ def predict(
     *,
     parameters: Mapping[str, float] | None = None,
     sensitivities: Sequence[str] = (),
+    cutoff: float | None = None,
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
 
@@ -139,7 +140,10 @@ def predict(
     (as :attr:`Scenario.parameters`; a ``sigma_dz`` given here is used as it is, not iterated).
     ``sensitivities``: model parameter names for forward sensitivities of every channel (the
     core's: RK4's are the exact derivative of its discrete scheme, CVODES's those of the ODE; the
-    vehicle's start from the rest point's ``dx0/dp``, the dyno's from the initial state's)."""
+    vehicle's start from the rest point's ``dx0/dp``, the dyno's from the initial state's).
+    ``cutoff`` [Hz]: the Savitzky–Golay cut-off of the input's derivative (default
+    :func:`derivative_cutoff` of the model's modes; a fit holds it, so that the input does not
+    move with the parameters)."""
     if vehicle is None:
         vehicle = str(experiment.metadata.get("vehicle", DEFAULT_VEHICLE))
     scenario = Scenario(
@@ -149,7 +153,8 @@ def predict(
     car = scenario.model()
     p_car = scenario.parameter_vector(car)
     modes = quarter_car_modes(car, p_car)
-    cutoff = derivative_cutoff(modes, experiment.sample_rate)
+    if cutoff is None:
+        cutoff = derivative_cutoff(modes, experiment.sample_rate)
     wrt = tuple(sensitivities)
     unknown = [n for n in wrt if n not in car.parameter_names]
     if unknown:

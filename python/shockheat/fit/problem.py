@@ -17,6 +17,9 @@ channel over the same compared samples (:attr:`FitProblem.blocks` gives the slic
 the simulator: for RK4 they are the exact derivative of the discrete scheme (so the Jacobian is
 that of the very residual returned), for the dyno's CVODES those of the ODE.
 
+**Held per file** at the start values: the settling window and the Savitzky–Golay cut-off of the
+input's derivative (both depend on the modes; a moving one would make the residual jump).
+
 **The per-file initial state.** The files share the parameters; each vehicle file starts at the
 model's rest point ``x0(p)`` on the road where the record starts, and the sensitivities start
 from its exact ``dx0/dp`` (:mod:`shockheat.model.rest_point`), so how the start moves with the
@@ -78,7 +81,9 @@ class FileSetup:
     """What a file contributes and what is held for it.
 
     ``settle`` [s] the excluded settling window and ``keep`` the mask of the compared samples;
-    ``channels`` the compared channels; ``noise`` their levels; ``sigma_dz`` [m] the value held
+    ``channels`` the compared channels; ``noise`` their levels; ``cutoff`` [Hz] the Savitzky–Golay
+    cut-off of the input's derivative, held at its value at the start (so that the model's input
+    does not move with the parameters); ``sigma_dz`` [m] the value held
     (``None``: the model has none) and ``sigma_dz_rule`` how it was chosen; ``vehicle`` the
     parameter set the file's model comes from; ``car_parameters`` the quarter car's parameter
     names (what ``values`` may set), ``model_parameters`` those of the model the file runs (the
@@ -93,6 +98,7 @@ class FileSetup:
     keep: np.ndarray
     channels: tuple[str, ...]
     noise: dict[str, NoiseLevel]
+    cutoff: float
     sigma_dz: float | None
     sigma_dz_rule: str
 
@@ -118,7 +124,7 @@ class FileSetup:
             "source": self.source, "kind": self.experiment.kind, "settle_s": self.settle,
             "compared_samples": int(self.keep.sum()), "channels": list(self.channels),
             "noise": {c: n.as_dict() for c, n in self.noise.items()},
-            "sigma_dz_m": self.sigma_dz, "sigma_dz_rule": self.sigma_dz_rule,
+            "derivative_cutoff_hz": self.cutoff, "sigma_dz_m": self.sigma_dz, "sigma_dz_rule": self.sigma_dz_rule,
         }  # fmt: skip
 
 
@@ -247,7 +253,8 @@ class FitProblem:
         held = {**fixed, **({} if sigma is None else {"sigma_dz": sigma})}
         start = first if sigma is None or "sigma_dz" in fixed else None
         if start is None:
-            start = predict(experiment, vehicle, self.effects, first.settle, parameters=held)
+            start = predict(experiment, vehicle, self.effects, first.settle, parameters=held,
+                            cutoff=first.derivative_cutoff)  # fmt: skip
         channels = tuple(n for n in experiment.candidates if n in start.channels)
         if not channels:
             raise MeasurementFileError(
@@ -261,7 +268,7 @@ class FitProblem:
             for c in channels
         }  # fmt: skip
         return FileSetup(experiment, vehicle, tuple(model.parameter_names), tuple(first.parameters), first.settle,
-                         keep, channels, noise, sigma, rule)  # fmt: skip
+                         keep, channels, noise, first.derivative_cutoff, sigma, rule)  # fmt: skip
 
     def _sigma_dz(
         self, experiment: Experiment, vehicle: str | ParameterSet, model: QuarterCar, first: Prediction
@@ -337,7 +344,7 @@ class FitProblem:
             own = {k: v for k, v in merged.items() if k in f.car_parameters}
             sens = tuple(n for n in wrt if n in f.model_parameters)
             p = predict(f.experiment, f.vehicle, self.effects, f.settle, parameters={**own, **f.held()},
-                        sensitivities=sens)  # fmt: skip
+                        sensitivities=sens, cutoff=f.cutoff)  # fmt: skip
             predictions.append(p)
             columns = [wrt.index(n) for n in sens]
             for channel, block in self.channel_slices(i).items():

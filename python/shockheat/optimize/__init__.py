@@ -7,10 +7,11 @@
 >>> result.write_toml("design.toml")     # doctest: +SKIP
 """
 
+from ..parameters import parameter_set_toml
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .problem import DamperDesign
-from .result import DesignResult, InfeasibleDesignError, parameter_set_toml
+from .result import DesignResult, InfeasibleDesignError
 from .semi_active import SemiActiveBound, SemiActiveResult
 from .variables import STANDARD_VARIABLES, DesignVariable
 from .verify import DesignCheck, DriveCheck, verify_design

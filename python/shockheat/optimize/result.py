@@ -3,16 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-import json
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..io.output import write_text_atomic
 from ..model.elements import slope_names
-from ..parameters import ParameterSet
+from ..parameters import ParameterSet, write_parameter_set
 from ..parameters.damper_tables import PiecewiseDamperTable
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .variables import DesignVariable
@@ -98,11 +95,7 @@ class DesignResult:
 
     def write_toml(self, path: str | Path, name: str | None = None) -> Path:
         """Write :meth:`to_parameter_set` as a parameter TOML (``shockheat simulate --vehicle PATH``)."""
-        path = Path(path)
-        if path.suffix != ".toml":
-            raise InputError("a parameter set file must end in .toml", source=str(path))
-        text = parameter_set_toml(self.to_parameter_set(name))
-        return write_text_atomic(path, text)
+        return write_parameter_set(self.to_parameter_set(name), path)
 
     # ------------------------------------------------------------------ reporting
     def summary(self) -> str:
@@ -117,43 +110,3 @@ class DesignResult:
             unit = CONSTRAINT_UNITS[key]
             lines.append(f"  {key:15s} {self.initial_constraints[key]:10.5g} -> {value:10.5g} {unit}{bound}")
         return "\n".join(lines)
-
-
-def _toml_value(value: float | str | list[float]) -> str:
-    if isinstance(value, list):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)  # a JSON string is a TOML basic string
-    if not math.isfinite(value):
-        raise ValueError(f"cannot write the non-finite number {value!r} to TOML")
-    return repr(float(value))
-
-
-def parameter_set_toml(pset: ParameterSet) -> str:
-    """A parameter set in the layout of the shipped sets (``parameters/sets/*.toml``)."""
-    d = pset.degradation
-    damper: Mapping[str, float | str | list[float]]
-    if pset.piecewise_damper is not None:
-        model: Mapping[str, float | str | list[float]] = {
-            "damper": "piecewise_linear", "tyre_reference": pset.tyre_reference,
-        }  # fmt: skip
-        damper = pset.piecewise_damper.toml_entries()
-    else:
-        model = {"tyre_reference": pset.tyre_reference, "damper_shape": pset.damper_shape}
-        damper = {
-            "rebound_coefficient": pset.rebound_coefficient,
-            "velocity_unit": pset.velocity_unit,
-            "sigma_dz": pset.sigma_dz,
-            "degradation": pset.damper_degradation,
-        }
-    sections: list[tuple[str, Mapping[str, float | str | list[float]]]] = [
-        ("model", model),
-        ("damper", damper),
-        ("values", dict(pset.values)),
-        ("degradation", {"reference_km": d.reference_km, "spring": d.spring, "damper": d.damper, "tyre": d.tyre}),
-    ]
-    lines = [f"name = {_toml_value(pset.name)}", f"description = {_toml_value(pset.description)}"]
-    lines.append(f"source = {_toml_value(pset.source)}")
-    for title, entries in sections:
-        lines += ["", f"[{title}]"] + [f"{key} = {_toml_value(value)}" for key, value in entries.items()]
-    return "\n".join(lines) + "\n"
