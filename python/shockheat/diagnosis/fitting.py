@@ -9,17 +9,19 @@ and its Jacobian with respect to any parameters, for the score test.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..compare.experiment import Experiment
 from ..compare.metrics import norm
-from ..fit import FitProblem
+from ..fit import FitProblem, UnidentifiableWarning, estimate
 from .selection import blocked_split, effective_sample_size
+from .training import RowView
 
 __all__ = [
     "ModelFit",
@@ -179,18 +181,22 @@ def jacobian_series(
     return [r[s.rows] for s in series], [jac[s.rows] for s in series]
 
 
-def fit_model(problem: Any, channels: Sequence[str] | None) -> ModelFit:
-    """Fit the problem's free parameters on the training blocks of the series of ``channels``;
-    the residual over the whole record at the fitted values."""
-    from shockheat_devfit import least_squares
-
+def fit_model(problem: FitProblem, channels: Sequence[str] | None) -> ModelFit:
+    """Fit the problem's free parameters (:func:`shockheat.fit.estimate`) on the training blocks
+    of the series of ``channels``; the residual over the whole record at the fitted values. The
+    estimator's unidentifiable parameters are kept in ``extra`` (its warning is the diagnosis's
+    to report, not to raise once per candidate); their intervals are unbounded."""
     series = problem_series(problem, channels)
-    mask = np.zeros(problem.size, dtype=bool)
+    rows = np.zeros(problem.size, dtype=bool)
     for s in series:
-        mask[s.rows] = s.train
-    result = least_squares(problem, mask=mask)
+        rows[s.rows] = s.train
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UnidentifiableWarning)
+        result = estimate(cast(FitProblem, RowView(problem, rows)))
     evaluation = problem.evaluate(result.values, ())
-    values = dict(evaluation.values)
     full = evaluation.residual
-    return ModelFit(tuple(problem.effects), tuple(problem.free), values, dict(result.ci95), series,
-                    [full[s.rows] for s in series], {})  # fmt: skip
+    ci95 = {n: (ci if ci is not None else (-np.inf, np.inf)) for n, ci in result.ci95.items()}
+    extra = {"unidentifiable": list(result.unidentifiable), "status": result.status, "cost": result.cost,
+             "evaluations": list(result.evaluations), "elapsed_s": result.elapsed}  # fmt: skip
+    return ModelFit(tuple(problem.effects), tuple(problem.free), dict(evaluation.values), ci95, series,
+                    [full[s.rows] for s in series], extra)  # fmt: skip
