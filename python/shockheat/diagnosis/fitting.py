@@ -19,7 +19,8 @@ from numpy.typing import NDArray
 
 from ..compare.experiment import Experiment
 from ..compare.metrics import norm
-from ..fit import FitProblem, UnidentifiableWarning, estimate
+from ..fit import FitProblem, FitResult, UnidentifiableWarning, estimate
+from ..fit.covariance import Z95
 from .selection import blocked_split, effective_sample_size
 from .training import RowView
 
@@ -185,7 +186,9 @@ def fit_model(problem: FitProblem, channels: Sequence[str] | None) -> ModelFit:
     """Fit the problem's free parameters (:func:`shockheat.fit.estimate`) on the training blocks
     of the series of ``channels``; the residual over the whole record at the fitted values. The
     estimator's unidentifiable parameters are kept in ``extra`` (its warning is the diagnosis's
-    to report, not to raise once per candidate); their intervals are unbounded."""
+    to report, not to raise once per candidate); their intervals are the marginal ones of the
+    estimator's covariance (a parameter strongly correlated with another is poorly determined,
+    and its marginal interval is wide accordingly), unbounded where that is not finite."""
     series = problem_series(problem, channels)
     rows = np.zeros(problem.size, dtype=bool)
     for s in series:
@@ -195,8 +198,19 @@ def fit_model(problem: FitProblem, channels: Sequence[str] | None) -> ModelFit:
         result = estimate(cast(FitProblem, RowView(problem, rows)))
     evaluation = problem.evaluate(result.values, ())
     full = evaluation.residual
-    ci95 = {n: (ci if ci is not None else (-np.inf, np.inf)) for n, ci in result.ci95.items()}
+    ci95 = {n: ci if ci is not None else _marginal(result, n) for n, ci in result.ci95.items()}
     extra = {"unidentifiable": list(result.unidentifiable), "status": result.status, "cost": result.cost,
              "evaluations": list(result.evaluations), "elapsed_s": result.elapsed}  # fmt: skip
     return ModelFit(tuple(problem.effects), tuple(problem.free), dict(evaluation.values), ci95, series,
                     [full[s.rows] for s in series], extra)  # fmt: skip
+
+
+def _marginal(result: FitResult, name: str) -> tuple[float, float]:
+    """``value ± 1.96 sd`` [SI] from the estimator's covariance, unbounded where it is not finite."""
+    index = list(result.problem.free).index(name)
+    variance = float(result.confidence.covariance[index, index])
+    value = result.values[name]
+    if not (np.isfinite(variance) and variance >= 0.0):
+        return (-np.inf, np.inf)
+    half = Z95 * np.sqrt(variance)
+    return (value - half, value + half)
