@@ -111,3 +111,35 @@ def run_synth(args: argparse.Namespace) -> int:
     )  # fmt: skip
     print(f"wrote {path} (hidden: {', '.join(args.effect) or 'no effect'})")
     return 0
+
+
+def run_sequence(args: argparse.Namespace, free: list[str]) -> int:
+    """``shockheat fit --add EFFECT [--add EFFECT]``: base -> + effect -> ..., the error table, and
+    with ``--out`` the figure ``error_sequence.png`` and ``sequence.json``; ``--json`` the JSON."""
+    import json
+    import sys
+    from pathlib import Path
+
+    from ..errors import InputError
+    from ..io.output import write_text_atomic
+    from .outputs import plain
+    from .sequence import model_sequence, sequence_figure
+
+    if args.effect:
+        raise InputError("--add refits from the base model; give the effects as --add, not --effect", key="--effect")
+    sequence = model_sequence(args.data, args.add, free, vehicle=args.vehicle, kind=args.kind,
+                              progress=lambda message: print(f"fit: {message}", file=sys.stderr, flush=True))  # fmt: skip
+    print(f"{'model':<40} {'train NRMSE':>12} {'held-out NRMSE':>15}")
+    labels = ["base"] + [f"+ {name}" for name in sequence.added]
+    for label, fit in zip(labels, sequence.fits):
+        print(f"{label:<40} {fit.combined_nrmse('train'):>12.4g} {fit.combined_nrmse('held'):>15.4g}")
+    print(f"{'noise floor':<40} {'':>12} {sequence.noise_floor:>15.4g}")
+    text = json.dumps(plain(sequence.as_dict()), indent=1, allow_nan=False) + "\n"
+    if args.out:
+        sequence_figure(sequence, Path(args.out) / "error_sequence.png")
+        write_text_atomic(Path(args.out) / "sequence.json", text)
+        print(f"wrote error_sequence.png and sequence.json to {args.out}")
+    if args.json:
+        write_text_atomic(args.json, text)
+        print(f"wrote {args.json}")
+    return 0
