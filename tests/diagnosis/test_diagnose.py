@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
 import pytest
 from shockheat.diagnosis import diagnose
 from shockheat.diagnosis.diagnose import Diagnosis
@@ -53,12 +54,23 @@ def test_two_hidden_effects_are_both_found() -> None:
     assert both >= 2
 
 
+def _true_floor(truth: dict, d: Diagnosis) -> float:
+    """The held-out NRMSE of a perfect model, from the noise the record was made with (its
+    truth): each series' noise deviation over its held-out spread, combined as diagnose combines."""
+    values = []
+    for s in d.baseline.series:
+        y = s.measured[s.held]
+        values.append(truth["noise"][s.channel] * np.sqrt(y.size) / np.linalg.norm(y - y.mean()))
+    return float(np.sqrt(np.mean(np.square(values))))
+
+
 def test_heldout_error_after_the_accepted_effect_is_within_ten_percent_of_the_noise_floor() -> None:
     for seed in range(3):
-        _, d = _diagnosed(("coulomb_friction",), seed)
+        truth, d = _diagnosed(("coulomb_friction",), seed)
         v = d.verdict
+        floor = _true_floor(truth, d)
         assert v["effects"], seed
-        assert v["error_after"] <= 1.1 * v["noise_floor"], (seed, v["error_after"], v["noise_floor"])
+        assert v["error_after"] <= 1.1 * floor, (seed, v["error_after"], floor)
         assert v["error_before"] > 1.5 * v["error_after"]  # the baseline misses the friction
 
 

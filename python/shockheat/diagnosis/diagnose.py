@@ -48,7 +48,7 @@ from ..compare.prediction import DEFAULT_VEHICLE
 from ..errors import InputError
 from ..io import Measurement, read_measurement
 from .candidates import applicable_effects
-from .fitting import ModelFit, base_records, fit_model, noise_floor_nrmse
+from .fitting import ModelFit, base_fit, noise_floor_nrmse
 from .located import located_samples
 from .steps import (
     ALPHA,
@@ -150,8 +150,7 @@ def diagnose(
 
     tic = time.perf_counter()
     say(f"baseline: fitting {', '.join(free)} on the training blocks of {len(experiments)} record(s)")
-    records, problem = base_records(experiments, vehicle, free)
-    baseline = fit_model(problem, records.channels)
+    records, baseline = base_fit(experiments, vehicle, free)
     clock["baseline_fit"] = time.perf_counter() - tic
 
     tic = time.perf_counter()
@@ -192,7 +191,7 @@ def diagnose(
         current = best.fit
         sequence.append(current)
 
-    floor = noise_floor_nrmse(baseline.series)
+    floor = noise_floor_nrmse(current)
     result = verdict(baseline, current, tried, comparisons, floor)
     say(f"verdict: {result['finding']}")
     return Diagnosis(kind, [e.source for e in experiments], baseline, sequence, tried, comparisons, result,

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..compare.experiment import Experiment
-from ..compare.metrics import norm
+from ..compare.metrics import high_frequency_floor, norm
 from ..fit import FitProblem, FitResult, UnidentifiableWarning, estimate
 from ..fit.covariance import Z95
 from .selection import blocked_split, effective_sample_size
@@ -28,7 +28,7 @@ __all__ = [
     "ModelFit",
     "Records",
     "Series",
-    "base_records",
+    "base_fit",
     "fit_model",
     "jacobian_series",
     "noise_floor_nrmse",
@@ -106,12 +106,26 @@ def _nrmse(series: Sequence[Series], residuals: Sequence[FloatArray], which: str
     return out
 
 
-def noise_floor_nrmse(series: Sequence[Series], which: str = "held") -> float:
-    """The combined NRMSE [-] of a perfect model: each series' noise level over its spread."""
+def residual_floor(fit: ModelFit) -> list[float]:
+    """Per series of ``fit``, the noise level [channel unit] of its residual's high-frequency floor
+    (:func:`~shockheat.compare.metrics.high_frequency_floor`; the series' weight where the floor
+    is empty). Taken from a model that explains the record, it is the sensor's noise; from one
+    that does not, it also holds the model error above the wheel hop, and is an upper bound."""
+    out = []
+    for s, r in zip(fit.series, fit.residuals):
+        rate = 1.0 / float(np.median(np.diff(s.t)))
+        floor = high_frequency_floor(r * s.sigma, rate)
+        out.append(floor if floor > 0 else s.sigma)
+    return out
+
+
+def noise_floor_nrmse(fit: ModelFit, which: str = "held") -> float:
+    """The combined NRMSE [-] of a model whose residual is the noise alone: each series' residual
+    floor (:func:`residual_floor`) over its spread, combined as :meth:`ModelFit.combined_nrmse`."""
     values = []
-    for s in series:
+    for s, sigma in zip(fit.series, residual_floor(fit)):
         y = s.measured[s.held if which == "held" else s.train]
-        values.append(s.sigma * np.sqrt(y.size) / max(norm(y - y.mean()), 1e-300))
+        values.append(sigma * np.sqrt(y.size) / max(norm(y - y.mean()), 1e-300))
     return float(np.sqrt(np.mean(np.square(values))))
 
 
@@ -138,17 +152,19 @@ class Records:
                           settle=self.settle)  # fmt: skip
 
 
-def base_records(experiments: Sequence[Experiment], vehicle: Any, free: Sequence[str]) -> tuple[Records, FitProblem]:
-    """The shared settings from the base model's problem, and that problem: its noise levels, its
-    compared channels and the longest of its files' settling windows (for every file, so that the
-    window does not move with the damping of a later model)."""
+def base_fit(experiments: Sequence[Experiment], vehicle: Any, free: Sequence[str]) -> tuple[Records, ModelFit]:
+    """The base model fitted, and the settings every later model shares: the noise levels the
+    estimation layer found for it (the sidecar's, else the high-frequency floor at the start
+    values), its compared channels, and the longest of the files' default settling windows, for
+    every file (so that the window does not move with the damping of a later model)."""
     problem = FitProblem(list(experiments), tuple(free), vehicle=vehicle)
     settle = max(f.settle for f in problem.files)
     records = Records(tuple(experiments), vehicle, None, settle, None)
     if any(f.settle != settle for f in problem.files):
         problem = records.problem((), free, {})
     channels = tuple(dict.fromkeys(b.channel for b in problem.blocks))
-    return replace(records, noise=tuple(noise_levels(problem)), channels=channels), problem
+    records = replace(records, noise=tuple(noise_levels(problem)), channels=channels)
+    return records, fit_model(problem, channels)
 
 
 def noise_levels(problem: Any) -> list[dict[str, float]]:

@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 from ..io import Measurement
 from ..plots import new_figure, save_figure
 from .candidates import switches
-from .fitting import ModelFit, base_records, fit_model, noise_floor_nrmse
+from .fitting import ModelFit, base_fit, fit_model, noise_floor_nrmse
 from .steps import SMALL_STEP, ordered
 
 __all__ = ["ModelSequence", "error_figure", "model_sequence", "sequence_figure"]
@@ -64,8 +64,8 @@ def model_sequence(
     for name in add:
         switches(name)  # an unknown or untestable effect stops here, before any work
     say(f"fitting {', '.join(free)} (base model)")
-    records, problem = base_records(experiments, vehicle, free)
-    fits = [fit_model(problem, records.channels)]
+    records, base = base_fit(experiments, vehicle, free)
+    fits = [base]
     for name in add:
         before = fits[-1]
         effects = ordered((*before.effects, name))
@@ -74,7 +74,7 @@ def model_sequence(
         names = tuple(before.free) + tuple(s.name for s in switches(name))
         say(f"fitting with {' + '.join(effects)}")
         fits.append(fit_model(records.problem(effects, names, start), records.channels))
-    return ModelSequence(fits, list(add), noise_floor_nrmse(fits[0].series))
+    return ModelSequence(fits, list(add), noise_floor_nrmse(fits[-1]))
 
 
 def error_figure(sequence: ModelSequence) -> Figure:

@@ -18,7 +18,7 @@ from ..engine import SolverError
 from ..errors import ParameterError
 from ..simulation.batch import SigmaDzConvergenceError
 from .candidates import Switch, switches
-from .fitting import ModelFit, Records, fit_model, jacobian_series
+from .fitting import ModelFit, Records, fit_model, jacobian_series, residual_floor
 from .located import characterise
 from .score import ScoreTest, orthogonal_to, score_test
 from .selection import (
@@ -220,9 +220,11 @@ def _aligned(fit: ModelFit, located: Sequence[np.ndarray]) -> bool:
 
 
 def excess_over_noise(fit: ModelFit) -> tuple[float, float]:
-    """One-sided test that the held-out weighted mean square exceeds 1 (the noise's): under the
-    noise alone r² has mean 1 and variance 2; ``z = (mean r² - 1) / sqrt(2 / n_eff)``. (z, p)."""
-    held = fit.held_residuals()
+    """One-sided test that the held-out residual exceeds the noise: each series divided by its
+    residual floor (:func:`~shockheat.diagnosis.fitting.residual_floor`, the noise above the
+    wheel hop), whose square has mean 1 and variance 2 under the noise alone;
+    ``z = (mean r² - 1) / sqrt(2 / n_eff)``. Returns ``(z, p)``."""
+    held = [r[s.held] * s.sigma / floor for r, s, floor in zip(fit.residuals, fit.series, residual_floor(fit))]
     flat = np.concatenate(held)
     n_eff = effective_sample_size(held)
     z = float((np.mean(flat**2) - 1.0) / np.sqrt(2.0 / max(n_eff, 1.0)))
