@@ -2,6 +2,7 @@
 #   make demo   installs what is missing, then runs the main job (the paper reproduction study)
 #   make study  regenerates the committed outputs in studies/paper_reproduction/
 #   make design-study  regenerates the committed outputs in studies/damper_design/
+#   make hidden-effect-study  regenerates the committed outputs in studies/hidden_effect/
 #   make test   installs what is missing, then runs the whole test suite
 #   make fuzz   the parser fuzz tests (tests/fuzz) with a large hypothesis budget
 #   make mutate the planted-slip check and mutation testing of the physics layer (tests/mutation)
@@ -13,7 +14,7 @@ OUT    ?= out
 SOURCES := $(shell git ls-files cpp python CMakeLists.txt pyproject.toml 2>/dev/null)
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo study design-study test fuzz mutate system-deps install bench lint clean
+.PHONY: demo study design-study hidden-effect-study test fuzz mutate system-deps install bench lint clean
 
 # The main job: the paper reproduction study (figures, tables, REPORT.md) into $(OUT)/paper_reproduction.
 demo: install
@@ -26,6 +27,10 @@ study: install
 # Regenerate the committed outputs of studies/damper_design/ (Pareto fronts, curves, semi-active bound, REPORT.md).
 design-study: install
 	$(PY) studies/damper_design/run.py
+
+# Regenerate the committed outputs of studies/hidden_effect/ (confusion matrices, error figures, REPORT.md).
+hidden-effect-study: install
+	nice -n 10 $(PY) studies/hidden_effect/run.py
 
 test: install
 	$(PY) -m pytest -q
@@ -48,6 +53,7 @@ mutate: install
 bench: install
 	$(PY) benchmarks/bench_core.py
 	$(PY) benchmarks/bench_user.py
+	$(PY) benchmarks/bench_diagnose.py
 
 # SUNDIALS (CVODES) and Eigen headers, from Debian, only when they are missing (the packages
 # are heavy: MPI and PETSc come along).
