@@ -16,8 +16,8 @@ from shockheat.diagnosis import diagnose
 from shockheat.diagnosis.diagnose import Diagnosis
 from shockheat.diagnosis.synth import synthesize
 
-#: Short dyno records: 5 s at 400 Hz (eight sines of 0.5-16 Hz).
-DURATION, RATE = 5.0, 400.0
+#: Short dyno records: 4 s at 250 Hz (eight sines of 0.5-16 Hz, two periods of the slowest).
+DURATION, RATE = 4.0, 250.0
 
 
 @functools.cache

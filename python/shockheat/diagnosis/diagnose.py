@@ -16,7 +16,7 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    law switched by an if-else, a gap not reached) is tested at a small step from off,
    :data:`SMALL_STEP` of the way to its default, in one more simulation. The screen is a cheap
    filter: candidates with a score p-value under :data:`SCREEN_ALPHA` are refitted, the
-   :data:`MAX_REFITS` largest first.
+   :data:`MAX_REFITS` most significant first.
 3. **refits and acceptance**: each promising effect is added and refitted (its switches free,
    started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
@@ -169,7 +169,8 @@ def diagnose(
         screened = screen(records, current, remaining, round_number)
         clock["screen"] += time.perf_counter() - tic
         tried.extend(screened)
-        promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA), key=lambda c: c.score.p_value)
+        promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA),
+                           key=lambda c: (c.score.p_value, -c.score.statistic / c.score.degrees))  # fmt: skip
         promising = promising[:MAX_REFITS]
         if not promising:
             break

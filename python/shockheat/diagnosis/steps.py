@@ -36,7 +36,7 @@ ALPHA = FALSE_ALARM
 #: Score p-value under which a screened effect is refitted (a loose filter: acceptance decides).
 SCREEN_ALPHA = 0.05
 #: Effects refitted per round, and effects added in all.
-MAX_REFITS = 3
+MAX_REFITS = 2
 MAX_EFFECTS = 3
 #: Where a switch's Jacobian column vanishes at off, the fractions of the way from off to the
 #: default at which it is evaluated instead: the first at which the model runs (a tenth is small
