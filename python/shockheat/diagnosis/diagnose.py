@@ -155,7 +155,8 @@ def diagnose(
 
     tic = time.perf_counter()
     say("baseline: locating the failure (compare's windows, bands, state bins, auxiliary channels)")
-    comparisons = [compare(m, vehicle, (), kind=kind, parameters=free_values(baseline)) for m in measurements]
+    comparisons = [compare(m, vehicle, (), kind=kind, settle=records.settle, parameters=free_values(baseline))
+                   for m in measurements]  # fmt: skip
     located = _located(comparisons, baseline)
     clock["locate"] = time.perf_counter() - tic
 
@@ -202,12 +203,12 @@ def diagnose(
 def _located(comparisons: Sequence[Comparison], fit: ModelFit) -> list[np.ndarray]:
     """Per series of ``fit``, the samples of the located failure (none for a channel the
     comparison lacks or whose samples do not line up)."""
-    masks = {}
+    masks: dict[tuple[str, str], np.ndarray] = {}
     for c in comparisons:
         for channel, mask in located_samples(c).items():
             masks[(c.experiment.source, channel)] = mask
     out = []
     for s in fit.series:
-        mask = masks.get((s.source, s.channel))
-        out.append(mask if mask is not None and mask.size == s.measured.size else np.zeros(s.measured.size, bool))
+        found = masks.get((s.source, s.channel))
+        out.append(found if found is not None and found.size == s.measured.size else np.zeros(s.measured.size, bool))
     return out
