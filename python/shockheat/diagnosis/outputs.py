@@ -64,7 +64,14 @@ def summary(diagnosis: Diagnosis) -> str:
         d = c.as_dict()
         bic = f"{d['delta_bic']:.4g}" if d["delta_bic"] is not None else "-"
         held = f"{d['heldout_nrmse']:.4g}" if d["heldout_nrmse"] is not None else "-"
-        outcome = "accepted" if c.accepted else ("failed: " + ", ".join(c.failed) if c.refitted else "not promising")
+        if c.accepted:
+            outcome = "accepted"
+        elif c.refitted:
+            outcome = "failed: " + ", ".join(c.failed)
+        elif c.score.p_value < SCREEN_ALPHA:
+            outcome = "passed the screen, not among the most significant refitted"
+        else:
+            outcome = "not promising"
         lines.append(f"{c.round:>5}  {c.effect:<20} {c.score.p_value:>9.2g}  {'yes' if c.refitted else 'no':>5}  "
                      f"{bic:>10}  {held:>9}  {outcome}")  # fmt: skip
     return "\n".join(lines) + "\n"
