@@ -13,7 +13,7 @@ OUT    ?= out
 SOURCES := $(shell git ls-files cpp python CMakeLists.txt pyproject.toml 2>/dev/null)
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo study design-study test fuzz mutate system-deps install bench lint clean
+.PHONY: demo study design-study test fuzz mutate system-deps browser-deps install bench lint clean
 
 # The main job: the paper reproduction study (figures, tables, REPORT.md) into $(OUT)/paper_reproduction.
 demo: install
@@ -27,7 +27,7 @@ study: install
 design-study: install
 	$(PY) studies/damper_design/run.py
 
-test: install
+test: install browser-deps
 	$(PY) -m pytest -q
 
 # The parser fuzz tests with the "fuzz" hypothesis profile (tests/fuzz/conftest.py); make test runs
@@ -56,6 +56,15 @@ system-deps:
 	  echo "Installing libsundials-dev and libeigen3-dev with apt-get"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends \
 	    libsundials-dev libeigen3-dev g++ make; fi
+
+# Headless Chromium for the browser test of the HTML reports (tests/report), from Debian, only
+# when no Chromium is on the PATH (about 40 s on this machine; no recommends, no fonts beyond its own).
+BROWSERS := chromium-headless-shell chromium chromium-browser
+browser-deps:
+	@for browser in $(BROWSERS); do command -v $$browser >/dev/null && exit 0; done; \
+	  echo "Installing chromium-headless-shell with apt-get (for the browser test of tests/report)"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends \
+	    chromium-headless-shell
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)

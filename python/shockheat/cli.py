@@ -180,27 +180,42 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from .compare import compare, summary_table, write_json
+    from .compare import compare, summary_table, write_html_report, write_json
     from .io import check_output_directory, check_output_file, write_text_atomic
 
     if args.out:
         check_output_directory(args.out, "--out")
     if args.json:
         check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")
+    if args.report:
+        check_output_file(args.report, "--report", suffixes=(".html", ".htm"), what="HTML report")
     comparison = compare(args.data, vehicle=args.vehicle, effects=tuple(args.effect), kind=args.kind,
                          settle=args.settle, nonuniform="resample" if args.resample else "error")  # fmt: skip
     table = summary_table(comparison)
     print(table, end="")
-    if args.out:
-        from .compare.figures import write_figures
+    images = None
+    if args.out or args.report:
+        from .compare.figures import render_figures, write_figures
 
-        written = write_figures(comparison, args.out)
+        images = render_figures(comparison)  # drawn once for the folder and the report
+    if args.out:
+        written = write_figures(comparison, args.out, images)
         write_text_atomic(Path(args.out) / "summary.txt", table)
         print(f"wrote {len(written)} figures and summary.txt to {args.out}")
     if args.json:
         write_json(comparison, args.json)
         print(f"wrote {args.json}")
+    if args.report:
+        write_html_report(comparison, args.report, images, option="--report", command=_command_line(args))
+        print(f"wrote {args.report}")
     return 0
+
+
+def _command_line(args: argparse.Namespace) -> str:
+    """The command line that ran, as a shell would take it (for a report's provenance)."""
+    import shlex
+
+    return shlex.join(["shockheat", *getattr(args, "argv", [])])
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -343,6 +358,8 @@ def build_parser() -> argparse.ArgumentParser:
                      "(cubic spline) instead of refusing it")  # fmt: skip
     cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")
     cmp.add_argument("--json", help="JSON file of every number")
+    cmp.add_argument("--report", help="self-contained HTML report (.html): the verdict in plain words, the "
+                     "tables and every figure, one file")  # fmt: skip
     cmp.set_defaults(func=_cmd_compare)
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
@@ -358,6 +375,7 @@ def _defaults(parser: argparse.ArgumentParser) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, 2 for a user's error, 130 after Ctrl-C)."""
     args = build_parser().parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     return report_user_errors(lambda: args.func(args))
 
 

@@ -55,6 +55,10 @@ class Comparison:
         """Measured minus modelled channel ``name`` [SI] over the compared samples."""
         return self.measured(name) - self.modelled(name)
 
+    def unit(self, name: str) -> str:
+        """The SI unit of channel ``name`` (the file's, else the model's; ``"-"`` when neither knows it)."""
+        return self.experiment.units.get(name) or self.prediction.units.get(name, "-")
+
     @property
     def t(self) -> FloatArray:
         """Times [s] of the compared samples."""

@@ -2,25 +2,35 @@
 
 Figures are :class:`matplotlib.figure.Figure` objects on their own Agg canvas
 (:func:`shockheat.plots.new_figure`): the user's pyplot backend is never touched.
+:func:`render_figures` draws each view once as PNG bytes (for the folder of ``--out`` and the
+HTML report alike); :func:`write_figures` writes them as files.
 """
 
 from __future__ import annotations
 
+import io
 import os
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..plots import new_figure, save_figure
+from ..io.output import atomic_files
+from ..plots import new_figure
 from .comparison import Comparison
 
-__all__ = ["write_figures"]
+__all__ = ["render_figures", "write_figures"]
+
+#: Resolution of the figures [dots per inch].
+DPI = 100
 
 
-def _save(figure: Figure, path: Path) -> Path:
+def _png(figure: Figure) -> bytes:
     figure.tight_layout()
-    return save_figure(figure, path, dpi=100)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, dpi=DPI, format="png")
+    return buffer.getvalue()
 
 
 #: Most points a line or scatter of a figure draws (longer records are decimated for drawing only).
@@ -31,10 +41,6 @@ def _every(n: int) -> slice:
     return slice(None, None, max(1, n // MAX_POINTS))
 
 
-def _unit(c: Comparison, name: str) -> str:
-    return c.experiment.units.get(name) or c.prediction.units.get(name, "-")
-
-
 def _overlay(c: Comparison) -> Figure:
     names = c.compared
     fig = new_figure(10, 2.2 * len(names))
@@ -43,7 +49,7 @@ def _overlay(c: Comparison) -> Figure:
         k = _every(c.t.size)
         ax.plot(c.t[k], c.measured(name)[k], lw=0.6, label="measured")
         ax.plot(c.t[k], c.modelled(name)[k], lw=0.6, label="modelled")
-        ax.set_ylabel(f"{name} [{_unit(c, name)}]")
+        ax.set_ylabel(f"{name} [{c.unit(name)}]")
         ax.set_xlabel("t [s]")
         ax.legend(loc="upper right", fontsize=7)
     return fig
@@ -61,7 +67,7 @@ def _windows(c: Comparison) -> Figure:
         if flagged:
             ax.plot(*zip(*flagged), "rv", label="flagged")
         ax.set_xlabel("t [s]")
-        ax.set_ylabel(f"RMS {name} error [{_unit(c, name)}]")
+        ax.set_ylabel(f"RMS {name} error [{c.unit(name)}]")
         ax.legend(loc="upper right", fontsize=7)
     return fig
 
@@ -81,7 +87,7 @@ def _bands(c: Comparison) -> Figure:
                        color="red" if v["flagged"] else "grey")  # fmt: skip
             ax.text(max(v["f_low"], f[1]), ax.get_ylim()[1], band, fontsize=6, va="top")
         ax.set_xlabel("f [Hz]")
-        ax.set_ylabel(f"PSD {name} [({_unit(c, name)})²/Hz]")
+        ax.set_ylabel(f"PSD {name} [({c.unit(name)})²/Hz]")
         ax.legend(loc="lower left", fontsize=7)
     return fig
 
@@ -117,7 +123,7 @@ def _auxiliary(c: Comparison) -> Figure:
     for k, n in enumerate(names):
         ax.text(k, c.auxiliary[n]["dependence"], f"p={c.auxiliary[n]['p_value']:.2g}", ha="center", fontsize=7,
                 color="red" if c.auxiliary[n]["significant"] else "black")  # fmt: skip
-    ax.set_xticks(x, [f"{n} [{_unit(c, n)}]" for n in names])
+    ax.set_xticks(x, [f"{n} [{c.unit(n)}]" for n in names])
     ax.set_ylabel("correlation with residual [-]")
     ax.legend(fontsize=7)
     return fig
@@ -137,16 +143,16 @@ def _state_map(c: Comparison, name: str) -> Figure:
             ax.errorbar(centres, mean, yerr=se, fmt="o", ms=3)
             ax.plot(centres[significant], mean[significant], "rs", label="significant")
             ax.axhline(0.0, color="k", lw=0.6)
-            ax.set_xlabel(f"{m['axes'][0]} [{_unit(c, m['axes'][0])}]")
-            ax.set_ylabel(f"mean {name} residual [{_unit(c, name)}]")
+            ax.set_xlabel(f"{m['axes'][0]} [{c.unit(m['axes'][0])}]")
+            ax.set_ylabel(f"mean {name} residual [{c.unit(name)}]")
         else:
             e1 = np.asarray(m["edges"][1])
             mesh = ax.pcolormesh(e0, e1, mean.T, cmap="coolwarm", shading="flat")
-            fig.colorbar(mesh, ax=ax, label=f"mean {name} residual [{_unit(c, name)}]")
+            fig.colorbar(mesh, ax=ax, label=f"mean {name} residual [{c.unit(name)}]")
             rows, cols = np.nonzero(significant)
             ax.plot((e0[rows] + e0[rows + 1]) / 2, (e1[cols] + e1[cols + 1]) / 2, "kx", label="significant")
-            ax.set_xlabel(f"{m['axes'][0]} [{_unit(c, m['axes'][0])}]")
-            ax.set_ylabel(f"{m['axes'][1]} [{_unit(c, m['axes'][1])}]")
+            ax.set_xlabel(f"{m['axes'][0]} [{c.unit(m['axes'][0])}]")
+            ax.set_ylabel(f"{m['axes'][1]} [{c.unit(m['axes'][1])}]")
         ax.set_title(key, fontsize=8)
     return fig
 
@@ -161,15 +167,16 @@ def _loops(c: Comparison) -> Figure | None:
         k = _every(x_meas.size)
         ax.plot(x_meas[k], c.measured("F_sh")[k], ".", ms=1, label="measured")
         ax.plot(c.prediction.channels[axis][c.prediction.keep][k], c.modelled("F_sh")[k], ".", ms=1, label="modelled")
-        ax.set_xlabel(f"{axis} [{_unit(c, axis)}]")
+        ax.set_xlabel(f"{axis} [{c.unit(axis)}]")
         ax.set_ylabel("F_sh [N]")
         ax.legend(fontsize=7, markerscale=6)
     return fig
 
 
-def write_figures(comparison: Comparison, directory: str | os.PathLike[str]) -> list[Path]:
-    """Write every view as a PNG into ``directory``; returns the paths written."""
-    out = Path(directory)
+def render_figures(comparison: Comparison) -> dict[str, bytes]:
+    """Every view as PNG bytes, by file name (``overlay.png``, ``windows.png``, ``bands.png``,
+    ``whiteness.png``, ``loops.png`` when F_sh is compared, ``auxiliary.png`` when the file has
+    auxiliary channels, ``state_bins_NAME.png`` per compared channel)."""
     views: dict[str, Figure | None] = {
         "overlay.png": _overlay(comparison), "windows.png": _windows(comparison), "bands.png": _bands(comparison),
         "whiteness.png": _whiteness(comparison), "loops.png": _loops(comparison),
@@ -177,4 +184,17 @@ def write_figures(comparison: Comparison, directory: str | os.PathLike[str]) -> 
     }  # fmt: skip
     for name in comparison.compared:
         views[f"state_bins_{name}.png"] = _state_map(comparison, name)
-    return [_save(fig, out / file) for file, fig in views.items() if fig is not None]
+    return {file: _png(figure) for file, figure in views.items() if figure is not None}
+
+
+def write_figures(
+    comparison: Comparison, directory: str | os.PathLike[str], images: Mapping[str, bytes] | None = None
+) -> list[Path]:
+    """Write every view as a PNG into ``directory`` (all together, atomically); returns the paths.
+    ``images``: the views already drawn by :func:`render_figures` (drawn here when not given)."""
+    images = render_figures(comparison) if images is None else images
+    paths = [Path(directory) / file for file in images]
+    with atomic_files(*paths) as temporaries:
+        for temporary, data in zip(temporaries, images.values()):
+            temporary.write_bytes(data)
+    return paths
