@@ -158,7 +158,7 @@ def summary_sentences(comparison: Comparison) -> tuple[str, list[str]]:
     depart = [v.name for v in verdicts if not v.agrees]
     span = float(c.t[-1] - c.t[0]) if c.t.size > 1 else 0.0
     lead = (
-        f"The model ({c.prediction.model_description}) was compared with {e.source} ({e.kind.replace('_', ' ')} "
+        f"The model was compared with {e.source} ({e.kind.replace('_', ' ')} "
         f"test, {span:.4g} s at {e.sample_rate:.4g} Hz after a settling window of {c.prediction.settle:.3g} s) on "
         f"{len(verdicts)} channel{'s' if len(verdicts) > 1 else ''}. "
     )

@@ -33,7 +33,8 @@ h2 { font-size: 1.25rem; border-bottom: 1px solid #ccc; padding-bottom: 0.2rem; 
 h3 { font-size: 1.05rem; }
 .summary { background: #f3f6fa; border-left: 4px solid #2b5d8a; padding: 0.4rem 1rem; }
 nav ol { columns: 2; padding-left: 1.2rem; }
-table { border-collapse: collapse; margin: 1rem 0; font-size: 0.9rem; }
+.table { overflow-x: auto; margin: 1rem 0; }
+table { border-collapse: collapse; font-size: 0.9rem; }
 caption { caption-side: top; text-align: left; font-weight: 600; padding-bottom: 0.3rem; }
 th, td { border: 1px solid #bbb; padding: 0.2rem 0.5rem; vertical-align: top; }
 thead th { background: #e8e8e8; text-align: left; }
@@ -49,6 +50,8 @@ figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: 0.9rem; color: #333; }
 @media print {
   body { max-width: none; padding: 0; font-size: 10pt; }
+  .table { overflow: visible; }
+  table { font-size: 8pt; }
   nav { display: none; }
   figure, table, tr, dl { break-inside: avoid; }
   h2, h3 { break-after: avoid; }
@@ -88,8 +91,8 @@ def _table(table: Table) -> str:
         css = ' class="highlight"' if index in table.highlight else ""
         body.append(f"<tr{css}>{''.join(cells)}</tr>")
     return (
-        f"<table><caption>{_text(table.caption)}{_text(note)}</caption>"
-        f"<thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+        f'<div class="table"><table><caption>{_text(table.caption)}{_text(note)}</caption>'
+        f"<thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table></div>"
     )
 
 
