@@ -32,7 +32,7 @@ h1 { font-size: 1.6rem; margin-bottom: 0.3rem; }
 h2 { font-size: 1.25rem; border-bottom: 1px solid #ccc; padding-bottom: 0.2rem; margin-top: 2rem; }
 h3 { font-size: 1.05rem; }
 .summary { background: #f3f6fa; border-left: 4px solid #2b5d8a; padding: 0.4rem 1rem; }
-nav ol { columns: 2; padding-left: 1.2rem; }
+nav ol { padding-left: 1.2rem; }
 .table { overflow-x: auto; margin: 1rem 0; }
 table { border-collapse: collapse; font-size: 0.9rem; }
 caption { caption-side: top; text-align: left; font-weight: 600; padding-bottom: 0.3rem; }

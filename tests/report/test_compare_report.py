@@ -1,0 +1,86 @@
+"""``shockheat compare ... --report OUT.html``: the comparison's verdict in plain words, its tables
+and every figure of ``--out``, in one file; the path checked before any work.
+
+Data: the compare tests' synthetic drive (``tests/compare/synthetic.py``: the model's own run
+with the observables' sensor noise), so that without a planted fault every residual is that
+noise and the locator flags nothing (each view's false-alarm probability is 1 %; the seeds
+used here raise no alarm), and a fault planted in a known time interval of F_sh is the only
+thing the report may point at.
+"""
+
+from __future__ import annotations
+
+import base64
+
+import numpy as np
+import pytest
+from report_helpers import Page
+from shockheat.cli import main
+from shockheat.compare import compare, comparison_report
+from shockheat.compare.verdict import flagged_intervals
+from synthetic import SIGMA, vehicle_measurement, with_channels, write
+
+CHANNELS = ["a1", "a2", "dz", "F_sh"]
+
+
+@pytest.fixture(scope="module")
+def clean_drive(tmp_path_factory):
+    m, _ = vehicle_measurement(duration=15.0, seed=6)
+    valve = np.random.default_rng(0).standard_normal(m.t.size)  # unrelated to every residual
+    return write(with_channels(m, I_valve=valve), tmp_path_factory.mktemp("drive") / "drive&<1>.csv")
+
+
+def test_report_embeds_every_figure_of_out_and_says_all_channels_agree(tmp_path, clean_drive):
+    out, report = tmp_path / "figures", tmp_path / "report.html"
+    assert main(["compare", str(clean_drive), "--out", str(out), "--report", str(report)]) == 0
+    page = Page(report.read_text(encoding="utf-8"))
+    files = sorted(out.glob("*.png"))
+    embedded = [base64.b64decode(str(a["src"]).removeprefix("data:image/png;base64,")) for a in page.attributes("img")]
+    assert len(files) == 10 and sorted(embedded) == sorted(p.read_bytes() for p in files)  # the same drawings
+    assert all(a["alt"] for a in page.attributes("img"))
+    assert page.headings[0] == "Model against measurement: drive&<1>.csv"
+    lead = next(t for t in page.text if t.startswith("The model was compared with"))
+    assert f"with {clean_drive} (vehicle test" in lead
+    assert "on 4 channels. All of them agree with the measurement within its noise" in lead
+    for name in CHANNELS:
+        assert any(t.startswith(f"{name} [") and t.endswith("agrees with the measurement within its noise.")
+                   for t in page.text), name  # fmt: skip
+    assert "The residuals depend on none of the auxiliary channels (I_valve)." in page.text
+    fit = page.tables[0]
+    assert fit[0][:4] == ["channel", "unit", "fit [%]", "NRMSE [-]"] and [r[0] for r in fit[1:]] == CHANNELS
+    assert [a.get("class") for a in page.attributes("tr")].count("highlight") == 0
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+def test_a_fault_in_a_time_interval_is_located_there_in_plain_words(clean_drive):
+    from shockheat.io import read_measurement
+
+    m = read_measurement(clean_drive)
+    inside = (m.t >= 8.0) & (m.t < 11.0)
+    fault = np.where(inside, 3 * SIGMA["F_sh"] * np.sin(2 * np.pi * 3.0 * m.t), 0.0)
+    c = compare(with_channels(m, F_sh=m["F_sh"] + fault))
+    report = comparison_report(c, images={})
+    lead, channels = report.summary[0], report.summary[1].items  # type: ignore[union-attr]
+    assert "1 of 4 depart from the measurement (F_sh); a1, a2, dz agree with it within its noise." in lead
+    sentence = channels[CHANNELS.index("F_sh")]
+    assert "departs from the measurement in" in sentence and "time windows (t = " in sentence
+    for start, end in flagged_intervals(c.windows["F_sh"]):  # every flagged interval meets the planted one
+        assert start < 11.0 and end > 8.0 and f"{start:.3g}–{end:.3g} s" in sentence
+    fit = report.sections[0].blocks[1]
+    assert fit.highlight == frozenset({CHANNELS.index("F_sh")})  # type: ignore[union-attr]
+
+
+def test_flagged_windows_next_to_each_other_are_one_interval():
+    windows = [{"start": 2.0 * k, "end": 2.0 * (k + 1), "flagged": k in (1, 2, 4)} for k in range(6)]
+    assert flagged_intervals(windows) == ((2.0, 6.0), (8.0, 10.0))
+    assert flagged_intervals([dict(w, flagged=False) for w in windows]) == ()
+
+
+@pytest.mark.parametrize(("name", "says"), [("report.txt", "ends in .html or .htm"), ("taken", "existing folder")])
+def test_report_path_is_checked_before_the_work(tmp_path, capsys, name, says):
+    (tmp_path / "taken").mkdir()
+    missing = tmp_path / "no-such-drive.csv"  # the comparison would fail on it, later
+    assert main(["compare", str(missing), "--report", str(tmp_path / name)]) == 2
+    err = capsys.readouterr().err
+    assert "--report" in err and says in err and "no-such-drive" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
