@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 from report_helpers import Page
 from shockheat.cli import main
-from shockheat.compare import compare, comparison_report
+from shockheat.compare import compare, comparison_report, write_html_report
 from shockheat.compare.verdict import flagged_intervals
-from synthetic import SIGMA, vehicle_measurement, with_channels, write
+from synthetic import SIGMA, dyno_measurement, vehicle_measurement, with_channels, write
 
 CHANNELS = ["a1", "a2", "dz", "F_sh"]
 
@@ -68,6 +68,19 @@ def test_a_fault_in_a_time_interval_is_located_there_in_plain_words(clean_drive)
         assert start < 11.0 and end > 8.0 and f"{start:.3g}–{end:.3g} s" in sentence
     fit = report.sections[0].blocks[1]
     assert fit.highlight == frozenset({CHANNELS.index("F_sh")})  # type: ignore[union-attr]
+
+
+def test_damper_dyno_report_through_the_api(tmp_path):
+    """A dyno has no start transient (settling window 0 s) and its force loops are drawn."""
+    m, _ = dyno_measurement(duration=6.0, seed=1)
+    path = write_html_report(compare(m), tmp_path / "dyno.htm")
+    page = Page(path.read_text(encoding="utf-8"))
+    assert page.headings[0] == "Model against measurement"  # passed in, no file
+    lead = next(t for t in page.text if t.startswith("The model was compared with"))
+    assert lead.startswith("The model was compared with the measurement passed in (damper dyno test, 6 s at 1000 Hz "
+                           "after a settling window of 0 s) on 1 channel. It agrees")  # fmt: skip
+    captions = [t for t in page.text if t.startswith("Figure ")]
+    assert len(captions) == 6 and any("Damper force against relative velocity" in t for t in captions)
 
 
 def test_flagged_windows_next_to_each_other_are_one_interval():

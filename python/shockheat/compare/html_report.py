@@ -17,7 +17,7 @@ from pathlib import Path
 from ..io.output import check_output_file
 from ..report import Bullets, Cell, Column, Facts, Figure, Report, Section, Table, made_with, write_report
 from .comparison import Comparison
-from .verdict import auxiliary_sentence, channel_verdict, map_name, summary_sentences
+from .verdict import auxiliary_sentence, channel_verdict, has_file, map_name, summary_sentences
 
 __all__ = ["comparison_report", "write_html_report"]
 
@@ -178,7 +178,8 @@ def comparison_report(
         settings={"integrator": str(c.settings["integrator"]),
                   "resampling": str(c.settings["resampling"])},
     )  # fmt: skip
-    return Report(f"Model against measurement: {Path(e.source).name}", summary, sections, provenance)
+    title = f"Model against measurement: {Path(e.source).name}" if has_file(c) else "Model against measurement"
+    return Report(title, summary, sections, provenance)
 
 
 def write_html_report(

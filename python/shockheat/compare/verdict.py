@@ -14,7 +14,15 @@ from typing import Any
 
 from .comparison import Comparison
 
-__all__ = ["ChannelVerdict", "auxiliary_sentence", "channel_verdict", "flagged_intervals", "summary_sentences"]
+__all__ = [
+    "ChannelVerdict",
+    "auxiliary_sentence",
+    "channel_verdict",
+    "flagged_intervals",
+    "has_file",
+    "map_name",
+    "summary_sentences",
+]
 
 #: The auxiliary-dependence features in words (see :mod:`shockheat.compare.locate_dependence`).
 FEATURE_WORDS = {
@@ -62,6 +70,11 @@ def flagged_intervals(windows: list[dict[str, Any]]) -> tuple[tuple[float, float
                 out.append((float(window["start"]), float(window["end"])))
         previous_flagged = bool(window["flagged"])
     return tuple(out)
+
+
+def has_file(comparison: Comparison) -> bool:
+    """Whether the measurement came from a file (else it was passed in as a Measurement without a path)."""
+    return comparison.experiment.source != "measurement"  # the name load_experiment gives one without a path
 
 
 def map_name(state_map: dict[str, Any]) -> str:
@@ -157,8 +170,9 @@ def summary_sentences(comparison: Comparison) -> tuple[str, list[str]]:
     agree = [v.name for v in verdicts if v.agrees]
     depart = [v.name for v in verdicts if not v.agrees]
     span = float(c.t[-1] - c.t[0]) if c.t.size > 1 else 0.0
+    source = e.source if has_file(c) else "the measurement passed in"
     lead = (
-        f"The model was compared with {e.source} ({e.kind.replace('_', ' ')} "
+        f"The model was compared with {source} ({e.kind.replace('_', ' ')} "
         f"test, {span:.4g} s at {e.sample_rate:.4g} Hz after a settling window of {c.prediction.settle:.3g} s) on "
         f"{len(verdicts)} channel{'s' if len(verdicts) > 1 else ''}. "
     )
