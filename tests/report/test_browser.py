@@ -93,9 +93,10 @@ def test_compare_report_in_headless_chromium(chromium, tmp_path, capsys, screens
     seen = _seen_by_browser(chromium, report, tmp_path)
     assert seen["title"] == "Model against measurement: drive&<1>.csv"  # escaped name shown as written
     # 10 figures (overlay, windows, bands, whiteness, loops, auxiliary, four state-bin maps);
-    # tables: fit (4 channels), bands (4 x 4), state maps (4 x 3), auxiliary (1); no flagged window
-    _assert_loaded(seen, 10, [4, 16, 12, 1])
-    assert seen["tables"][0]["columns"] == 13
+    # tables: fit and flags (4 channels each), bands (4 x 4), state maps (4 x 3), auxiliary (1);
+    # no flagged window, so no table of them
+    _assert_loaded(seen, 10, [4, 4, 16, 12, 1])
+    assert [t["columns"] for t in seen["tables"]] == [8, 6, 8, 5, 8]
     shot = _screenshot(chromium, report, seen["height"], screenshot_path("compare.png"))
     assert shot.shape[:2] == (seen["height"], WIDTH) and _blue_pixels(shot) > 1000
 

@@ -46,8 +46,9 @@ def test_report_embeds_every_figure_of_out_and_says_all_channels_agree(tmp_path,
         assert any(t.startswith(f"{name} [") and t.endswith("agrees with the measurement within its noise.")
                    for t in page.text), name  # fmt: skip
     assert "The residuals depend on none of the auxiliary channels (I_valve)." in page.text
-    fit = page.tables[0]
+    fit, flags = page.tables[:2]
     assert fit[0][:4] == ["channel", "unit", "fit [%]", "NRMSE [-]"] and [r[0] for r in fit[1:]] == CHANNELS
+    assert all(row[1:] == ["0 of 4", "none", "0", "yes", "yes"] for row in flags[1:])
     assert [a.get("class") for a in page.attributes("tr")].count("highlight") == 0
     assert not list(tmp_path.rglob("*.tmp"))
 
@@ -61,13 +62,35 @@ def test_a_fault_in_a_time_interval_is_located_there_in_plain_words(clean_drive)
     c = compare(with_channels(m, F_sh=m["F_sh"] + fault))
     report = comparison_report(c, images={})
     lead, channels = report.summary[0], report.summary[1].items  # type: ignore[union-attr]
-    assert "1 of 4 depart from the measurement (F_sh); a1, a2, dz agree with it within its noise." in lead
+    assert "1 of 4 departs from the measurement (F_sh); a1, a2, dz agree with it within its noise." in lead
     sentence = channels[CHANNELS.index("F_sh")]
     assert "departs from the measurement in" in sentence and "time windows (t = " in sentence
     for start, end in flagged_intervals(c.windows["F_sh"]):  # every flagged interval meets the planted one
         assert start < 11.0 and end > 8.0 and f"{start:.3g}–{end:.3g} s" in sentence
-    fit = report.sections[0].blocks[1]
-    assert fit.highlight == frozenset({CHANNELS.index("F_sh")})  # type: ignore[union-attr]
+    flags = report.sections[0].blocks[2]
+    assert flags.highlight == frozenset({CHANNELS.index("F_sh")})  # type: ignore[union-attr]
+
+
+def test_a_residual_that_follows_an_auxiliary_channel_is_named_with_its_form(clean_drive):
+    """A force proportional to I_valve·sign(dv) (a valve current scaling a dissipative force)
+    missing from the model: the summary names I_valve and that form, its table row is marked."""
+    from shockheat.io import read_measurement
+
+    m = read_measurement(clean_drive)
+    dv = compare(m).modelled("dv")  # the sign of the modelled relative velocity over the compared samples
+    valve = m["I_valve"]
+    keep = m.t.size - dv.size  # the settling window's samples, before the compared ones
+    sign_dv = np.concatenate([np.ones(keep), np.sign(dv)])
+    c = compare(with_channels(m, F_sh=m["F_sh"] + 3 * SIGMA["F_sh"] * valve * sign_dv))
+    report = comparison_report(c, images={})
+    sentence = report.summary[-1]
+    assert sentence == (
+        "The residuals depend on the auxiliary channel I_valve (the F_sh residual follows it as a dissipative "
+        f"force scaled by it (residual times sign(dv)); p = {c.auxiliary['I_valve']['p_value']:.2g}): what they "
+        "measure is missing from the model or its inputs."
+    )
+    auxiliary = report.sections[1].blocks[-1]
+    assert auxiliary.highlight == frozenset({0}) and auxiliary.rows[0][0] == "I_valve"  # type: ignore[union-attr]
 
 
 def test_damper_dyno_report_through_the_api(tmp_path):

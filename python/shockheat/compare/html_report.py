@@ -1,7 +1,7 @@
 """The comparison as one self-contained HTML page (``shockheat compare ... --report OUT.html``).
 
 Reading order: the verdict in plain words (:mod:`shockheat.compare.verdict`), the facts of the
-comparison, the fit table, the tables of the failure location (flagged windows, bands, state
+comparison, the fit table and what the locator flags per channel, the tables of the failure location (flagged windows, bands, state
 bins, auxiliary channels; flagged rows highlighted), every figure of
 :func:`~shockheat.compare.figures.render_figures` with a caption, and how the report was made.
 Numbers are SI, each column's unit in its header ("channel unit": the unit of the row's channel).
@@ -17,7 +17,7 @@ from pathlib import Path
 from ..io.output import check_output_file
 from ..report import Bullets, Cell, Column, Facts, Figure, Report, Section, Table, made_with, write_report
 from .comparison import Comparison
-from .verdict import auxiliary_sentence, channel_verdict, has_file, map_name, summary_sentences
+from .verdict import auxiliary_sentence, band_words, channel_verdict, has_file, map_name, summary_sentences
 
 __all__ = ["comparison_report", "write_html_report"]
 
@@ -39,24 +39,29 @@ CAPTIONS = {
 
 
 def _fit_table(c: Comparison) -> Table:
-    rows, departs = [], []
-    for i, name in enumerate(c.compared):
-        m, v = c.metrics[name], channel_verdict(c, name)
-        rows.append((name, c.unit(name), m.fit_percent, m.nrmse, m.rms, m.peak, m.bias, c.noise[name],
-                     f"{v.flagged_windows} of {v.window_count}", ", ".join(b.replace("_", " ") for b in v.bands) or "none",
-                     sum(v.bins.values()), v.white, v.independent))  # fmt: skip
-        if not v.agrees:
-            departs.append(i)
+    rows = [(n, c.unit(n), c.metrics[n].fit_percent, c.metrics[n].nrmse, c.metrics[n].rms, c.metrics[n].peak,
+             c.metrics[n].bias, c.noise[n]) for n in c.compared]  # fmt: skip
     columns = [
         Column("channel"), Column("unit"), Column("fit", "%", ".1f"), Column("NRMSE", "-", ".4f"),
         Column("RMS error", _CHANNEL_UNIT), Column("peak error", _CHANNEL_UNIT), Column("bias", _CHANNEL_UNIT),
-        Column("noise level", _CHANNEL_UNIT), Column("flagged windows"), Column("flagged bands"),
-        Column("significant state bins"), Column("residual white"), Column("independent of input"),
+        Column("noise level", _CHANNEL_UNIT),
     ]  # fmt: skip
-    return Table.build(
-        "Fit per channel: residual = measured − modelled over the compared samples.", columns, rows,
-        highlight=departs, highlight_label="departs from the measurement",
-    )  # fmt: skip
+    return Table.build("Fit per channel: residual = measured − modelled over the compared samples.", columns, rows)
+
+
+def _flag_table(c: Comparison) -> Table:
+    rows: list[tuple[Cell, ...]] = []
+    departs: list[int] = []
+    for i, name in enumerate(c.compared):
+        v = channel_verdict(c, name)
+        rows.append((name, f"{v.flagged_windows} of {v.window_count}", ", ".join(band_words(b) for b in v.bands)
+                     or "none", sum(v.bins.values()), v.white, v.independent))  # fmt: skip
+        if not v.agrees:
+            departs.append(i)
+    columns = [Column("channel"), Column("flagged time windows"), Column("flagged bands"),
+               Column("significant state bins"), Column("residual white"), Column("residual independent of input")]  # fmt: skip
+    return Table.build("What the failure locator flags per channel.", columns, rows, highlight=departs,
+                       highlight_label="departs from the measurement")  # fmt: skip
 
 
 def _window_table(c: Comparison) -> Table | str:
@@ -76,7 +81,7 @@ def _band_table(c: Comparison) -> Table:
         for band, v in c.bands[name].items():
             if v["flagged"]:
                 flagged.append(len(rows))
-            rows.append((name, band.replace("_", " "), v["f_low"], v["f_high"], v["residual_power"], v["bound"],
+            rows.append((name, band_words(band), v["f_low"], v["f_high"], v["residual_power"], v["bound"],
                          v["residual_to_measured"], v["flagged"]))  # fmt: skip
     columns = [Column("channel"), Column("band"), Column("from", "Hz", ".3g"), Column("to", "Hz", ".3g"),
                Column("residual power", "(channel unit)²"), Column("noise bound", "(channel unit)²"),
@@ -161,7 +166,7 @@ def comparison_report(
         "inputs": ", ".join(e.inputs), "compared channels": ", ".join(f"{n} [{c.unit(n)}]" for n in c.compared),
         "auxiliary channels": ", ".join(f"{n} [{c.unit(n)}]" for n in e.auxiliary) or "none",
         "compared samples": f"{c.t.size} at {e.sample_rate:.6g} Hz" + (" (resampled)" if e.resampled else ""),
-        "settling window": f"{c.prediction.settle:.4g} s excluded ({c.settings['settle_rule']})",
+        "settling window": f"{c.prediction.settle:.4g} s: {c.settings['settle_rule']}",
         "modal frequencies": f"body {modes.body_frequency:.3g} Hz, wheel hop {modes.wheel_hop_frequency:.3g} Hz",
         "false-alarm probability": f"{c.settings['false_alarm']:g} per view and channel",
     })  # fmt: skip
@@ -169,7 +174,7 @@ def comparison_report(
     if c.auxiliary:
         location.append(_auxiliary_table(c))
     sections = (
-        Section("The comparison", (facts, _fit_table(c))),
+        Section("The comparison", (facts, _fit_table(c), _flag_table(c))),
         Section("Where the model fails", tuple(location)),
         Section("Figures", _figures(c, render_figures(c) if images is None else images)),
     )

@@ -19,6 +19,7 @@ __all__ = [
     "auxiliary_sentence",
     "channel_verdict",
     "flagged_intervals",
+    "band_words",
     "has_file",
     "map_name",
     "summary_sentences",
@@ -31,6 +32,20 @@ FEATURE_WORDS = {
     "magnitude": "in its size (|residual|)",
     "quadratic": "on its square",
 }
+
+
+#: The frequency bands in words (see :func:`shockheat.compare.locate_time.band_edges`).
+BAND_WORDS = {
+    "body_mode": "body-mode band",
+    "mid_band": "mid band",
+    "wheel_hop": "wheel-hop band",
+    "above_wheel_hop": "band above the wheel hop",
+}
+
+
+def band_words(band: str) -> str:
+    """A band's name in words (``wheel_hop`` -> ``wheel-hop band``)."""
+    return BAND_WORDS.get(band, band.replace("_", " "))
 
 
 @dataclass(frozen=True)
@@ -159,7 +174,7 @@ def auxiliary_sentence(comparison: Comparison) -> str | None:
     return (
         f"The residuals depend on the auxiliary channel{'s' if len(parts) > 1 else ''} "
         + ", ".join(parts)
-        + (": the model lacks what they measure.")
+        + ": what they measure is missing from the model or its inputs."
     )
 
 
@@ -183,7 +198,8 @@ def summary_sentences(comparison: Comparison) -> tuple[str, list[str]]:
             f"{c.settings['false_alarm']:g} per view)."
         )
     else:
-        lead += f"{len(depart)} of {len(verdicts)} depart from the measurement ({', '.join(depart)})" + (
+        verb = "departs" if len(depart) == 1 else "depart"
+        lead += f"{len(depart)} of {len(verdicts)} {verb} from the measurement ({', '.join(depart)})" + (
             f"; {', '.join(agree)} agree{'s' if len(agree) == 1 else ''} with it within its noise." if agree else "."
         )
     return lead, [channel_sentence(c, v) for v in verdicts]
