@@ -58,13 +58,16 @@ system-deps:
 	    libsundials-dev libeigen3-dev g++ make; fi
 
 # Headless Chromium for the browser test of the HTML reports (tests/report), from Debian, only
-# when no Chromium is on the PATH (about 40 s on this machine; no recommends, no fonts beyond its own).
+# when no Chromium is on the PATH (39 s on this machine). Without apt-get it says so loudly and
+# goes on: the browser test then skips with the same reason (and fails when CI is set).
 BROWSERS := chromium-headless-shell chromium chromium-browser
 browser-deps:
 	@for browser in $(BROWSERS); do command -v $$browser >/dev/null && exit 0; done; \
-	  echo "Installing chromium-headless-shell with apt-get (for the browser test of tests/report)"; \
-	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends \
-	    chromium-headless-shell
+	if ! command -v apt-get >/dev/null; then \
+	  echo "WARNING: no headless Chromium and no apt-get: the browser test of the HTML reports will not run" >&2; exit 0; fi; \
+	echo "Installing chromium-headless-shell with apt-get (for the browser test of tests/report)"; \
+	$(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends \
+	  chromium-headless-shell
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
