@@ -11,6 +11,7 @@ import datetime as dt
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from report_helpers import Page, png_bytes
 from shockheat.errors import InputError, InputFileNotFoundError
@@ -96,6 +97,17 @@ def test_table_has_caption_headers_with_units_and_consistent_numbers():
     assert third[1:] == ["–", "∞", "–"]
     ths = page.attributes("th")
     assert [a.get("scope") for a in ths[:4]] == ["col"] * 4 and ths[4].get("scope") == "row"
+
+
+def test_whole_numbers_are_shown_in_full_and_numpy_numbers_as_numbers():
+    column = Column("samples")
+    assert [column.format_cell(v) for v in (123456, np.int64(7), np.float64(0.000123456), 2.5e9)] == [
+        "123456",
+        "7",
+        "0.0001235",
+        "2.5e+09",
+    ]
+    assert column.is_numeric(np.int64(7)) and not column.is_numeric(True) and not column.is_numeric("7")
 
 
 def test_highlighted_rows_are_marked_in_words_not_only_colour():

@@ -30,7 +30,7 @@ from .document import Bullets, Column, Facts, Figure, Report, Section, Table
 from .provenance import made_with
 from .render import write_report
 
-__all__ = ["diagnosis_document", "diagnosis_report"]
+__all__ = ["FigureSource", "diagnosis_document", "diagnosis_report", "known_parameter_units"]
 
 _SOURCE = "diagnosis result"
 

@@ -14,6 +14,7 @@ or figure, raised when the object is made, never when it is rendered.
 from __future__ import annotations
 
 import math
+import numbers
 import os
 import struct
 from collections.abc import Mapping, Sequence
@@ -34,19 +35,23 @@ _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 @dataclass(frozen=True)
 class Column:
     """A table column: ``name``, its ``unit`` (shown in the header as ``name [unit]``; ``None``
-    for text columns) and the format spec of its numbers (``".4g"``, ``".1f"``, ...)."""
+    for text columns) and the format spec of its numbers (``".4g"``, ``".1f"``, ``"d"``, ...;
+    by default whole numbers in full and others to four significant digits)."""
 
     name: str
     unit: str | None = None
-    number_format: str = ".4g"
+    number_format: str | None = None
 
     def __post_init__(self) -> None:
-        try:
-            format(1.0, self.number_format)
-        except ValueError:
-            raise InputError(
-                f"{self.number_format!r} is not a number format (e.g. '.4g')", source=f"column '{self.name}'"
-            ) from None
+        if self.number_format is None:
+            return
+        for probe in (1.0, 1):
+            try:
+                format(probe, self.number_format)
+                return
+            except ValueError:
+                pass
+        raise InputError(f"{self.number_format!r} is not a number format (e.g. '.4g')", source=f"column '{self.name}'")
 
     @property
     def header(self) -> str:
@@ -60,17 +65,20 @@ class Column:
             return "–"
         if isinstance(value, bool):
             return "yes" if value else "no"
-        if isinstance(value, (int, float)):
-            if isinstance(value, float) and math.isnan(value):
+        if isinstance(value, numbers.Integral):
+            return format(int(value), self.number_format or "d")
+        if isinstance(value, numbers.Real):
+            number = float(value)
+            if math.isnan(number):
                 return "not a number"
-            if isinstance(value, float) and math.isinf(value):
-                return "∞" if value > 0 else "−∞"
-            return format(value, self.number_format)
+            if math.isinf(number):
+                return "∞" if number > 0 else "−∞"
+            return format(number, self.number_format or ".4g")
         return str(value)
 
     def is_numeric(self, value: Cell) -> bool:
-        """Whether ``value`` is shown as a number (right-aligned)."""
-        return isinstance(value, (int, float)) and not isinstance(value, bool)
+        """Whether ``value`` is shown as a number (right-aligned): any real number but a yes/no."""
+        return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 @dataclass(frozen=True)
