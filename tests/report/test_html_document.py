@@ -9,6 +9,8 @@ from __future__ import annotations
 import base64
 import datetime as dt
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -172,3 +174,19 @@ def test_a_figure_file_is_read_and_a_missing_one_named(tmp_path):
     assert Figure.load(path, alt="a", caption="c").image == path.read_bytes()
     with pytest.raises(InputFileNotFoundError, match="missing.png"):
         Figure.load(tmp_path / "missing.png", alt="a", caption="c", name="overlay")
+
+
+def test_the_report_package_stays_generic():
+    """Importing it pulls in no model, simulation, comparison or diagnosis code (a fresh interpreter)."""
+    code = "import sys, shockheat.report; print(' '.join(sorted(m for m in sys.modules if m.startswith('shockheat'))))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded = set(done.stdout.split())
+    assert "shockheat.report" in loaded
+    forbidden = (
+        "shockheat.model",
+        "shockheat.simulation",
+        "shockheat.engine",
+        "shockheat.compare",
+        "shockheat.diagnose",
+    )
+    assert not {m for m in loaded if m.startswith(forbidden)}
