@@ -99,12 +99,13 @@ def test_no_accepted_effect_is_said_so(tmp_path):
         (lambda r: r["candidates"][1].pop("delta_bic"), "candidates[1].delta_bic"),
         (lambda r: r["candidates"][0].update(heldout_nrmse="small"), "candidates[0].heldout_nrmse"),
         (lambda r: r["candidates"][0]["params"].update(F_c=True), "candidates[0].params.F_c"),
+        (lambda r: r["verdict"].update(error_after=float("nan")), "verdict.error_after"),
         (lambda r: r["candidates"][0]["ci95"].update(F_c=[1.0, "x"]), "candidates[0].ci95.F_c"),
         (lambda r: r["candidates"][2].update(accepted="yes"), "candidates[2]"),
         (lambda r: r.update(candidates={"a": 1}), "candidates"),
         (lambda r: r["verdict"].update(effects=["end_stops"]), "verdict.effects"),
     ],
-    ids=["no-verdict", "no-baseline", "no-delta-bic", "text-number", "bool-number", "bad-interval",
+    ids=["no-verdict", "no-baseline", "no-delta-bic", "text-number", "bool-number", "nan", "bad-interval",
          "accepted-text", "candidates-mapping", "verdict-unknown-effect"],
 )  # fmt: skip
 def test_a_result_off_the_layout_names_its_key(tmp_path, change, key):

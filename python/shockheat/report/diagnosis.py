@@ -46,13 +46,16 @@ def _field(mapping: Any, key: str, where: str) -> Any:
     return mapping[key]
 
 
-def _number(value: Any, key: str, *, optional: bool = False) -> float | None:
-    """A real number (or ``None`` where allowed); anything else names ``key``."""
-    if value is None and optional:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+def _number(value: Any, key: str) -> float:
+    """A real number (infinity allowed, NaN not); anything else is an error naming ``key``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
         raise InputError(f"expected a number, got {value!r}", source=_SOURCE, key=key)
     return float(value)
+
+
+def _optional_number(value: Any, key: str) -> float | None:
+    """A real number or ``None`` (not computed: shown as "–")."""
+    return None if value is None else _number(value, key)
 
 
 def _interval(value: Any, key: str) -> str:
@@ -98,7 +101,6 @@ def _verdict(result: Mapping[str, Any], names: list[str]) -> tuple[list[str], fl
         raise InputError(f"{', '.join(unknown)} is not among the candidates", source=_SOURCE, key="verdict.effects")
     before = _number(_field(verdict, "error_before", "verdict"), "verdict.error_before")
     after = _number(_field(verdict, "error_after", "verdict"), "verdict.error_after")
-    assert before is not None and after is not None
     return list(effects), before, after
 
 
@@ -147,8 +149,8 @@ def diagnosis_document(
         is_accepted = _field(candidate, "accepted", where)
         if not isinstance(name, str) or not isinstance(is_accepted, bool):
             raise InputError("'effect' must be a name and 'accepted' true or false", source=_SOURCE, key=where)
-        heldout = _number(_field(candidate, "heldout_nrmse", where), f"{where}.heldout_nrmse", optional=True)
-        delta_bic = _number(_field(candidate, "delta_bic", where), f"{where}.delta_bic", optional=True)
+        heldout = _optional_number(_field(candidate, "heldout_nrmse", where), f"{where}.heldout_nrmse")
+        delta_bic = _optional_number(_field(candidate, "delta_bic", where), f"{where}.delta_bic")
         rows.append((name, rank, is_accepted, heldout, delta_bic, _parameters(candidate, where, units)))
         names.append(name)
         if is_accepted:
