@@ -1,5 +1,6 @@
 """The reports in a real browser: headless Chromium loads them, every image decodes, the tables
-are there with their rows, and a screenshot is taken (its path printed at the end of the run).
+are there with their rows, the compare report prints to a PDF, and a screenshot is taken (its
+path printed at the end of the run).
 
 The check runs on a copy of each report with a small script added that writes what the
 browser sees (each image's natural size, each table's rows) into the page, read back with
@@ -99,6 +100,9 @@ def test_compare_report_in_headless_chromium(chromium, tmp_path, capsys, screens
     assert [t["columns"] for t in seen["tables"]] == [8, 6, 8, 5, 8]
     shot = _screenshot(chromium, report, seen["height"], screenshot_path("compare.png"))
     assert shot.shape[:2] == (seen["height"], WIDTH) and _blue_pixels(shot) > 1000
+    pdf = tmp_path / "compare.pdf"  # printable: the print style gives a document of several pages
+    _chromium(chromium, tmp_path / "profile", "--no-pdf-header-footer", f"--print-to-pdf={pdf}", report.as_uri())
+    assert pdf.read_bytes().startswith(b"%PDF") and len(re.findall(rb"/Type\s*/Page\b", pdf.read_bytes())) >= 3
 
 
 def test_diagnosis_report_in_headless_chromium(chromium, tmp_path, screenshot_path):
