@@ -103,7 +103,8 @@ def test_damper_dyno_report_through_the_api(tmp_path):
     assert lead.startswith("The model was compared with the measurement passed in (damper dyno test, 6 s at 1000 Hz "
                            "after a settling window of 0 s) on 1 channel. It agrees")  # fmt: skip
     captions = [t for t in page.text if t.startswith("Figure ")]
-    assert len(captions) == 6 and any("Damper force against relative velocity" in t for t in captions)
+    assert [t.split(".")[0] for t in captions] == [f"Figure {k}" for k in range(1, 7)]  # numbered in order
+    assert any("Damper force against relative velocity" in t for t in captions)
 
 
 def test_flagged_windows_next_to_each_other_are_one_interval():

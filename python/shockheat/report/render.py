@@ -12,7 +12,9 @@ column headers and row headers, highlighted rows are marked in words as well as 
 from __future__ import annotations
 
 import base64
+import itertools
 import os
+from collections.abc import Iterator
 from html import escape
 from pathlib import Path
 
@@ -105,7 +107,7 @@ def _figure(figure: Figure, number: int) -> str:
     )
 
 
-def _block(block: Block, figures: list[int]) -> str:
+def _block(block: Block, figure_numbers: Iterator[int]) -> str:
     if isinstance(block, str):
         return f"<p>{_text(block)}</p>"
     if isinstance(block, Bullets):
@@ -114,13 +116,12 @@ def _block(block: Block, figures: list[int]) -> str:
         return _facts(block)
     if isinstance(block, Table):
         return _table(block)
-    figures.append(len(figures) + 1)
-    return _figure(block, figures[-1])
+    return _figure(block, next(figure_numbers))
 
 
 def render_html(report: Report) -> str:
     """The report as the text of one HTML5 page (UTF-8)."""
-    figures: list[int] = []
+    figures = itertools.count(1)  # figures numbered through the report
     sections = [("summary", "Summary", "".join(_block(b, figures) for b in report.summary))]
     for index, section in enumerate(report.sections, start=1):
         sections.append((f"section-{index}", section.title, "".join(_block(b, figures) for b in section.blocks)))
