@@ -20,14 +20,18 @@ def test_diagnose_writes_the_json_the_summary_and_the_figures(
     record: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "figures"
-    assert main(["diagnose", str(record), "--json", str(tmp_path / "d.json"), "--out", str(out)]) == 0
+    report = tmp_path / "d.html"
+    assert main(["diagnose", str(record), "--json", str(tmp_path / "d.json"), "--out", str(out),
+                 "--report", str(report)]) == 0  # fmt: skip
     captured = capsys.readouterr()
     assert "verdict: missing effect(s) found: coulomb_friction" in captured.out
     assert "diagnose: round 1: screening" in captured.err  # progress is shown
-    report = json.loads((tmp_path / "d.json").read_text())
-    assert set(report) >= {"baseline", "candidates", "verdict"}
-    assert report["verdict"]["effects"] == ["coulomb_friction"]
-    assert report["verdict"]["error_after"] < report["verdict"]["error_before"]
+    result = json.loads((tmp_path / "d.json").read_text())
+    assert set(result) >= {"baseline", "candidates", "verdict"}
+    assert result["verdict"]["effects"] == ["coulomb_friction"]
+    assert result["verdict"]["error_after"] < result["verdict"]["error_before"]
+    page = report.read_text(encoding="utf-8")
+    assert "coulomb_friction" in page and page.count("data:image/png;base64,") >= 3  # self-contained figures
     names = {p.name for p in out.iterdir()}
     assert {"error_sequence.png", "screen.png", "overlay_F_sh.png", "summary.txt"} <= names
 
@@ -59,12 +63,11 @@ def test_an_interrupted_diagnosis_leaves_no_output(
     assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 
-def test_an_unknown_free_parameter_and_the_unbuilt_report_are_clear_errors(
+def test_an_unknown_free_parameter_and_a_report_that_is_not_html_are_clear_errors(
     record: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert main(["diagnose", str(record), "--json", str(tmp_path / "d.json"), "--free", "k_rebnd"]) == 2
     assert "k_rebnd" in capsys.readouterr().err
-    assert (
-        main(["diagnose", str(record), "--json", str(tmp_path / "d.json"), "--report", str(tmp_path / "r.html")]) == 2
-    )
+    assert main(["diagnose", str(record), "--json", str(tmp_path / "d.json"), "--report", str(tmp_path / "r.txt")]) == 2
     assert "--report" in capsys.readouterr().err
+    assert not (tmp_path / "d.json").exists()

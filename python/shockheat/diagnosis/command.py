@@ -62,7 +62,7 @@ def add_diagnose_parser(subparsers: Any) -> None:
                      help="a candidate effect (repeatable; default: every registered effect of the kind)")  # fmt: skip
     dia.add_argument("--kind", choices=("vehicle", "damper_dyno"), help="test kind (default: the sidecar's)")
     dia.add_argument("--json", required=True, help="JSON file of the verdict, the candidates and every statistic")
-    dia.add_argument("--report", help="HTML report to write (the figures go to --out until it is built)")
+    dia.add_argument("--report", help="self-contained HTML report: the verdict, the ranked candidates, the figures")
     dia.add_argument("--out", help="folder for the figures and summary.txt")
     dia.set_defaults(func=run_diagnose)
 
@@ -71,16 +71,15 @@ def run_diagnose(args: argparse.Namespace) -> int:
     """The ``diagnose`` command."""
     import sys
 
-    from ..errors import InputError
     from ..io.output import check_output_file
     from .diagnose import diagnose, load_records
-    from .outputs import summary, write_figures, write_json
+    from .outputs import summary, write_figures, write_json, write_report
 
     check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")
     if args.out:
         check_output_directory(args.out, "--out")
     if args.report:
-        raise InputError("--report: the HTML report is not built yet; use --out DIR for the figures", key="--report")
+        check_output_file(args.report, "--report", suffixes=(".html", ".htm"), what="HTML report")
     load_records(args.data, args.kind)  # every file read and checked before the work
     free = [n.strip() for n in args.free.split(",") if n.strip()] if args.free else None
     result = diagnose(args.data, args.vehicle, free, kind=args.kind, candidates=args.effect,
@@ -89,6 +88,10 @@ def run_diagnose(args: argparse.Namespace) -> int:
     print(text, end="")
     write_json(result, args.json)
     print(f"wrote {args.json}")
+    if args.report:
+        command = " ".join(["shockheat diagnose", *args.data, "--json", args.json, "--report", args.report])
+        write_report(result, args.report, command=command)
+        print(f"wrote {args.report}")
     if args.out:
         from pathlib import Path
 

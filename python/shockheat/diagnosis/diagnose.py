@@ -94,13 +94,15 @@ class Diagnosis:
         """``{"baseline": {"nrmse": ..}, "candidates": [{"effect", "accepted", "params", "ci95",
         "heldout_nrmse", "delta_bic", ..}], "verdict": {"effects", "error_before", "error_after",
         ..}}`` plus the model sequence, the noise floor, timings and the method's constants; NRMSEs
-        are held-out unless named ``train_``, values SI."""
+        are held-out unless named ``train_``, values SI; ``delta_bic`` is against the model the
+        candidate was added to (the base model in the first round); candidates in the order of
+        :func:`ranked`."""
         b = self.baseline
         return {
             "baseline": {"nrmse": b.combined_nrmse("held"), "train_nrmse": b.combined_nrmse("train"),
                          "nrmse_by_channel": b.nrmse("held"), "free": list(b.free), "values": dict(free_values(b)),
                          "ci95": {n: list(b.ci95[n]) for n in b.free if n in b.ci95}},
-            "candidates": [c.as_dict() for c in self.candidates],
+            "candidates": [c.as_dict() for c in ranked(self.candidates)],
             "verdict": self.verdict,
             "kind": self.kind,
             "sources": self.sources,
@@ -111,6 +113,20 @@ class Diagnosis:
             "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
                        "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP},
         }  # fmt: skip
+
+
+def ranked(candidates: Sequence[Candidate]) -> list[Candidate]:
+    """The candidates in the diagnosis's ranking: the accepted (in the order they joined), then
+    the refitted by ΔBIC (lowest first), then the rest by their score p-value."""
+
+    def key(c: Candidate) -> tuple[int, float, float]:
+        if c.accepted:
+            return (0, float(c.round), 0.0)
+        if c.refitted and c.tests:
+            return (1, float(c.tests["delta_bic"]), 0.0)
+        return (2, c.score.p_value, -c.score.statistic)
+
+    return sorted(candidates, key=key)
 
 
 def load_records(

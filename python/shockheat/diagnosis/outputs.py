@@ -9,6 +9,7 @@ over the first held-out block of the first file, with both residuals.
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import os
@@ -25,7 +26,7 @@ from .fitting import ModelFit
 from .sequence import ModelSequence, error_figure
 from .steps import SCREEN_ALPHA
 
-__all__ = ["plain", "summary", "write_figures", "write_json"]
+__all__ = ["CAPTIONS", "figures", "plain", "summary", "write_figures", "write_json", "write_report"]
 
 
 def plain(value: Any) -> Any:
@@ -123,19 +124,46 @@ def _unit(channel: str) -> str:
     return {o.name: o.unit for o in OBSERVABLES}.get(channel, "-")
 
 
-def write_figures(diagnosis: Diagnosis, directory: str | os.PathLike[str]) -> list[Path]:
-    """Write the figures into ``directory``; returns the paths written."""
-    out = Path(directory)
+#: Captions of the figures, by file name (overlays are added per channel).
+CAPTIONS = {
+    "error_sequence.png": "Training and held-out NRMSE across the model sequence (base, then each effect "
+    "accepted), with the noise floor",
+    "screen.png": "Score test of every candidate at its off values (first round): -log10 p, refit threshold",
+}
+
+
+def figures(diagnosis: Diagnosis) -> dict[str, tuple[str, Figure]]:
+    """Every figure of the diagnosis by file name, with its caption."""
     added = [next(e for e in m.effects if e not in before.effects)
              for before, m in zip(diagnosis.sequence, diagnosis.sequence[1:])]  # fmt: skip
     sequence = ModelSequence(diagnosis.sequence, added, diagnosis.noise_floor)
-    views = {"error_sequence.png": error_figure(sequence), "screen.png": _screen(diagnosis)}
-    sources = diagnosis.baseline.series[0].source
+    out = {"error_sequence.png": (CAPTIONS["error_sequence.png"], error_figure(sequence)),
+           "screen.png": (CAPTIONS["screen.png"], _screen(diagnosis))}  # fmt: skip
+    first = diagnosis.baseline.series[0].source
     for i, s in enumerate(diagnosis.baseline.series):
-        if s.source == sources:
-            views[f"overlay_{s.channel}.png"] = _overlay(diagnosis, i)
-    paths = []
-    for name, fig in views.items():
+        if s.source == first:
+            caption = f"{s.channel}: measured, the base model and the final model over the first held-out block"
+            out[f"overlay_{s.channel}.png"] = (caption, _overlay(diagnosis, i))
+    for fig in [f for _, f in out.values()]:
         fig.tight_layout()
-        paths.append(save_figure(fig, out / name, dpi=100))
-    return paths
+    return out
+
+
+def write_figures(diagnosis: Diagnosis, directory: str | os.PathLike[str]) -> list[Path]:
+    """Write the figures into ``directory``; returns the paths written."""
+    return [save_figure(fig, Path(directory) / name, dpi=100) for name, (_, fig) in figures(diagnosis).items()]
+
+
+def write_report(diagnosis: Diagnosis, path: str | os.PathLike[str], command: str | None = None) -> Path:
+    """The self-contained HTML report of the diagnosis (:func:`shockheat.report.diagnosis_report`:
+    verdict first, the ranked candidates, the figures inline) at ``path``."""
+    from ..report.diagnosis import diagnosis_report
+
+    pngs = {}
+    for caption, fig in figures(diagnosis).values():
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=100)
+        pngs[caption] = buffer.getvalue()
+    files = {f"measurement {i + 1}": source for i, source in enumerate(diagnosis.sources)}
+    return diagnosis_report(plain(diagnosis.as_dict()), pngs, path, option="--report",
+                            model=f"base model ({diagnosis.kind})", files=files, command=command)  # fmt: skip
