@@ -16,13 +16,15 @@ from shockheat.diagnosis import diagnose
 from shockheat.diagnosis.diagnose import Diagnosis
 from shockheat.diagnosis.synth import synthesize
 
-#: Short dyno records: 4 s at 250 Hz (eight sines of 0.5-16 Hz, two periods of the slowest).
-DURATION, RATE = 4.0, 250.0
+#: Short dyno records at 250 Hz (eight sines of 0.5-16 Hz): 3 s (one and a half periods of the
+#: slowest), 4 s for two hidden effects.
+DURATION, PAIR_DURATION, RATE = 3.0, 4.0, 250.0
 
 
 @functools.cache
 def _diagnosed(effects: tuple[str, ...], seed: int) -> tuple[dict, Diagnosis]:
-    m = synthesize(effects, "damper_dyno", seed, duration=DURATION, rate=RATE)
+    duration = PAIR_DURATION if len(effects) > 1 else DURATION
+    m = synthesize(effects, "damper_dyno", seed, duration=duration, rate=RATE)
     return m.metadata["truth"], diagnose([m])
 
 
@@ -92,3 +94,24 @@ def test_an_unreadable_file_stops_before_any_work(bad: str) -> None:
 
     with pytest.raises(InputError, match="missing.csv"):
         diagnose([bad])
+
+
+def test_a_failure_no_registered_effect_explains_is_characterised() -> None:
+    """A force the registry has no effect for: a valve current I (zero mean, slow) scaling a
+    dissipative force, F_sh += 40 N/A * I * sign(dv). No effect may be accepted; the residual is
+    said to follow I."""
+    from shockheat.io import Measurement
+
+    m = synthesize((), "damper_dyno", 300, duration=DURATION, rate=RATE)
+    rng = np.random.default_rng(300)
+    t = m.t
+    current = sum(np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in (0.3, 0.7, 1.1)) / 3.0
+    channels = dict(m.channels) | {"I_valve": current}
+    channels["F_sh"] = m.channels["F_sh"] + 40.0 * current * np.sign(m.channels["dv"])
+    units = dict(m.units) | {"I_valve": "A"}
+    d = diagnose([Measurement(None, t, channels, units, dict(m.metadata))])
+    assert d.verdict["effects"] == []
+    assert d.verdict["finding"] == "a located failure no registered effect explains"
+    residual = d.verdict["residual"][0]
+    assert "I_valve" in residual["auxiliary_followed"]
+    assert any("I_valve" in s for s in residual["suggested_terms"])
