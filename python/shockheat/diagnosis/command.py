@@ -133,8 +133,7 @@ def run_sequence(args: argparse.Namespace, free: list[str]) -> int:
     sequence = model_sequence(args.data, args.add, free, vehicle=args.vehicle, kind=args.kind,
                               progress=lambda message: print(f"fit: {message}", file=sys.stderr, flush=True))  # fmt: skip
     print(f"{'model':<40} {'train NRMSE':>12} {'held-out NRMSE':>15}")
-    labels = ["base"] + [f"+ {name}" for name in sequence.added]
-    for label, fit in zip(labels, sequence.fits):
+    for label, fit in zip(sequence.labels(), sequence.fits):
         print(f"{label:<40} {fit.combined_nrmse('train'):>12.4g} {fit.combined_nrmse('held'):>15.4g}")
     print(f"{'noise floor':<40} {'':>12} {sequence.noise_floor:>15.4g}")
     text = json.dumps(plain(sequence.as_dict()), indent=1, allow_nan=False) + "\n"

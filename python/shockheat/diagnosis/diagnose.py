@@ -24,7 +24,10 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
    ``off``; and the fall agrees with the located failure (agreement ratio ≥ 1, or no evidence).
    The accepted candidate with the lowest BIC joins the model, and the screen runs again on the
-   remaining effects (greedy forward addition), up to :data:`MAX_EFFECTS`.
+   remaining effects (greedy forward addition), up to :data:`MAX_EFFECTS` rounds. After each
+   addition every effect accepted before is checked backward: the model without it is refitted,
+   and it must pass the acceptance tests against that model again, or it is dropped (an effect
+   that stood in for a later one, e.g. a friction absorbing a blow-off knee, is not kept).
 4. **verdict**: the effects found with their parameters ± 95 % CI and the held-out error before
    and after; or no missing effect; or, when the baseline's held-out error exceeds the noise
    floor (a one-sided test of the weighted mean square against 1 with n_eff, p < α) and the
@@ -50,6 +53,7 @@ from ..io import Measurement, read_measurement
 from .candidates import applicable_effects
 from .fitting import ModelFit, base_fit, noise_floor_nrmse
 from .located import located_samples
+from .sequence import ModelSequence
 from .steps import (
     ALPHA,
     MAX_EFFECTS,
@@ -60,6 +64,7 @@ from .steps import (
     free_values,
     refit,
     screen,
+    still_needed,
     verdict,
 )
 
@@ -106,8 +111,7 @@ class Diagnosis:
             "verdict": self.verdict,
             "kind": self.kind,
             "sources": self.sources,
-            "sequence": [{"effects": list(m.effects), "train_nrmse": m.combined_nrmse("train"),
-                          "heldout_nrmse": m.combined_nrmse("held")} for m in self.sequence],
+            "sequence": ModelSequence(self.sequence, self.noise_floor).as_dict()["models"],
             "noise_floor_nrmse": self.noise_floor,
             "timings_s": self.timings,
             "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
@@ -208,6 +212,15 @@ def diagnose(
         say(f"round {round_number}: accepted {best.effect}")
         current = best.fit
         sequence.append(current)
+        for earlier in [c for c in tried if c.accepted and c is not best]:
+            tic = time.perf_counter()
+            say(f"round {round_number}: checking that {earlier.effect} is still needed")
+            reduced = still_needed(earlier, records, current, located, round_number)
+            clock["refits"] += time.perf_counter() - tic
+            if reduced is not None:
+                say(f"round {round_number}: dropped {earlier.effect}")
+                current = reduced
+                sequence.append(current)
 
     floor = noise_floor_nrmse(current)
     result = verdict(baseline, current, tried, comparisons, floor)

@@ -134,9 +134,7 @@ CAPTIONS = {
 
 def figures(diagnosis: Diagnosis) -> dict[str, tuple[str, Figure]]:
     """Every figure of the diagnosis by file name, with its caption."""
-    added = [next(e for e in m.effects if e not in before.effects)
-             for before, m in zip(diagnosis.sequence, diagnosis.sequence[1:])]  # fmt: skip
-    sequence = ModelSequence(diagnosis.sequence, added, diagnosis.noise_floor)
+    sequence = ModelSequence(diagnosis.sequence, diagnosis.noise_floor)
     out = {"error_sequence.png": (CAPTIONS["error_sequence.png"], error_figure(sequence)),
            "screen.png": (CAPTIONS["screen.png"], _screen(diagnosis))}  # fmt: skip
     first = diagnosis.baseline.series[0].source

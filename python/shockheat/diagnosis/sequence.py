@@ -30,20 +30,27 @@ __all__ = ["ModelSequence", "error_figure", "model_sequence", "sequence_figure"]
 
 @dataclass
 class ModelSequence:
-    """The fits of the sequence (``fits[0]`` the base model), the effect each later fit added,
-    and the noise floor [-]."""
+    """The fits of the sequence (``fits[0]`` the base model) and the noise floor [-]."""
 
     fits: list[ModelFit]
-    added: list[str]
     noise_floor: float
+
+    def labels(self) -> list[str]:
+        """``base``, then per fit the effect it added (``+ name``) or dropped (``- name``)."""
+        out = ["base"]
+        for before, after in zip(self.fits, self.fits[1:]):
+            added = [e for e in after.effects if e not in before.effects]
+            dropped = [e for e in before.effects if e not in after.effects]
+            out.append(" ".join([f"+ {e}" for e in added] + [f"- {e}" for e in dropped]) or "refit")
+        return out
 
     def as_dict(self) -> dict[str, Any]:
         """Per model: its effects, training and held-out NRMSE, the fitted free values [SI]."""
         return {
             "noise_floor_nrmse": self.noise_floor,
-            "models": [{"effects": list(f.effects), "train_nrmse": f.combined_nrmse("train"),
+            "models": [{"step": label, "effects": list(f.effects), "train_nrmse": f.combined_nrmse("train"),
                         "heldout_nrmse": f.combined_nrmse("held"),
-                        "values": {n: f.values[n] for n in f.free}} for f in self.fits],
+                        "values": {n: f.values[n] for n in f.free}} for label, f in zip(self.labels(), self.fits)],
         }  # fmt: skip
 
 
@@ -74,14 +81,14 @@ def model_sequence(
         names = tuple(before.free) + tuple(s.name for s in switches(name))
         say(f"fitting with {' + '.join(effects)}")
         fits.append(fit_model(records.problem(effects, names, start), records.channels))
-    return ModelSequence(fits, list(add), noise_floor_nrmse(fits[-1]))
+    return ModelSequence(fits, noise_floor_nrmse(fits[-1]))
 
 
 def error_figure(sequence: ModelSequence) -> Figure:
     """The training and held-out NRMSE [-] across the sequence, with the noise floor."""
     fig = new_figure(6, 3.5)
     ax = fig.add_subplot(1, 1, 1)
-    labels = ["base"] + [f"+ {name}" for name in sequence.added]
+    labels = sequence.labels()
     x = np.arange(len(sequence.fits))
     ax.plot(x, [f.combined_nrmse("train") for f in sequence.fits], "o-", label="training blocks")
     ax.plot(x, [f.combined_nrmse("held") for f in sequence.fits], "s-", label="held-out blocks")

@@ -29,14 +29,14 @@ from .selection import (
     likelihood_ratio_test,
 )
 
-__all__ = ["ALPHA", "Candidate", "ordered", "refit", "screen", "verdict"]
+__all__ = ["ALPHA", "Candidate", "ordered", "refit", "screen", "still_needed", "verdict"]
 
 #: False-alarm probability of every acceptance test (that of the comparison's views).
 ALPHA = FALSE_ALARM
 #: Score p-value under which a screened effect is refitted (a loose filter: acceptance decides).
 SCREEN_ALPHA = 0.05
 #: Effects refitted per round, and effects added in all.
-MAX_REFITS = 2
+MAX_REFITS = 3
 MAX_EFFECTS = 3
 #: Where a switch's Jacobian column vanishes at off, the fractions of the way from off to the
 #: default at which it is evaluated instead: the first at which the model runs (a tenth is small
@@ -181,6 +181,32 @@ def refit(
     candidate.tests = acceptance_tests(current, fit, table, refits, located)
     candidate.failed = [name for name, passed in candidate.tests["passed"].items() if not passed]
     candidate.accepted = not candidate.failed
+
+
+def still_needed(
+    earlier: Candidate, records: Records, current: ModelFit, located: Sequence[np.ndarray], round_number: int
+) -> ModelFit | None:
+    """The backward check of greedy addition: is the effect of ``earlier`` (accepted in an
+    earlier round) still needed in ``current``? The model without it is refitted, and ``earlier``
+    must pass the acceptance tests against it again; when it does not, it is dropped (marked so
+    in place) and the reduced fit is returned, else None."""
+    table = switches(earlier.effect)
+    names = {s.name for s in table}
+    effects = tuple(e for e in current.effects if e != earlier.effect)
+    free = tuple(n for n in current.free if n not in names)
+    start = {k: v for k, v in current.values.items() if k not in names}
+    try:
+        reduced = fit_model(records.problem(effects, free, start), records.channels)
+    except RUN_FAILURES:
+        return None
+    tests = acceptance_tests(reduced, current, table, 1, located)
+    if all(tests["passed"].values()):
+        return None
+    earlier.accepted = False
+    failed = [name for name, passed in tests["passed"].items() if not passed]
+    earlier.failed.append(f"dropped in round {round_number}: no longer needed ({', '.join(failed)})")
+    earlier.tests["backward"] = tests
+    return reduced
 
 
 def acceptance_tests(
