@@ -9,6 +9,7 @@ floor (each channel's noise level over its spread).
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import numpy as np
 import pytest
@@ -22,7 +23,7 @@ DURATION, PAIR_DURATION, RATE = 3.0, 4.0, 250.0
 
 
 @functools.cache
-def _diagnosed(effects: tuple[str, ...], seed: int) -> tuple[dict, Diagnosis]:
+def _diagnosed(effects: tuple[str, ...], seed: int) -> tuple[dict[str, Any], Diagnosis]:
     duration = PAIR_DURATION if len(effects) > 1 else DURATION
     m = synthesize(effects, "damper_dyno", seed, duration=duration, rate=RATE)
     return m.metadata["truth"], diagnose([m])
@@ -56,7 +57,7 @@ def test_two_hidden_effects_are_both_found() -> None:
     assert both >= 2
 
 
-def _true_floor(truth: dict, d: Diagnosis) -> float:
+def _true_floor(truth: dict[str, Any], d: Diagnosis) -> float:
     """The held-out NRMSE of a perfect model, from the noise the record was made with (its
     truth): each series' noise deviation over its held-out spread, combined as diagnose combines."""
     values = []
@@ -105,7 +106,7 @@ def test_a_failure_no_registered_effect_explains_is_characterised() -> None:
     m = synthesize((), "damper_dyno", 300, duration=DURATION, rate=RATE)
     rng = np.random.default_rng(300)
     t = m.t
-    current = sum(np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in (0.3, 0.7, 1.1)) / 3.0
+    current = np.mean([np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in (0.3, 0.7, 1.1)], axis=0)
     channels = dict(m.channels) | {"I_valve": current}
     channels["F_sh"] = m.channels["F_sh"] + 40.0 * current * np.sign(m.channels["dv"])
     units = dict(m.units) | {"I_valve": "A"}
