@@ -28,7 +28,7 @@ using ModelPtr = std::shared_ptr<Model>;
 
 const std::set<std::string> kRequestKeys = {
     "p",      "x0",         "t_out",    "t0",         "road_t0",      "road_dt",
-    "road_zr", "road_zr_dot", "method",  "rtol",       "atol",         "max_step",
+    "road_zr", "road_zr_dot", "road_inputs", "method",  "rtol",       "atol",         "max_step",
     "max_steps", "max_steps_per_second", "initial_step", "fixed_step", "sens_params", "sx0"};
 
 std::vector<double> vector_arg(const py::dict& d, const char* key) {
@@ -49,6 +49,24 @@ std::vector<double> vector_arg(const py::dict& d, const char* key) {
     throw RequestError(std::string(key) + " must be 1-D, got " + std::to_string(arr.ndim()) +
                        " dimensions");
   return std::vector<double>(arr.data(), arr.data() + arr.size());
+}
+
+// The command columns: absent or None = none; else a 2-D array (m, n_nodes), row k = input 2 + k.
+std::vector<std::vector<double>> columns_arg(const py::dict& d, const char* key) {
+  if (!d.contains(key) || d[key].is_none()) return {};
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  Array a = Array::ensure(d[key]);
+  if (!a) {
+    PyErr_Clear();
+    throw RequestError(std::string(key) + " must be a 2-D array of numbers (one row per command input)");
+  }
+  if (a.ndim() != 2)
+    throw RequestError(std::string(key) + " must be 2-D (one row per command input, one column per "
+                       "road-table node), got " + std::to_string(a.ndim()) + " dimensions");
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(a.shape(0)));
+  const auto n = static_cast<std::size_t>(a.shape(1));
+  for (std::size_t k = 0; k < rows.size(); ++k) rows[k].assign(a.data() + k * n, a.data() + (k + 1) * n);
+  return rows;
 }
 
 double scalar_arg(const py::dict& d, const char* key, double fallback) {
@@ -76,7 +94,7 @@ Request parse_request(const Model& model, const py::dict& d) {
   const double road_t0 = scalar_arg(d, "road_t0", 0.0);
   if (!d.contains("road_dt")) throw RequestError("missing request key 'road_dt'");
   r.road = shockheat::RoadTable(road_t0, scalar_arg(d, "road_dt", 0.0), vector_arg(d, "road_zr"),
-                                vector_arg(d, "road_zr_dot"));
+                                vector_arg(d, "road_zr_dot"), columns_arg(d, "road_inputs"));
   r.t0 = scalar_arg(d, "t0", road_t0);
   if (d.contains("method")) {
     std::string m = py::str(d["method"]);
@@ -222,6 +240,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("parameter_names", &Model::parameter_names)
       .def_property_readonly("output_names", &Model::output_names)
       .def_property_readonly("switch_names", &Model::switch_names)
+      .def_property_readonly("input_names", &Model::input_names,
+                             "names of u: zr, zr_dot (or dz, dv), then the command inputs")
+      .def_property_readonly("default_inputs", &Model::default_inputs,
+                             "u used where a request gives no command columns (manifest defaults)")
       .def(
           "evaluate",
           [](const Model& model, const std::string& function, double t,
@@ -232,7 +254,8 @@ PYBIND11_MODULE(_core, m) {
               if (function == shockheat::kFunctionNames[i]) index = static_cast<int>(i);
             if (index < 0) throw RequestError("unknown function '" + function + "'");
             if (static_cast<int>(x.size()) != model.nx()) throw RequestError("x must have nx values");
-            if (u.size() != 2) throw RequestError("u must have 2 values");
+            if (static_cast<int>(u.size()) != model.nu())
+              throw RequestError("u must have nu = " + std::to_string(model.nu()) + " values");
             if (static_cast<int>(p.size()) != model.np()) throw RequestError("p must have np values");
             const auto f = static_cast<shockheat::Fn>(index);
             const auto shape = model.fn(f).out_shape(0);
@@ -324,10 +347,13 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<shockheat::RoadTable>(m, "RoadTable",
                                    "Uniform road table with cubic Hermite interpolation.")
-      .def(py::init([](double t0, double dt, std::vector<double> zr, std::vector<double> zr_dot) {
-             return shockheat::RoadTable(t0, dt, std::move(zr), std::move(zr_dot));
+      .def(py::init([](double t0, double dt, std::vector<double> zr, std::vector<double> zr_dot,
+                       std::vector<std::vector<double>> commands) {
+             return shockheat::RoadTable(t0, dt, std::move(zr), std::move(zr_dot), std::move(commands));
            }),
-           py::arg("t0"), py::arg("dt"), py::arg("zr"), py::arg("zr_dot"))
+           py::arg("t0"), py::arg("dt"), py::arg("zr"), py::arg("zr_dot"),
+           py::arg("commands") = std::vector<std::vector<double>>{})
+      .def_property_readonly("n_commands", &shockheat::RoadTable::n_commands)
       .def_property_readonly("t0", &shockheat::RoadTable::t0)
       .def_property_readonly("dt", &shockheat::RoadTable::dt)
       .def_property_readonly("t_end", &shockheat::RoadTable::t_end)
@@ -335,11 +361,13 @@ PYBIND11_MODULE(_core, m) {
           "evaluate",
           [](const shockheat::RoadTable& road,
              py::array_t<double, py::array::c_style | py::array::forcecast> t) {
-            py::array_t<double> out({t.size(), static_cast<py::ssize_t>(2)});
+            const auto nu = static_cast<py::ssize_t>(2 + road.n_commands());
+            py::array_t<double> out({t.size(), nu});
             const double* tp = t.data();
             double* op = out.mutable_data();
-            for (py::ssize_t i = 0; i < t.size(); ++i) road.eval_checked(tp[i], op + 2 * i);
+            for (py::ssize_t i = 0; i < t.size(); ++i) road.eval_checked(tp[i], op + nu * i);
             return out;
           },
-          py::arg("t"), "u = [zr, zr_dot] at each t (flattened): an (n, 2) array.");
+          py::arg("t"),
+          "u = [zr, zr_dot, commands...] at each t (flattened): an (n, 2 + n_commands) array.");
 }

@@ -41,9 +41,9 @@ int generated_failed(Callback& c, Fn f, double t) {
 int rhs_cb(sun::real t, N_Vector y, N_Vector ydot, void* data) {
   auto& c = *static_cast<Callback*>(data);
   try {
-    c.road->eval_checked(t, c.u);
+    c.road->eval_checked(t, c.u.data());
     double* out = N_VGetArrayPointer(ydot);
-    if (c.model->eval(Fn::rhs, t, N_VGetArrayPointer(y), c.u, c.p, c.d, out, *c.ws) != 0)
+    if (c.model->eval(Fn::rhs, t, N_VGetArrayPointer(y), c.u.data(), c.p, c.d, out, *c.ws) != 0)
       return generated_failed(c, Fn::rhs, t);
     if (!all_finite(out, c.nx)) return report_nonfinite(c, t, "rhs");
     return 0;
@@ -57,10 +57,10 @@ int jac_cb(sun::real t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* data, N_
            N_Vector) {
   auto& c = *static_cast<Callback*>(data);
   try {
-    c.road->eval_checked(t, c.u);
+    c.road->eval_checked(t, c.u.data());
     // Dense SUNMatrix storage is column-major with leading dimension nx: the contract's layout.
     double* out = SUNDenseMatrix_Data(J);
-    if (c.model->eval(Fn::jac_x, t, N_VGetArrayPointer(y), c.u, c.p, c.d, out, *c.ws) != 0)
+    if (c.model->eval(Fn::jac_x, t, N_VGetArrayPointer(y), c.u.data(), c.p, c.d, out, *c.ws) != 0)
       return generated_failed(c, Fn::jac_x, t);
     if (!all_finite(out, static_cast<std::size_t>(c.nx) * c.nx))
       return report_nonfinite(c, t, "jac_x");
@@ -76,11 +76,11 @@ int sens_cb(int ns, sun::real t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS, N_
             void* data, N_Vector, N_Vector) {
   auto& c = *static_cast<Callback*>(data);
   try {
-    c.road->eval_checked(t, c.u);
+    c.road->eval_checked(t, c.u.data());
     const double* x = N_VGetArrayPointer(y);
-    if (c.model->eval(Fn::jac_x, t, x, c.u, c.p, c.d, c.jx.data(), *c.ws) != 0)
+    if (c.model->eval(Fn::jac_x, t, x, c.u.data(), c.p, c.d, c.jx.data(), *c.ws) != 0)
       return generated_failed(c, Fn::jac_x, t);
-    if (c.model->eval(Fn::jac_p, t, x, c.u, c.p, c.d, c.jp.data(), *c.ws) != 0)
+    if (c.model->eval(Fn::jac_p, t, x, c.u.data(), c.p, c.d, c.jp.data(), *c.ws) != 0)
       return generated_failed(c, Fn::jac_p, t);
     Eigen::Map<const Eigen::MatrixXd> J(c.jx.data(), c.nx, c.nx);
     for (int k = 0; k < ns; ++k) {
@@ -101,8 +101,8 @@ int sens_cb(int ns, sun::real t, N_Vector y, N_Vector /*ydot*/, N_Vector* yS, N_
 int roots_cb(sun::real t, N_Vector y, sun::real* g, void* data) {
   auto& c = *static_cast<Callback*>(data);
   try {
-    c.road->eval_checked(t, c.u);
-    if (c.model->eval(Fn::switches, t, N_VGetArrayPointer(y), c.u, c.p, c.d, g, *c.ws) != 0)
+    c.road->eval_checked(t, c.u.data());
+    if (c.model->eval(Fn::switches, t, N_VGetArrayPointer(y), c.u.data(), c.p, c.d, g, *c.ws) != 0)
       return generated_failed(c, Fn::switches, t);
     return 0;
   } catch (...) {

@@ -25,7 +25,7 @@ struct Callback {
   int nx = 0, np = 0;
   std::vector<int> plist;
   std::vector<double> jx, jp;  // jac_x (nx x nx), jac_p (nx x np) scratch, column-major
-  double u[2] = {0.0, 0.0};
+  std::vector<double> u;       // nu inputs at the time of the call (command defaults preset)
   std::exception_ptr error;    // an exception caught inside a callback, rethrown by the driver
   long nonfinite = 0;          // RHS / Jacobian evaluations that returned non-finite values
   double nonfinite_t = std::numeric_limits<double>::quiet_NaN();

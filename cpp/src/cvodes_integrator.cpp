@@ -43,6 +43,7 @@ class CvodesRun {
     cb_.nx = nx_;
     cb_.np = model.np();
     cb_.plist = req.sens_params;
+    cb_.u = model.default_inputs();
     cb_.jx.assign(static_cast<std::size_t>(nx_) * nx_, 0.0);
     cb_.jp.assign(static_cast<std::size_t>(nx_) * model.np(), 0.0);
   }
@@ -69,7 +70,7 @@ class CvodesRun {
 
   // f(t, x, u(t), p) into out at an output time (cb_.u holds u(t)); throws on an error return.
   void eval_at_output(Fn f, double t, const double* x, double* out) {
-    if (model_.eval(f, t, x, cb_.u, req_.p.data(), d_.data(), out, *cb_.ws) != 0) {
+    if (model_.eval(f, t, x, cb_.u.data(), req_.p.data(), d_.data(), out, *cb_.ws) != 0) {
       std::ostringstream msg;
       msg.precision(8);
       msg << "generated function '" << model_.fn(f).name() << "' returned an error at t = " << t
@@ -295,7 +296,7 @@ Result CvodesRun::run() {
     }
     const double* x = N_VGetArrayPointer(y_.get());
     std::copy(x, x + nx_, res.x.begin() + k * nx_);
-    req_.road.eval_checked(tout, cb_.u);
+    req_.road.eval_checked(tout, cb_.u.data());
     eval_at_output(Fn::outputs, tout, x, res.y.data() + k * ny);
     if (ns_ > 0) {
       if (advanced) {  // else yS_ still holds the initial sensitivities sx0

@@ -36,6 +36,17 @@ std::vector<std::string> names_of(const json::Value& manifest, const char* key, 
   return names;
 }
 
+// The manifest's "default" of each command input (u[2] ..); zr, zr_dot (u[0], u[1]) start at 0.
+std::vector<double> defaults_of(const json::Value& manifest, int nu) {
+  std::vector<double> values(static_cast<std::size_t>(nu), 0.0);
+  const json::Value* list = manifest.find("inputs");
+  for (int i = 2; list != nullptr && i < nu; ++i) {
+    const json::Value* value = list->items[static_cast<std::size_t>(i)].find("default");
+    if (value != nullptr && value->type == json::Value::Type::Number) values[i] = value->number;
+  }
+  return values;
+}
+
 int size_of(cs_int n, const std::string& what, const std::string& who) {
   if (n < 0 || n > 1000000) throw ModelError(who + ": implausible size " + what);
   return static_cast<int>(n);
@@ -51,6 +62,7 @@ std::shared_ptr<const Model> Model::from_lookup(const std::string& identifier,
   const std::string rhs = identifier + "_rhs";
   // Sizes from the generated code: nx, np from rhs's inputs, ny, ng from outputs/switches.
   const Shape x_shape = GeneratedFunction::input_shape(rhs, lookup, where, 1);
+  const Shape u_shape = GeneratedFunction::input_shape(rhs, lookup, where, 2);
   const Shape p_shape = GeneratedFunction::input_shape(rhs, lookup, where, 3);
   const Shape y_shape = GeneratedFunction::output_shape(identifier + "_outputs", lookup, where, 0);
   const Shape g_shape = GeneratedFunction::output_shape(identifier + "_switches", lookup, where, 0);
@@ -61,13 +73,17 @@ std::shared_ptr<const Model> Model::from_lookup(const std::string& identifier,
   model->source_ = where;
   model->keep_alive_ = std::move(keep_alive);
   const int nx = model->nx_ = size_of(x_shape.rows, "nx", who);
+  const int nu = model->nu_ = size_of(u_shape.rows, "nu", who);
+  if (nu < 2)
+    throw ModelError(who + ": u has " + std::to_string(nu) +
+                     " entries; the contract needs at least 2 (zr, zr_dot)");
   const int np = model->np_ = size_of(p_shape.rows, "np", who);
   const int ny = model->ny_ = size_of(y_shape.rows, "ny", who);
   const int ng = model->ng_ = size_of(g_shape.rows, "ng", who);
   const int nd = model->nd_ = size_of(d_shape.rows, "nd", who);
 
   model->derived_ = GeneratedFunction(identifier + "_derived", lookup, where, {{np, 1}}, {{nd, 1}});
-  const std::vector<Shape> in = {{1, 1}, {nx, 1}, {2, 1}, {np, 1}, {nd, 1}};
+  const std::vector<Shape> in = {{1, 1}, {nx, 1}, {nu, 1}, {np, 1}, {nd, 1}};
   const std::array<Shape, 7> out = {
       Shape{nx, 1}, Shape{nx, nx}, Shape{nx, np}, Shape{ny, 1},
       Shape{ny, nx}, Shape{ny, np}, Shape{ng, 1}};
@@ -102,7 +118,16 @@ std::shared_ptr<const Model> Model::from_lookup(const std::string& identifier,
   if (manifest.type != json::Value::Type::Object)
     throw ModelError(who + ": the manifest is not a JSON object");
   model->state_names_ = names_of(manifest, "states", nx, false, who);
-  names_of(manifest, "inputs", 2, false, who);
+  // "nu" is optional (older manifests state the inputs by their list only).
+  if (const json::Value* stated = manifest.find("nu")) {
+    if (stated->type != json::Value::Type::Number || stated->number != static_cast<double>(nu))
+      throw ModelError(who + ": the manifest states nu = " +
+                       (stated->type == json::Value::Type::Number ? std::to_string(stated->number)
+                                                                  : std::string("(not a number)")) +
+                       " but the generated code has " + std::to_string(nu) + " inputs");
+  }
+  model->input_names_ = names_of(manifest, "inputs", nu, false, who);
+  model->default_inputs_ = defaults_of(manifest, nu);
   model->parameter_names_ = names_of(manifest, "parameters", np, false, who);
   model->output_names_ = names_of(manifest, "outputs", ny, false, who);
   model->switch_names_ = names_of(manifest, "switches", ng, true, who);

@@ -38,7 +38,9 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
   double* fb = k4 + nx;
   std::copy(req.x0.begin(), req.x0.end(), xa);
 
-  double ua[2], um[2];  // road at a stage time
+  // Inputs at a stage time and at an output time; command inputs without a column keep the
+  // model's defaults.
+  std::vector<double> ua = model.default_inputs(), um = ua, ue = ua;
   long rhs_evals = 0;
   auto failed = [](const GeneratedFunction& fn, double t) {
     std::ostringstream msg;
@@ -61,15 +63,14 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
   std::size_t k_out = 0;
   auto emit = [&](std::size_t k, double t, const double* x) {
     std::copy(x, x + nx, res.x.begin() + k * nx);
-    double u[2];
-    road.eval(t, u);
-    if (model.eval(Fn::outputs, t, x, u, req.p.data(), d.data(), res.y.data() + k * ny, ws) != 0)
+    road.eval(t, ue.data());
+    if (model.eval(Fn::outputs, t, x, ue.data(), req.p.data(), d.data(), res.y.data() + k * ny, ws) != 0)
       throw failed(model.fn(Fn::outputs), t);
   };
   while (k_out < nt && req.t_out[k_out] <= t0) emit(k_out++, t0, xa);
 
-  road.eval(t0, ua);
-  f(t0, xa, ua, fa);
+  road.eval(t0, ua.data());
+  f(t0, xa, ua.data(), fa);
   const double span = (t_end - t0) / h;
   const long n_steps = span > 0 ? static_cast<long>(std::ceil(span - 1e-9)) : 0;
 
@@ -78,14 +79,14 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
     const double tb = (n + 1 == n_steps) ? t_end : t0 + static_cast<double>(n + 1) * h;
     const double hh = tb - ta, half = 0.5 * hh, tm = ta + half;
 
-    road.eval(tm, um);
+    road.eval(tm, um.data());
     for (int i = 0; i < nx; ++i) xs[i] = xa[i] + half * fa[i];
-    f(tm, xs, um, k2);
+    f(tm, xs, um.data(), k2);
     for (int i = 0; i < nx; ++i) xs[i] = xa[i] + half * k2[i];
-    f(tm, xs, um, k3);
-    road.eval(tb, ua);
+    f(tm, xs, um.data(), k3);
+    road.eval(tb, ua.data());
     for (int i = 0; i < nx; ++i) xs[i] = xa[i] + hh * k3[i];
-    f(tb, xs, ua, k4);
+    f(tb, xs, ua.data(), k4);
     const double h6 = hh / 6.0;
     bool finite = true;
     for (int i = 0; i < nx; ++i) {
@@ -99,7 +100,7 @@ Result integrate_rk4(const Model& model, const Request& req, Workspace& ws) {
           << ", h = " << hh << " s; the run is unstable at this step size or the model diverges)";
       throw SolverError(msg.str(), tb, solver_flag::nonfinite);
     }
-    f(tb, xb, ua, fb);
+    f(tb, xb, ua.data(), fb);
 
     // Dense output: cubic Hermite on [ta, tb] from (xa, fa) and (xb, fb).
     while (k_out < nt && req.t_out[k_out] <= tb) {

@@ -52,6 +52,18 @@ void validate(const Model& model, const Request& r) {
       throw RequestError("t_out is not sorted: t_out[" + std::to_string(i) + "] < t_out[" +
                          std::to_string(i - 1) + "]");
   if (r.road.size() < 2) throw RequestError("the road table (road_zr) is missing");
+  // Command columns: none (the model's default inputs hold) or one per command input.
+  const std::size_t commands = static_cast<std::size_t>(model.nu() - 2);
+  if (r.road.n_commands() != 0 && r.road.n_commands() != commands) {
+    std::string names;
+    for (std::size_t i = 2; i < model.input_names().size(); ++i)
+      names += (names.empty() ? "" : ", ") + model.input_names()[i];
+    throw RequestError("road_inputs has " + std::to_string(r.road.n_commands()) +
+                       " column(s); model '" + model.identifier() + "' has " +
+                       std::to_string(commands) + " command input(s)" +
+                       (names.empty() ? std::string() : " (" + names + ")") +
+                       " (give one column each, or none for their defaults)");
+  }
   try {
     r.road.require_covers(r.t0);
     r.road.require_covers(r.t_out.back());

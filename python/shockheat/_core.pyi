@@ -56,6 +56,10 @@ class Model:
     def output_names(self) -> list[str]: ...
     @property
     def switch_names(self) -> list[str]: ...
+    @property
+    def input_names(self) -> list[str]: ...
+    @property
+    def default_inputs(self) -> list[float]: ...
     def evaluate(
         self,
         function: Literal["rhs", "jac_x", "jac_p", "outputs", "out_jac_x", "out_jac_p", "switches"],
@@ -73,6 +77,7 @@ class Request(TypedDict, total=False):
     road_dt: float  # road table step [s]                          required
     road_zr: ArrayLike  # (n,) zr at road_t0 + i*road_dt [m]           required
     road_zr_dot: ArrayLike  # (n,) zr_dot at the nodes [m/s]           required
+    road_inputs: ArrayLike | None  # (nu - 2, n) command columns on the road nodes; default None: manifest defaults
     road_t0: float  # [s], default 0
     t0: float  # initial time [s], default road_t0
     method: Literal["cvodes", "rk4"]  # default "cvodes"
@@ -94,7 +99,16 @@ class Result(TypedDict, total=False):
     stats: dict[str, int | float]  # steps, rhs_evals, jac_evals, ..., wall_time_s
 
 class RoadTable:
-    def __init__(self, t0: float, dt: float, zr: Sequence[float], zr_dot: Sequence[float]) -> None: ...
+    def __init__(
+        self,
+        t0: float,
+        dt: float,
+        zr: Sequence[float],
+        zr_dot: Sequence[float],
+        commands: Sequence[Sequence[float]] = (),
+    ) -> None: ...
+    @property
+    def n_commands(self) -> int: ...
     @property
     def t0(self) -> float: ...
     @property
@@ -102,7 +116,7 @@ class RoadTable:
     @property
     def t_end(self) -> float: ...
     def evaluate(self, t: ArrayLike) -> FloatArray:
-        """(n, 2) array of [zr, zr_dot]; ValueError outside [t0, t_end]."""
+        """(n, 2 + n_commands) array of [zr, zr_dot, commands]; ValueError outside [t0, t_end]."""
 
 def builtin_model(name: str) -> Model: ...
 def builtin_model_names() -> list[str]: ...

@@ -46,10 +46,16 @@ class Model {
   const std::vector<std::string>& state_names() const { return state_names_; }
   const std::vector<std::string>& parameter_names() const { return parameter_names_; }
   const std::vector<std::string>& output_names() const { return output_names_; }
+  const std::vector<std::string>& input_names() const { return input_names_; }
+  // nu values: 0 for zr, zr_dot, then each command input's manifest "default" (0 when the
+  // manifest states none), the values a request without command columns runs with.
+  const std::vector<double>& default_inputs() const { return default_inputs_; }
   const std::vector<std::string>& switch_names() const { return switch_names_; }
 
   int nx() const { return nx_; }
-  int nu() const { return 2; }
+  // Inputs: zr, zr_dot (or the dyno's dz, dv), then nu - 2 command inputs; read from the
+  // generated code's sparsity of u (2 for every model without command inputs).
+  int nu() const { return nu_; }
   int np() const { return np_; }
   int ny() const { return ny_; }
   int ng() const { return ng_; }
@@ -76,8 +82,10 @@ class Model {
 
  private:
   std::string identifier_, source_, manifest_;
-  std::vector<std::string> state_names_, parameter_names_, output_names_, switch_names_;
-  int nx_ = 0, np_ = 0, ny_ = 0, ng_ = 0, nd_ = 0;
+  std::vector<std::string> state_names_, parameter_names_, output_names_, switch_names_,
+      input_names_;
+  std::vector<double> default_inputs_;
+  int nx_ = 0, nu_ = 2, np_ = 0, ny_ = 0, ng_ = 0, nd_ = 0;
   std::array<GeneratedFunction, 7> functions_;
   GeneratedFunction derived_;
   std::shared_ptr<void> keep_alive_;

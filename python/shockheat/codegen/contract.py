@@ -122,6 +122,7 @@ def manifest(model: Model) -> dict[str, Any]:
         "elements": [e.key() for e in model.elements],
         "effects": [e.key() for e in model.effects],
         "states": [q.as_dict() for q in model.states],
+        "nu": len(model.inputs),
         "inputs": [q.as_dict() for q in model.inputs],
         "parameters": [q.as_dict() for q in model.parameters],
         "outputs": [q.as_dict() for q in model.outputs],

@@ -85,7 +85,7 @@ def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
     s = model.symbolic()
     jac = ca.Function("jac_x", [s.x, s.u, s.p], [ca.jacobian(s.rhs, s.x)])
     x0 = model.rest_point(p)
-    J = np.asarray(jac(x0, np.zeros(2), p), dtype=float)
+    J = np.asarray(jac(x0, model.default_inputs(), p), dtype=float)
     positions = [model.state_names.index(n) for n in ("z1", "z2")]
     velocities = [model.state_names.index(n) for n in ("v1", "v2")]
     # d(acceleration)/d(position) = -M^-1 K: its eigenvalues are -omega^2 of the undamped modes,

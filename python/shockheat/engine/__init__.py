@@ -7,14 +7,18 @@ the package imports without the compiled core.
 
 from typing import Any
 
+from .commands import CommandSignal, command_columns, command_signal
 from .models import core_module, load_core_model, shared_model
 from .request import METHODS, CoreRequest, run, run_each
 
 __all__ = [
     "METHODS",
+    "CommandSignal",
     "CoreRequest",
     "ModelError",
     "SolverError",
+    "command_columns",
+    "command_signal",
     "core_module",
     "load_core_model",
     "run",

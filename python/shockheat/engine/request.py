@@ -19,7 +19,10 @@ class CoreRequest:
     """One integration for the core; SI throughout.
 
     ``p`` parameter vector, ``x0`` initial state, ``t_out`` output times [s]; the road table
-    ``road_t0`` [s], ``road_dt`` [s], ``road_zr`` [m], ``road_zr_dot`` [m/s]; ``method``
+    ``road_t0`` [s], ``road_dt`` [s], ``road_zr`` [m], ``road_zr_dot`` [m/s], and ``road_inputs``
+    the command columns (m × nodes, each in its input's unit, from
+    :func:`~shockheat.engine.commands.command_columns`; None: no column, every command input at
+    its declared default, and a model without command inputs runs as it always did); ``method``
     ``"cvodes"`` (BDF, tolerances ``rtol``, ``atol``, ``max_step`` [s]) or ``"rk4"`` (step
     ``fixed_step`` [s]); ``sens_params`` parameter indices for forward sensitivities and ``sx0``
     (nx × ns) their initial values, column k = ``dx0/dp[sens_params[k]]`` (None: zeros).
@@ -45,6 +48,7 @@ class CoreRequest:
     sens_params: Sequence[int] = field(default_factory=tuple)
     sx0: np.ndarray | None = None
     t0: float | None = None
+    road_inputs: np.ndarray | None = None
 
     def as_kwargs(self) -> dict[str, Any]:
         """The request as the keyword arguments of ``shockheat._core.simulate``."""
@@ -67,6 +71,8 @@ class CoreRequest:
         }
         if self.t0 is not None:
             kwargs["t0"] = float(self.t0)
+        if self.road_inputs is not None:
+            kwargs["road_inputs"] = np.ascontiguousarray(self.road_inputs, dtype=float)
         if self.sx0 is not None:
             kwargs["sx0"] = np.ascontiguousarray(self.sx0, dtype=float)
         return kwargs

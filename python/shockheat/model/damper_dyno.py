@@ -3,17 +3,20 @@
 :class:`DamperDyno` is the second model of the package, built on the same element and effect
 mechanism as :class:`~shockheat.model.QuarterCar`: the damper element (the Demić–Belingardi law,
 eq. 3, or any :class:`~shockheat.model.elements.Element`) and every effect that acts on the
-damper force. Its inputs ``u = (dz [m], dv [m/s])`` are the measured stroke and stroke velocity;
-they fill the kinematics ``dz`` and ``dv`` an element or effect reads. There is no tyre, no
+damper force. Its inputs ``u = (dz [m], dv [m/s], *command inputs)`` are the measured stroke and
+stroke velocity, which fill the kinematics ``dz`` and ``dv`` an element or effect reads, then the
+command signals the effects declare (e.g. a valve current ``I_valve [A]``). There is no tyre, no
 spring and no mass: an effect that reads the tyre deflection, the road or the masses' velocities,
 or that changes the spring or tyre force, does not apply and is refused by name.
 
 States ``x``: the damper work ``A`` [J] (the quadrature of eq. 7, ``dA/dt = F_sh dv``: a dyno
 model without effect states still has something to integrate), then the effects' states (e.g.
-``T_sh``). Outputs: ``dz``, ``dv``, ``F_sh``, ``P``, ``A`` and the effects' states and outputs.
+``T_sh``). Outputs: ``dz``, ``dv``, ``F_sh``, ``P``, ``A``, the effects' states, the command inputs and the
+effects' outputs.
 
 The model fulfils the generated-code contract (``cpp/README.md``): the core's road table carries
-its two inputs, ``dz`` in the ``zr`` column and ``dv`` in the ``zr_dot`` column. The core's
+its two driving inputs, ``dz`` in the ``zr`` column and ``dv`` in the ``zr_dot`` column (the command
+inputs in the command columns). The core's
 Hermite interpolation makes ``u[1]`` the exact derivative of ``u[0]`` between the table nodes,
 which is what a stroke and its velocity are.
 """
@@ -58,7 +61,7 @@ class DamperDyno(NamedModel):
         ``"tanh"`` or ``"maclaurin3"`` when ``damper`` is not given.
     """
 
-    inputs = DYNO_INPUTS
+    driving_inputs = DYNO_INPUTS
     tyre_reference = "none"
 
     def __init__(
@@ -90,7 +93,7 @@ class DamperDyno(NamedModel):
 
     @cached_property
     def _symbolic(self) -> SymbolicModel:
-        symbols = self._declare_symbols(len(DYNO_INPUTS))
+        symbols = self._declare_symbols()
         t, x, u, p, xs, ps = symbols.t, symbols.x, symbols.u, symbols.p, symbols.states, symbols.parameters
         kinematics = {"dz": u[0], "dv": u[1]}
         element_ctx = ElementContext(kinematics=kinematics, p=ps, static_load=ca.SX(0))
@@ -98,7 +101,10 @@ class DamperDyno(NamedModel):
             damper_force = self.damper.force(element_ctx)
         except KeyError as err:
             raise DynoEffectError(f"the damper element {self.damper!r} reads {err}, which a dyno has not") from None
-        ctx = ModelContext(t=t, x=xs, p=ps, kinematics=dict(kinematics), forces={"F_sh": damper_force})
+        commands = {q.name: u[len(DYNO_INPUTS) + i] for i, q in enumerate(self.command_inputs)}
+        ctx = ModelContext(
+            t=t, x=xs, p=ps, kinematics=dict(kinematics), forces={"F_sh": damper_force}, inputs=commands
+        )
         for effect in self.effects:
             _apply_on_dyno(effect, ctx)
         F_sh = ctx.forces["F_sh"]
@@ -117,6 +123,8 @@ class DamperDyno(NamedModel):
         }  # fmt: skip
         for q in self.states[len(DYNO_STATES) :]:
             values[q.name] = (xs[q.name], q.unit)
+        for q in self.command_inputs:
+            values[q.name] = (commands[q.name], q.unit)
         for name, pair in ctx.outputs.items():
             if name in values:
                 raise ValueError(f"effect output {name!r} clashes with an existing output")
@@ -126,7 +134,7 @@ class DamperDyno(NamedModel):
             initial.update(effect.initial_state(ps))
         return SymbolicModel(
             t=t, x=x, u=u, p=p, rhs=rhs, y=ca.vertcat(*[v[0] for v in values.values()]), g=ca.SX(0, 1),
-            states=self.states, inputs=DYNO_INPUTS, parameters=self.parameters,
+            states=self.states, inputs=self.inputs, parameters=self.parameters,
             outputs=tuple(Quantity(name, v[1]) for name, v in values.items()),
             initial_state=ca.vertcat(*[initial[q.name] for q in self.states]),
         )  # fmt: skip

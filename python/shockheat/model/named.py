@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -16,6 +17,9 @@ import numpy as np
 from .observables import Observable, observables_of
 from .quantities import Quantity
 from .symbolic import SymbolicModel
+
+if TYPE_CHECKING:
+    from .effects import Effect
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,29 @@ class NamedModel(abc.ABC):
         """The model's CasADi expressions."""
 
     @property
+    @abc.abstractmethod
+    def driving_inputs(self) -> tuple[Quantity, ...]:
+        """The two inputs every model of the contract has (``zr, zr_dot``, or the dyno's ``dz, dv``)."""
+
+    #: The effects of the model, in order.
+    effects: tuple[Effect, ...] = ()
+
+    @property
+    def command_inputs(self) -> tuple[Quantity, ...]:
+        """The command inputs the effects declare (``u[2:]``), in order: a measured signal each,
+        e.g. ``I_valve [A]``, its ``default`` used when no signal is given."""
+        return tuple(q for e in self.effects for q in e.inputs)
+
+    @property
+    def inputs(self) -> tuple[Quantity, ...]:
+        """The input vector ``u``: the driving inputs, then the command inputs."""
+        return self.driving_inputs + self.command_inputs
+
+    def default_inputs(self) -> np.ndarray:
+        """``u`` with the driving inputs at 0 and every command input at its default [SI]."""
+        return np.array([0.0] * len(self.driving_inputs) + [q.default for q in self.command_inputs], dtype=float)
+
+    @property
     def parameter_names(self) -> list[str]:
         return [q.name for q in self.parameters]
 
@@ -69,14 +96,14 @@ class NamedModel(abc.ABC):
         """The measurable channels among this model's outputs, with their sensor noise."""
         return observables_of(self.output_names)
 
-    def _declare_symbols(self, n_inputs: int) -> Symbols:
-        """Fresh symbols for ``symbolic()``: one per state, input (``n_inputs``) and parameter."""
+    def _declare_symbols(self) -> Symbols:
+        """Fresh symbols for ``symbolic()``: one per state, input and parameter."""
         x = ca.SX.sym("x", len(self.states))
         p = ca.SX.sym("p", len(self.parameters))
         return Symbols(
             t=ca.SX.sym("t"),
             x=x,
-            u=ca.SX.sym("u", n_inputs),
+            u=ca.SX.sym("u", len(self.inputs)),
             p=p,
             states={q.name: x[i] for i, q in enumerate(self.states)},
             parameters={q.name: p[i] for i, q in enumerate(self.parameters)},

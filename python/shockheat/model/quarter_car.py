@@ -7,7 +7,8 @@ gives them as a :class:`~shockheat.model.symbolic.SymbolicModel`, from which cod
 States ``x`` [SI]: ``z1, z2`` [m] unsprung and sprung displacement from static equilibrium,
 ``v1, v2`` [m/s], the quadratures ``A`` [J] damper work (eq. 7), ``W_road`` [J] work done by the
 road on the car through the tyre, ``A_other`` [J] energy dissipated outside the damper; then the
-states of the effects. Inputs ``u = (zr [m], zr_dot [m/s])``. Energy balance, exact for the
+states of the effects. Inputs ``u = (zr [m], zr_dot [m/s], *command inputs)``: the road, then the
+command signals the effects declare (e.g. ``I_valve [A]``), each also an output channel. Energy balance, exact for the
 equations: ``W_road = A + A_other + E - E(0)`` with ``E`` the stored mechanical energy.
 """
 
@@ -86,7 +87,7 @@ class QuarterCar(NamedModel):
     parameters and never recompile.
     """
 
-    inputs = INPUTS
+    driving_inputs = INPUTS
 
     def __init__(
         self,
@@ -104,7 +105,7 @@ class QuarterCar(NamedModel):
         self.tyre_reference = getattr(self.tyre, "reference", tyre_reference)
         self.damper_shape = getattr(self.damper, "shape", damper_shape)
         self.effects: tuple[Effect, ...] = tuple(effects)
-        names = [q.name for q in self.parameters] + [q.name for q in self.states]
+        names = [q.name for q in (*self.parameters, *self.states, *self.inputs)]
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"effects or elements declare names twice or clash with the base model: {duplicates}")
@@ -136,7 +137,7 @@ class QuarterCar(NamedModel):
 
     @cached_property
     def _symbolic(self) -> SymbolicModel:
-        symbols = self._declare_symbols(len(INPUTS))
+        symbols = self._declare_symbols()
         t, x, u, p, xs, ps = symbols.t, symbols.x, symbols.u, symbols.p, symbols.states, symbols.parameters
         zr, zr_dot = u[0], u[1]
 
@@ -154,6 +155,7 @@ class QuarterCar(NamedModel):
             t=t, x=xs, p=ps, forces=forces,
             kinematics={"dz": dz, "dv": dv, "D": D, "D_dot": D_dot, "zr": zr, "zr_dot": zr_dot,
                         "v1": xs["v1"], "v2": xs["v2"]},
+            inputs={q.name: u[len(INPUTS) + i] for i, q in enumerate(self.command_inputs)},
         )  # fmt: skip
         for effect in self.effects:
             effect.modify_forces(ctx)
@@ -186,13 +188,15 @@ class QuarterCar(NamedModel):
         units = dict(_BASE_OUTPUT_UNITS)
         for q in self.states[len(BASE_STATES) :]:
             values[q.name], units[q.name] = xs[q.name], q.unit
+        for q in self.command_inputs:
+            values[q.name], units[q.name] = ctx.inputs[q.name], q.unit
         for name, (expr, unit) in ctx.outputs.items():
             if name in values:
                 raise ValueError(f"effect output {name!r} clashes with an existing output")
             values[name], units[name] = expr, unit
         return SymbolicModel(
             t=t, x=x, u=u, p=p, rhs=rhs, y=ca.vertcat(*values.values()), g=ca.SX(0, 1),
-            states=self.states, inputs=INPUTS, parameters=self.parameters,
+            states=self.states, inputs=self.inputs, parameters=self.parameters,
             outputs=tuple(Quantity(name, unit) for name, unit in units.items()),
             initial_state=self._initial_state(ps),
         )  # fmt: skip
@@ -215,7 +219,7 @@ class QuarterCar(NamedModel):
     def initial_state(self, p: np.ndarray | None = None) -> np.ndarray:
         """The initial-state expression at ``p`` (default: the defaults), positions at 0 [SI]."""
         p = self.default_parameters() if p is None else np.asarray(p, dtype=float)
-        return np.asarray(self._rest_point.state(np.zeros(2), p), dtype=float).ravel()
+        return np.asarray(self._rest_point.state(np.zeros(2), p), dtype=float).ravel()  # q = (z1, z2) = 0
 
     def rest_point(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
         """Rest state x0(p) on a flat road [SI]: positions where the accelerations vanish

@@ -41,7 +41,8 @@ class RestPointFunctions:
     def of(cls, s: SymbolicModel) -> RestPointFunctions:
         q = ca.SX.sym("q", len(POSITIONS))
         rest = ca.vertcat(q, s.initial_state[len(POSITIONS) :])  # x0 as a function of (q, p)
-        flat_road = ca.SX.zeros(s.u.shape[0])
+        # flat road (zr = zr_dot = 0), every command input at its default
+        flat_road = ca.vertcat(ca.SX.zeros(2), *[ca.SX(c.default) for c in s.inputs[2:]])
         accelerations = ca.vertcat(*[s.rhs[i] for i in ACCELERATIONS])
         a = ca.substitute([accelerations], [s.x, s.u, s.t], [rest, flat_road, ca.SX(0)])[0]
         da_dq, da_dp = ca.jacobian(a, q), ca.jacobian(a, s.p)

@@ -15,7 +15,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..engine import CoreRequest
+from ..engine import CoreRequest, command_columns
+from ..engine.commands import check_signal_names
 from ..errors import ParameterError
 from ..model import QuarterCar
 from ..road import RoadTable
@@ -135,6 +136,7 @@ class RunState:
     def prepare(cls, index: int, scenario: Scenario, sensitivities: Sequence[str], sink: Sink | None) -> RunState:
         """Resolve ``scenario`` (model, parameters, segments); input errors raise here."""
         model = scenario.model()
+        check_signal_names(model, scenario.signals)
         p = scenario.parameter_vector(model)
         names = model.parameter_names
         unknown = [s for s in sensitivities if s not in names]
@@ -195,9 +197,12 @@ class RunState:
         else:  # the core's per-second budget, but never below the floor a short, tight run needs
             span = float(t_out[-1] - t_out[0])
             max_steps = STEP_BUDGET_FLOOR if s.max_steps_per_second * span < STEP_BUDGET_FLOOR else None
+        commands = command_columns(
+            self.model, s.command_signals(), road.t0, road.dt, road.zr.size, (float(t_out[0]), float(t_out[-1]))
+        )
         return CoreRequest(
             p=self.p, x0=x0, t_out=t_out, t0=float(t_out[0]), road_t0=road.t0, road_dt=road.dt, road_zr=road.zr,
-            road_zr_dot=road.zr_dot, method=s.method, rtol=s.rtol, atol=s.atol, fixed_step=s.fixed_step,
+            road_zr_dot=road.zr_dot, road_inputs=commands, method=s.method, rtol=s.rtol, atol=s.atol, fixed_step=s.fixed_step,
             max_steps=max_steps, max_steps_per_second=s.max_steps_per_second, sens_params=self.sens_indices, sx0=sx0,
         )  # fmt: skip
 

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine import METHODS, shared_model
+from ..engine import METHODS, CommandSignal, command_signal, shared_model
+from ..engine.commands import SignalSource
 from ..errors import InputError
 from ..model import Effect, QuarterCar, effect_by_name
 from ..parameters import ParameterSet, load_parameter_set, model_parameter_values
@@ -50,6 +51,10 @@ class Scenario:
     duration (results, in memory or streamed to a file, are the same to the last digit for a
     given segment duration; another segment duration restarts CVODES elsewhere and moves them
     within the integration tolerance). ``label`` names the scenario in tables and messages.
+    ``signals``: the command signals the effects' inputs read, by input name (e.g.
+    ``{"I_valve": (t [s], values [A])}``, or the path of a CSV with a channel of that name, units
+    converted); an input without a signal keeps its declared default
+    (:mod:`shockheat.engine.commands`).
 
     The default vehicle is ``zastava1100-consistent`` (dissipative damper, tyre from the free
     radius); ``zastava1100-paper`` is Table 1 of the paper read literally.
@@ -72,6 +77,7 @@ class Scenario:
     max_steps_per_second: float = 20_000.0
     segment_duration: float = 100.0
     label: str = ""
+    signals: Mapping[str, SignalSource] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         check_drive_speed(self.speed)
@@ -114,6 +120,10 @@ class Scenario:
         # A single effect name is that one effect (a str is not split into letters).
         effects = (self.effects,) if isinstance(self.effects, (str, Effect)) else self.effects
         object.__setattr__(self, "effects", tuple(effects))
+        if not isinstance(self.signals, Mapping):
+            raise InputError(f"signals must map input names to signals, got {type(self.signals).__name__}", key="signals")
+        checked = {str(n): command_signal(str(n), s) for n, s in self.signals.items()}
+        object.__setattr__(self, "signals", checked)
         if isinstance(self.road, str):  # a road name of the package's one grammar
             road = road_from_name(self.road, self.speed, self.duration, self.road_step, seed=0)
             object.__setattr__(self, "road", road)
@@ -158,6 +168,10 @@ class Scenario:
         else:
             table = road.time_table(self.speed, self.duration if t_end is None else t_end, dt=self.road_step, t0=t0)
         return check_road_roughness(table, self.speed)
+
+    def command_signals(self) -> dict[str, CommandSignal]:
+        """The checked command signals by input name."""
+        return dict(self.signals)  # type: ignore[arg-type]  # checked into CommandSignal in __post_init__
 
     def output_times(self) -> np.ndarray:
         """Output times [s], ``k * output_step`` for k = 0 .. floor(duration / output_step)."""

@@ -20,12 +20,13 @@ from .registry import (
     registered_effects,
     unregister_effect,
 )
+from .semi_active_damper import SemiActiveDamper
 from .tyre_damping import TyreDamping
 from .tyre_lift_off import TyreLiftOff
 
 __all__ = [
     "ENTRY_POINT_GROUP", "BumpStop", "CoulombFriction", "DamperAsymmetry", "DamperCompliance", "DamperTemperature",
     "DigressiveValve",
-    "Effect", "GasPreload", "ModelContext", "ReboundStop", "TyreDamping", "TyreLiftOff",
+    "Effect", "GasPreload", "ModelContext", "ReboundStop", "SemiActiveDamper", "TyreDamping", "TyreLiftOff",
     "effect_by_name", "effect_class", "register_effect", "registered_effects", "unregister_effect",
 ]  # fmt: skip

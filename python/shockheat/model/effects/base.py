@@ -2,7 +2,10 @@
 
 An effect is a small object that, given the symbolic context of the quarter car, may
 
-1. declare parameters (each with an ``off`` value for which the effect vanishes) and states,
+1. declare parameters (each with an ``off`` value for which the effect vanishes), states and
+   command inputs (measured signals the model reads beside the road, e.g. a valve current
+   ``I_valve [A]``: each input's ``default`` is the value a run without that signal uses, its
+   ``lower``/``upper`` the range a given signal must keep to),
 2. change the element forces ``F_s``, ``F_sh``, ``F_t`` (:meth:`Effect.modify_forces`),
 3. give the time derivatives of its own states (:meth:`Effect.state_equations`), evaluated after
    every effect has had its say on the forces, so an effect may read the final damper power,
@@ -31,8 +34,9 @@ class ModelContext:
 
     ``x`` and ``p`` map state and parameter names to symbols; ``forces`` holds ``F_s``, ``F_sh``,
     ``F_t`` [N] in the sign convention of eqs. 5-6; ``kinematics`` holds ``dz``, ``dv``, ``D``,
-    ``D_dot``, ``zr``, ``zr_dot``, ``v1``, ``v2``; ``outputs`` maps added channel names to
-    ``(expression, unit)``.
+    ``D_dot``, ``zr``, ``zr_dot``, ``v1``, ``v2``; ``inputs`` maps the command inputs the
+    effects declare (:attr:`Effect.inputs`) to their symbols, in the input's unit; ``outputs``
+    maps added channel names to ``(expression, unit)``.
     """
 
     t: ca.SX
@@ -40,13 +44,16 @@ class ModelContext:
     p: dict[str, ca.SX]
     kinematics: dict[str, ca.SX]
     forces: dict[str, ca.SX]
+    inputs: dict[str, ca.SX] = field(default_factory=dict)
     outputs: dict[str, tuple[ca.SX, str]] = field(default_factory=dict)
     other_dissipation: list[ca.SX] = field(default_factory=list)
     stored_energy: list[ca.SX] = field(default_factory=list)
 
 
 class Effect:
-    """Base class of an effect; subclasses set ``name``, ``parameters``, ``states``.
+    """Base class of an effect; subclasses set ``name``, ``parameters``, ``states`` and, when
+    the effect reads a measured command signal, ``inputs`` (fed by a scenario's ``signals`` or
+    by the auxiliary channel of that name of a measurement file).
 
     Register a subclass with :func:`~shockheat.model.effects.register_effect` (or the entry-point
     group ``shockheat.effects``) to make it available by name to scenarios and parameter files.
@@ -55,6 +62,7 @@ class Effect:
     name: str = "effect"
     parameters: tuple[Quantity, ...] = ()
     states: tuple[Quantity, ...] = ()
+    inputs: tuple[Quantity, ...] = ()
 
     def modify_forces(self, ctx: ModelContext) -> None:
         """Change ``ctx.forces`` in place (default: no change)."""
