@@ -57,6 +57,21 @@ def parameter_setting(text: str) -> tuple[str, float]:
         raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None
 
 
+SIGNAL_HELP = (
+    "feed an effect's command input NAME from the CSV FILE (repeatable): a 't [s]' column and a column "
+    "NAME [unit], e.g. --signal I_valve=valve.csv with --effect semi_active_damper; without it the input "
+    "keeps its declared default"
+)
+
+
+def signal_setting(text: str) -> tuple[str, str]:
+    """``NAME=FILE.csv`` of ``--signal`` as (input name, path); argparse reports a malformed one."""
+    name, sep, path = text.partition("=")
+    if not sep or not name.strip() or not path.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=FILE.csv, got {text!r}")
+    return name.strip(), path.strip()
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .io.measurement import sidecar_path
     from .simulation import ProgressBar, Scenario, simulate, simulate_to_file
@@ -73,8 +88,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
         parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
         max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
+        signals=dict(args.signal),
     )  # fmt: skip
-    provenance = {"road_name": args.road, "road_seed": args.seed}  # what only the command line knows
+    provenance: dict[str, object] = {"road_name": args.road, "road_seed": args.seed}  # what only the command line knows
+    if args.signal:
+        provenance["signals"] = [f"{name}={path}" for name, path in args.signal]
     bar = ProgressBar(enabled=args.progress)
     start = time.perf_counter()
     try:
@@ -188,7 +206,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     if args.json:
         check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")
     comparison = compare(args.data, vehicle=args.vehicle, effects=tuple(args.effect), kind=args.kind,
-                         settle=args.settle, nonuniform="resample" if args.resample else "error")  # fmt: skip
+                         settle=args.settle, nonuniform="resample" if args.resample else "error",
+                         default_inputs=args.default_inputs)  # fmt: skip
     table = summary_table(comparison)
     print(table, end="")
     if args.out:
@@ -251,6 +270,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--dt", type=positive_float, default=0.01, help="output step [s]")
     sim.add_argument("--effect", action="append", default=[], help=effect_help)
     sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
+    sim.add_argument("--signal", action="append", default=[], type=signal_setting, metavar="NAME=FILE.csv",
+                     help=SIGNAL_HELP)  # fmt: skip
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
     sim.add_argument(
         "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
@@ -341,6 +362,8 @@ def build_parser() -> argparse.ArgumentParser:
                      "10 body time constants for a vehicle, 0 for a dyno)")  # fmt: skip
     cmp.add_argument("--resample", action="store_true", help="put non-uniform sampling on the median step "
                      "(cubic spline) instead of refusing it")  # fmt: skip
+    cmp.add_argument("--default-inputs", action="store_true", help="run an effect's command input (e.g. "
+                     "I_valve) at its declared default when the file has no channel of its name")  # fmt: skip
     cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")
     cmp.add_argument("--json", help="JSON file of every number")
     cmp.set_defaults(func=_cmd_compare)

@@ -7,7 +7,8 @@
    ``W_road = A + A_other + E - E(0)`` (exact for the equations; the test bounds the error of
    the integration).
 3. The generated Jacobians (``jac_x``, ``jac_p``, ``out_jac_x``, ``out_jac_p``, evaluated by the
-   core from the generated C) match central differences of the generated ``rhs`` and ``outputs``.
+   core from the generated C) match central differences of the generated ``rhs`` and ``outputs``
+   (an effect's command inputs drawn inside their declared ranges).
 """
 
 import numpy as np
@@ -65,6 +66,8 @@ def test_generated_jacobians_match_finite_differences(name):
         x = model.rest_point(p0) + np.r_[RNG.normal(0, 0.005, 2), RNG.normal(0, 0.3, 2), RNG.normal(0, 5, 3),
                                         RNG.normal(0, 5, len(model.states) - 7)]  # fmt: skip
         u = RNG.normal(0, [0.003, 0.1])
+        if model.command_inputs:  # a command value inside each input's declared range
+            u = np.r_[u, [RNG.uniform(q.lower, min(q.upper, q.lower + 10)) for q in model.command_inputs]]
         p = p0 * RNG.uniform(0.9, 1.1, p0.size)
         for f, jx, jp in (("rhs", "jac_x", "jac_p"), ("outputs", "out_jac_x", "out_jac_p")):
             for jac, point, where in ((jx, x, "x"), (jp, p, "p")):

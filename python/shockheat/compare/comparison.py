@@ -87,6 +87,7 @@ def compare(
     settle: float | None = None,
     nonuniform: str = "error",
     method: str = "rk4",
+    default_inputs: bool = False,
 ) -> Comparison:
     """Compare the model of ``vehicle`` (with ``effects``) with a measurement file.
 
@@ -95,11 +96,14 @@ def compare(
     ``kind`` ``"vehicle"`` or ``"damper_dyno"`` (default: the sidecar's, else vehicle);
     ``settle`` [s] the settling window excluded from the start (default: ten time constants of
     the slowest mode for a vehicle, 0 for a dyno); ``nonuniform`` ``"error"`` or ``"resample"``;
-    ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`).
-    Nothing passed in is modified.
+    ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`);
+    ``default_inputs`` accepts an effect's declared input default where the file has no channel
+    of the input's name (else that is an error). A channel read as a command input is an input of
+    the comparison, not an auxiliary channel. Nothing passed in is modified.
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
-    prediction = predict(experiment, vehicle, tuple(effects), settle, method)
+    prediction = predict(experiment, vehicle, tuple(effects), settle, method, default_inputs=default_inputs)
+    experiment = experiment.reading(prediction.command_inputs)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
         from ..errors import MeasurementFileError

@@ -10,7 +10,10 @@ the file has none), predicting ``F_sh``.
 Channel mapping: a channel is *compared* when it is an observable of the model
 (:mod:`shockheat.model.observables`) and not one of the model's inputs; every other channel of
 the file (``I_valve [A]``, a second accelerometer, a temperature the model does not predict) is
-*auxiliary*: it is kept and tested for what the residuals depend on.
+*auxiliary*: it is kept and tested for what the residuals depend on. An auxiliary channel the
+model reads as a command input (an effect's declared input of that name, e.g. ``I_valve`` of the
+semi-active damper) is an input instead (:meth:`Experiment.reading`): it drives the model and is
+no longer tested as an explanation of the residuals.
 
 Sampling: the file's times must be uniform to within 1e-6 of the median step. A file that is not
 is refused, or with ``nonuniform="resample"`` every channel is put on the uniform grid of the
@@ -21,7 +24,8 @@ median step by a not-a-knot cubic spline through the raw samples (the method of
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -81,6 +85,15 @@ class Experiment:
     def sample_rate(self) -> float:
         """Sampling rate [Hz]."""
         return 1.0 / self.sample_step
+
+    def reading(self, command_inputs: Sequence[str]) -> Experiment:
+        """This experiment with the auxiliary channels ``command_inputs`` read by the model as
+        command inputs: they move from ``auxiliary`` to ``inputs`` (names that are not auxiliary
+        channels are ignored)."""
+        moved = tuple(n for n in command_inputs if n in self.auxiliary)
+        if not moved:
+            return self
+        return replace(self, inputs=self.inputs + moved, auxiliary=tuple(n for n in self.auxiliary if n not in moved))
 
 
 def load_experiment(

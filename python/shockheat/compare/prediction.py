@@ -15,6 +15,11 @@ Modal frequencies (the band edges of the spectral views) are the undamped natura
 ``ω / 2π`` [Hz] of the quarter car linearised at its rest point (ω² the eigenvalues of M⁻¹K, the
 stiffness block of the Jacobian): the body mode (the lower) and the wheel hop (the higher); for
 a dyno those of the vehicle set the damper belongs to.
+
+Command inputs: an effect that declares an input (e.g. the semi-active damper's valve current
+``I_valve [A]``) reads the file's channel of that name, in vehicle and dyno runs alike
+(:func:`experiment_signals`); a file without it is refused, naming the channel and the effect,
+unless the input's declared default is accepted (``default_inputs=True``).
 """
 
 from __future__ import annotations
@@ -24,17 +29,21 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import numpy as np
 
-from ..engine import CoreRequest, load_core_model, run
+from ..engine import CommandSignal, CoreRequest, command_columns, load_core_model, run
 from ..errors import InputError
 from ..model import QuarterCar, effect_by_name
 from ..model.damper_dyno import DamperDyno, DynoEffectError
+from ..model.named import NamedModel
 from ..parameters import ParameterSet
 from ..road import MeasuredExcitation
 from ..simulation import Scenario, simulate
 from .experiment import Experiment, FloatArray
 from .metrics import inner
 
-__all__ = ["Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "predict", "quarter_car_modes"]
+__all__ = [
+    "Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "experiment_signals", "predict",
+    "quarter_car_modes",
+]  # fmt: skip
 
 #: The vehicle compared when neither the call nor the sidecar names one: the set whose damper
 #: dissipates at realistic rates (the paper's Table 1 read literally in SI barely damps).
@@ -68,7 +77,8 @@ class Prediction:
 
     ``settle`` [s] the excluded settling window; ``keep`` the boolean mask of the compared
     samples; ``derivative_cutoff`` [Hz] the Savitzky–Golay cut-off of the input's derivative;
-    ``model_description`` one line.
+    ``model_description`` one line; ``command_inputs`` the file's channels the model read as
+    command inputs.
     """
 
     channels: dict[str, FloatArray]
@@ -78,6 +88,7 @@ class Prediction:
     modes: Modes
     derivative_cutoff: float
     model_description: str
+    command_inputs: tuple[str, ...] = ()
 
 
 def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
@@ -104,6 +115,29 @@ def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
     return float(inner(force, dv)) / denominator if denominator > 0 else float("nan")
 
 
+def experiment_signals(experiment: Experiment, model: NamedModel, default_inputs: bool = False) -> dict[str, CommandSignal]:
+    """The command signals of ``model``'s inputs from the experiment's channels of the same
+    names (SI, times from the record's start). A missing channel is an
+    :class:`~shockheat.errors.InputError` naming it and the effect that reads it, unless
+    ``default_inputs``: then that input keeps its declared default."""
+    signals: dict[str, CommandSignal] = {}
+    t = experiment.t - experiment.t[0]
+    for effect in model.effects:
+        for q in effect.inputs:
+            if q.name in experiment.channels:
+                signals[q.name] = CommandSignal(
+                    q.name, t, experiment.channels[q.name], experiment.units.get(q.name), experiment.source
+                )
+            elif not default_inputs:
+                raise InputError(
+                    f"effect {effect.name!r} reads the command input {q.label}, but the file has no channel "
+                    f"{q.name!r} (it has {', '.join(experiment.channels)}); add the channel, or accept the "
+                    f"input's default {q.default:g} {q.unit} (default_inputs=True, --default-inputs)",
+                    source=experiment.source, key=q.name,
+                )  # fmt: skip
+    return signals
+
+
 def derivative_cutoff(modes: Modes, sample_rate: float) -> float:
     """Cut-off [Hz] of the Savitzky–Golay derivative of a measured input: 2.5 times the wheel-hop
     frequency (the highest the quarter car responds to, with its passband kept flat), at most
@@ -117,8 +151,14 @@ def predict(
     effects: tuple[str, ...] = (),
     settle: float | None = None,
     method: str = "rk4",
+    *,
+    default_inputs: bool = False,
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
+
+    The effects' command inputs read the file's channels of their names; ``default_inputs``
+    accepts an input's declared default where the file has no such channel (else that is an
+    :class:`~shockheat.errors.InputError`, see :func:`experiment_signals`).
 
     ``method``: the vehicle's integrator, ``"rk4"`` (default; fixed step at most
     :data:`MAX_FIXED_STEP`, an integration error far below the sensor noise, checked in the tests
@@ -134,9 +174,12 @@ def predict(
     modes = quarter_car_modes(car, p_car)
     cutoff = derivative_cutoff(modes, experiment.sample_rate)
     if experiment.kind == "vehicle":
-        channels, units, description = _predict_vehicle(experiment, scenario, cutoff, method)
+        signals = experiment_signals(experiment, car, default_inputs)
+        channels, units, description = _predict_vehicle(experiment, replace(scenario, signals=signals), cutoff, method)
     else:
-        channels, units, description = _predict_dyno(experiment, scenario, car, p_car, cutoff)
+        channels, units, description, signals = _predict_dyno(
+            experiment, scenario, car, p_car, cutoff, default_inputs
+        )
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
     default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
     window = default_settle if settle is None else float(settle)
@@ -154,7 +197,7 @@ def predict(
             key="settle",
         )
     keep = (experiment.t - experiment.t[0]) >= window
-    return Prediction(channels, units, window, keep, modes, cutoff, description)
+    return Prediction(channels, units, window, keep, modes, cutoff, description, tuple(signals))
 
 
 def _predict_vehicle(
@@ -184,8 +227,8 @@ def _predict_vehicle(
 
 
 def _predict_dyno(
-    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float
-) -> tuple[dict[str, FloatArray], dict[str, str], str]:
+    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float, default_inputs: bool
+) -> tuple[dict[str, FloatArray], dict[str, str], str, dict[str, CommandSignal]]:
     pset = scenario.parameter_set()
     names = list(pset.effects) + [e for e in scenario.effects if isinstance(e, str) and e not in pset.effects]
     try:
@@ -203,13 +246,15 @@ def _predict_dyno(
         dv = MeasuredExcitation(experiment.t, dz, cutoff_frequency=cutoff, source=experiment.source).zr_dot
         how = f"dv by Savitzky-Golay derivative of dz (cut-off {cutoff:g} Hz)"
     t = experiment.t - experiment.t[0]
+    signals = experiment_signals(experiment, dyno, default_inputs)
+    commands = command_columns(dyno, signals, 0.0, experiment.sample_step, t.size, (0.0, float(t[-1])))
     request = CoreRequest(
         p=p, x0=dyno.initial_state(p), t_out=t, road_t0=0.0, road_dt=experiment.sample_step,
-        road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv),
+        road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv), road_inputs=commands,
         max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size),
     )  # fmt: skip
     out = run(load_core_model(dyno), [request])[0]
     y = np.asarray(out["y"], dtype=float)
     channels = {q.name: y[:, j].copy() for j, q in enumerate(dyno.outputs)}
     units = {q.name: q.unit for q in dyno.outputs}
-    return channels, units, f"{dyno!r} driven by the measured dz, {how}"
+    return channels, units, f"{dyno!r} driven by the measured dz, {how}", signals

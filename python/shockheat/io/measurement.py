@@ -54,6 +54,7 @@ SIDECAR_SCHEMA: dict[str, type] = {
     "road_name": str,
     "road_seed": int,
     "effects": list,
+    "signals": list,  # the command signals a simulated run read, "NAME=FILE"
     "parameters": dict,
     "method": str,
     "shockheat_version": str,
