@@ -115,7 +115,9 @@ def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
     return float(inner(force, dv)) / denominator if denominator > 0 else float("nan")
 
 
-def experiment_signals(experiment: Experiment, model: NamedModel, default_inputs: bool = False) -> dict[str, CommandSignal]:
+def experiment_signals(
+    experiment: Experiment, model: NamedModel, default_inputs: bool = False
+) -> dict[str, CommandSignal]:
     """The command signals of ``model``'s inputs from the experiment's channels of the same
     names (SI, times from the record's start). A missing channel is an
     :class:`~shockheat.errors.InputError` naming it and the effect that reads it, unless
@@ -177,9 +179,7 @@ def predict(
         signals = experiment_signals(experiment, car, default_inputs)
         channels, units, description = _predict_vehicle(experiment, replace(scenario, signals=signals), cutoff, method)
     else:
-        channels, units, description, signals = _predict_dyno(
-            experiment, scenario, car, p_car, cutoff, default_inputs
-        )
+        channels, units, description, signals = _predict_dyno(experiment, scenario, car, p_car, cutoff, default_inputs)
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
     default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
     window = default_settle if settle is None else float(settle)

@@ -57,6 +57,9 @@ def command_signal(name: str, data: SignalSource, *, source: str | None = None) 
     the signal, its source and the sample."""
     if isinstance(data, CommandSignal):
         return data
+    t: ArrayLike
+    values: ArrayLike
+    unit: str | None
     if isinstance(data, (str, os.PathLike)):
         measurement = read_measurement(data)
         where = str(Path(data))

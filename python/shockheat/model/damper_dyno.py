@@ -102,9 +102,7 @@ class DamperDyno(NamedModel):
         except KeyError as err:
             raise DynoEffectError(f"the damper element {self.damper!r} reads {err}, which a dyno has not") from None
         commands = {q.name: u[len(DYNO_INPUTS) + i] for i, q in enumerate(self.command_inputs)}
-        ctx = ModelContext(
-            t=t, x=xs, p=ps, kinematics=dict(kinematics), forces={"F_sh": damper_force}, inputs=commands
-        )
+        ctx = ModelContext(t=t, x=xs, p=ps, kinematics=dict(kinematics), forces={"F_sh": damper_force}, inputs=commands)
         for effect in self.effects:
             _apply_on_dyno(effect, ctx)
         F_sh = ctx.forces["F_sh"]

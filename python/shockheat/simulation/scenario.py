@@ -121,7 +121,9 @@ class Scenario:
         effects = (self.effects,) if isinstance(self.effects, (str, Effect)) else self.effects
         object.__setattr__(self, "effects", tuple(effects))
         if not isinstance(self.signals, Mapping):
-            raise InputError(f"signals must map input names to signals, got {type(self.signals).__name__}", key="signals")
+            raise InputError(
+                f"signals must map input names to signals, got {type(self.signals).__name__}", key="signals"
+            )
         checked = {str(n): command_signal(str(n), s) for n, s in self.signals.items()}
         object.__setattr__(self, "signals", checked)
         if isinstance(self.road, str):  # a road name of the package's one grammar

@@ -52,7 +52,9 @@ class SemiActiveDamper(Effect):
     # solenoid valve answers in 5-20 ms, an MR coil in 10-50 ms: tau from 1 ms to 0.2 s.
     # v_valve from 0.1 mm/s to 1 m/s (beyond it the "yield" is a viscous term).
     parameters = (
-        Quantity("c_valve", "N*s/(m*A)", "viscous damping added per ampere of valve current", 1000.0, 0.0, 2e4, off=0.0),
+        Quantity(
+            "c_valve", "N*s/(m*A)", "viscous damping added per ampere of valve current", 1000.0, 0.0, 2e4, off=0.0
+        ),
         Quantity("F_valve", "N/A", "yield force added per ampere of valve current", 200.0, 0.0, 5e3, off=0.0),
         Quantity("tau_valve", "s", "time constant of the valve's response to its current", 0.015, 1e-3, 0.2),
         Quantity("v_valve", "m/s", "velocity scale of the yield force's regularisation", 0.02, 1e-4, 1.0),
