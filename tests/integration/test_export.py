@@ -8,13 +8,16 @@ import pytest
 from shockheat import Scenario, simulate
 from shockheat.embed import export_c
 from shockheat.model import DamperTemperature
+from shockheat.model.effects import SemiActiveDamper
 from shockheat.road import HarmonicRoad
 
 
 @pytest.mark.skipif(shutil.which("make") is None or shutil.which("cc") is None, reason="needs make and cc")
-def test_exported_example_agrees_with_the_core(tmp_path):
+@pytest.mark.parametrize("effect", [DamperTemperature(), SemiActiveDamper()], ids=lambda e: e.name)
+def test_exported_example_agrees_with_the_core(tmp_path, effect):
+    # the semi-active damper has a command input: the example and the core both hold its default
     scenario = Scenario(vehicle="zastava1100-consistent", speed=10.0, duration=4.0, method="rk4", fixed_step=1e-3,
-                        road=HarmonicRoad([0.2], [0.002], [0.0]), effects=(DamperTemperature(),),
+                        road=HarmonicRoad([0.2], [0.002], [0.0]), effects=(effect,),
                         parameters={"sigma_dz": 0.003})  # fmt: skip
     model = scenario.model()
     p = scenario.parameter_vector(model)

@@ -51,6 +51,14 @@ def _readme_notes(notes: Sequence[str]) -> str:
     return "".join(f"\n**Note.** {note}\n" for note in notes)
 
 
+def _command_note(model: QuarterCar) -> str:
+    """The README's sentence on the command inputs (none: an empty line)."""
+    if not model.command_inputs:
+        return ""
+    held = ", ".join(f"{q.name} = {q.default!r} {q.unit}" for q in model.command_inputs)
+    return f"The example holds the command inputs at their declared defaults ({held}); feed your signal in `u[2:]`.\n"
+
+
 def export_c(
     model: QuarterCar, directory: str | Path, p: Sequence[float] | None = None, notes: Sequence[str] = ()
 ) -> dict[str, Path]:
@@ -75,6 +83,9 @@ def export_c(
         "I_A": str(model.state_names.index("A")), "I_Z2": str(model.state_names.index("z2")),
         "DESCRIPTION": repr(model),
         "STATES": ", ".join(q.label for q in model.states),
+        "NU": str(len(model.inputs)), "INPUTS": ", ".join(q.label for q in model.inputs),
+        "COMMANDS": "".join(f", {q.default!r}" for q in model.command_inputs),
+        "COMMAND_NOTE": _command_note(model),
         "PARAMETERS": ", ".join(q.label for q in model.parameters),
         "NOTES": _readme_notes(notes),
     }  # fmt: skip

@@ -16,7 +16,7 @@ static casadi_real work_w[@SZ_W@];
 static casadi_int work_iw[@SZ_IW@];
 
 static void rhs(double t, const double* x, double a, double w, double* xdot) {
-  double u[2] = {a * sin(w * t), a * w * cos(w * t)};
+  double u[@NU@] = {a * sin(w * t), a * w * cos(w * t)@COMMANDS@};  /* road, then command inputs */
   const casadi_real* arg[@SZ_ARG@] = {&t, x, u, P, D};
   casadi_real* res[@SZ_RES@] = {xdot};
   if (@M@_rhs(arg, res, work_iw, work_w, 0) != 0) { fprintf(stderr, "rhs failed\n"); exit(1); }
