@@ -238,6 +238,10 @@ def _cmd_list(args: argparse.Namespace) -> int:
     ]:
         for q in quantities:
             print(f"  {q.name} [{q.unit}] in [{q.lower:g}, {q.upper:g}] ({owner}): {q.description}")
+    print("command inputs (--signal NAME=FILE.csv, or the file's channel in compare; default, range):")
+    for owner, cls in registered_effects().items():
+        for q in cls.inputs:
+            print(f"  {q.name} [{q.unit}] = {q.default:g} in [{q.lower:g}, {q.upper:g}] ({owner}): {q.description}")
     return 0
 
 

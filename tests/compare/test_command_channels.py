@@ -1,4 +1,4 @@
-"""A dyno file with a valve current ``I_valve [A]``: compared without and with the semi-active damper.
+"""Files with a valve current ``I_valve [A]``: compared without and with the semi-active damper.
 
 The "measured" force is the passive damper's (the synthetic dyno file, with sensor noise) plus
 the valve's force computed here by an independent path: the exact solution of the valve's
@@ -12,10 +12,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from shockheat.compare import compare
+from shockheat.compare.experiment import Experiment
+from shockheat.compare.prediction import predict
 from shockheat.errors import InputError
 from shockheat.io import Measurement
 from shockheat.model import effect_by_name
-from synthetic import SIGMA, dyno_measurement
+from synthetic import SIGMA, dyno_measurement, vehicle_measurement
 
 
 def _exact_lag(current: np.ndarray, i0: float, tau: float, h: float) -> np.ndarray:
@@ -70,3 +72,32 @@ def test_a_file_without_the_channel_is_refused_unless_the_default_is_accepted(va
     c = compare(plain, effects=("semi_active_damper",), default_inputs=True)
     default = effect_by_name("semi_active_damper").inputs[0].default
     np.testing.assert_array_equal(c.prediction.channels["I_valve"], default)
+
+
+def test_a_vehicle_file_with_the_valve_current_drives_the_cars_semi_active_damper():
+    """The vehicle path (a scenario's signals): a file made by the semi-active car on its measured
+    zr and I_valve (the comparison's own path, plus sensor noise) is matched to the noise with the
+    effect; without it the residuals are far above the noise and the current explains the damper
+    force's."""
+    compared = ("a2", "dz", "F_sh")
+    base, _ = vehicle_measurement(duration=30.0, seed=2, channels=compared)
+    rng = np.random.default_rng(20)
+    current = np.repeat(rng.uniform(0.0, 2.0, base.t.size // 200 + 1), 200)[: base.t.size]  # 1 s levels
+    made = Experiment(
+        kind="vehicle", t=base.t, channels={"zr": base.channels["zr"], "I_valve": current}, units={"I_valve": "A"},
+        inputs=("zr",), candidates=(), auxiliary=("I_valve",), metadata=dict(base.metadata), source="synthetic",
+        resampled=False,
+    )  # fmt: skip
+    clean = predict(made, effects=("semi_active_damper",), settle=0.0).channels
+    noisy = {n: clean[n] + SIGMA[n] * rng.standard_normal(base.t.size) for n in compared}
+    channels = {"zr": base.channels["zr"], "I_valve": current} | noisy
+    units = {"zr": "m", "I_valve": "A", "a2": "m/s^2", "dz": "m", "F_sh": "N"}
+    m = Measurement(None, base.t, channels, units, dict(base.metadata))
+    with_effect = compare(m, effects=("semi_active_damper",))
+    assert with_effect.experiment.inputs == ("zr", "I_valve")
+    for name in compared:
+        assert abs(np.std(with_effect.residual(name)) / SIGMA[name] - 1) < 0.05, name
+    without = compare(m)
+    for name in compared:
+        assert np.std(without.residual(name)) > 10 * SIGMA[name], name
+    assert without.auxiliary["I_valve"]["significant"] and without.auxiliary["I_valve"]["residual_channel"] == "F_sh"
