@@ -101,3 +101,10 @@ def test_a_vehicle_file_with_the_valve_current_drives_the_cars_semi_active_dampe
     for name in compared:
         assert np.std(without.residual(name)) > 10 * SIGMA[name], name
     assert without.auxiliary["I_valve"]["significant"] and without.auxiliary["I_valve"]["residual_channel"] == "F_sh"
+
+
+def test_a_current_channel_in_the_wrong_unit_is_refused(valve_file):
+    volts = Measurement(None, valve_file.t, dict(valve_file.channels), dict(valve_file.units) | {"I_valve": "V"},
+                        dict(valve_file.metadata))  # fmt: skip
+    with pytest.raises(InputError, match="is in V; the input is in A"):
+        compare(volts, effects=("semi_active_damper",))

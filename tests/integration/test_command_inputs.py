@@ -157,3 +157,14 @@ def test_a_signal_the_model_does_not_read_is_a_clear_error_on_the_command_line(t
     status = main(["simulate", "--signal", f"I_valve={signal}", "--duration", "0.5"])
     assert status == 2
     assert "no effect of the model reads a signal 'I_valve'" in capsys.readouterr().err
+
+
+def test_the_input_table_interpolates_a_command_linearly_and_the_road_by_hermite():
+    from shockheat.engine import core_module
+
+    table = core_module().RoadTable(0.0, 0.5, [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [[1.0, 3.0, 2.0]])
+    u = table.evaluate(np.array([0.25, 0.5, 0.875]))
+    assert table.n_commands == 1 and u.shape == (3, 3)
+    np.testing.assert_allclose(u[:, 2], [2.0, 3.0, 2.25], rtol=1e-15)  # the straight lines between nodes
+    # the road column: the cubic Hermite with zero slopes, 3 s^2 - 2 s^3 at s = 1/2 of the first interval
+    assert u[0, 0] == pytest.approx(0.5, rel=1e-15) and u[1, 0] == 1.0

@@ -103,7 +103,7 @@ def compare(
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
     prediction = predict(experiment, vehicle, tuple(effects), settle, method, default_inputs=default_inputs)
-    experiment = experiment.reading(prediction.command_inputs)
+    experiment = experiment.with_command_inputs(prediction.command_inputs)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
         from ..errors import MeasurementFileError

@@ -12,7 +12,7 @@ Channel mapping: a channel is *compared* when it is an observable of the model
 the file (``I_valve [A]``, a second accelerometer, a temperature the model does not predict) is
 *auxiliary*: it is kept and tested for what the residuals depend on. An auxiliary channel the
 model reads as a command input (an effect's declared input of that name, e.g. ``I_valve`` of the
-semi-active damper) is an input instead (:meth:`Experiment.reading`): it drives the model and is
+semi-active damper) is an input instead (:meth:`Experiment.with_command_inputs`): it drives the model and is
 no longer tested as an explanation of the residuals.
 
 Sampling: the file's times must be uniform to within 1e-6 of the median step. A file that is not
@@ -86,7 +86,7 @@ class Experiment:
         """Sampling rate [Hz]."""
         return 1.0 / self.sample_step
 
-    def reading(self, command_inputs: Sequence[str]) -> Experiment:
+    def with_command_inputs(self, command_inputs: Sequence[str]) -> Experiment:
         """This experiment with the auxiliary channels ``command_inputs`` read by the model as
         command inputs: they move from ``auxiliary`` to ``inputs`` (names that are not auxiliary
         channels are ignored)."""
