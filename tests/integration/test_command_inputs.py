@@ -168,3 +168,18 @@ def test_the_input_table_interpolates_a_command_linearly_and_the_road_by_hermite
     np.testing.assert_allclose(u[:, 2], [2.0, 3.0, 2.25], rtol=1e-15)  # the straight lines between nodes
     # the road column: the cubic Hermite with zero slopes, 3 s^2 - 2 s^3 at s = 1/2 of the first interval
     assert u[0, 0] == pytest.approx(0.5, rel=1e-15) and u[1, 0] == 1.0
+
+
+def test_a_changed_input_default_is_another_model_for_the_cache():
+    """The core runs a request without command columns at the manifest's defaults: a default
+    changed in Python (same equations) must not be served by a library compiled with the old one."""
+    from shockheat.codegen import content_hash
+    from shockheat.model.effects import SemiActiveDamper
+    from shockheat.model.quantities import Quantity
+
+    class NominalHigher(SemiActiveDamper):  # the same equations, another nominal current
+        inputs = (Quantity("I_valve", "A", "command current of the damper valve", 0.9, 0.0, 3.0),)
+
+    a, b = QuarterCar(effects=[SemiActiveDamper()]), QuarterCar(effects=[NominalHigher()])
+    assert content_hash(a) != content_hash(b)
+    assert list(load_core_model(b).default_inputs) == [0.0, 0.0, 0.9]

@@ -80,12 +80,16 @@ def contract_functions(model: Model, prefix: str | None = None) -> dict[str, ca.
 
 
 def content_hash(model: Model) -> str:
-    """SHA-256 of the model's equations (the serialised contract functions) and CasADi version."""
+    """SHA-256 of the model's equations (the serialised contract functions) and CasADi version,
+    and of its command inputs' declarations when it has any: their manifest defaults are what the
+    core runs a request without command columns with, so a cached library never states stale ones."""
     cached: str | None = getattr(model, "_content_hash", None)
     if cached is None:
         digest = hashlib.sha256(CASADI_VERSION.encode())
         for f in contract_functions(model).values():
             digest.update(f.serialize().encode())
+        if model.command_inputs:
+            digest.update(json.dumps([q.as_dict() for q in model.command_inputs], sort_keys=True).encode())
         cached = digest.hexdigest()
         model._content_hash = cached  # type: ignore[union-attr]  # memo on the immutable model
     return cached
