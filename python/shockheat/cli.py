@@ -15,7 +15,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .cli_options import DefaultsHelpFormatter, nonnegative_int, positive_float, report_user_errors
+from .cli_options import (
+    SIGNAL_HELP,
+    DefaultsHelpFormatter,
+    nonnegative_int,
+    positive_float,
+    report_user_errors,
+    signal_setting,
+)
 from .io.output import check_output_directory, check_output_file
 from .road.names import ROAD_NAMES_HELP, road_from_name
 
@@ -55,21 +62,6 @@ def parameter_setting(text: str) -> tuple[str, float]:
         return name.strip(), float(value)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None
-
-
-SIGNAL_HELP = (
-    "feed an effect's command input NAME from the CSV FILE (repeatable): a 't [s]' column and a column "
-    "NAME [unit], e.g. --signal I_valve=valve.csv with --effect semi_active_damper; without it the input "
-    "keeps its declared default"
-)
-
-
-def signal_setting(text: str) -> tuple[str, str]:
-    """``NAME=FILE.csv`` of ``--signal`` as (input name, path); argparse reports a malformed one."""
-    name, sep, path = text.partition("=")
-    if not sep or not name.strip() or not path.strip():
-        raise argparse.ArgumentTypeError(f"expected NAME=FILE.csv, got {text!r}")
-    return name.strip(), path.strip()
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:

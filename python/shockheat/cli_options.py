@@ -21,8 +21,10 @@ __all__ = [
     "EXIT_USER_ERROR",
     "DefaultsHelpFormatter",
     "nonnegative_int",
+    "SIGNAL_HELP",
     "positive_float",
     "report_user_errors",
+    "signal_setting",
 ]
 
 #: Exit status of a user's mistake (argparse's own convention for a bad option).
@@ -66,6 +68,21 @@ def positive_float(text: str) -> float:
     if not (value > 0 and value != float("inf")):
         raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
     return value
+
+
+SIGNAL_HELP = (
+    "feed an effect's command input NAME from the CSV FILE (repeatable): a 't [s]' column and a column "
+    "NAME [unit], e.g. --signal I_valve=valve.csv with --effect semi_active_damper; without it the input "
+    "keeps its declared default"
+)
+
+
+def signal_setting(text: str) -> tuple[str, str]:
+    """``NAME=FILE.csv`` of ``--signal`` as (input name, path); argparse reports a malformed one."""
+    name, sep, path = text.partition("=")
+    if not sep or not name.strip() or not path.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=FILE.csv, got {text!r}")
+    return name.strip(), path.strip()
 
 
 def _is_user_error(err: BaseException) -> bool:

@@ -37,11 +37,11 @@ FloatArray = NDArray[np.float64]
 SignalSource = Union["CommandSignal", tuple[ArrayLike, ArrayLike], str, os.PathLike[str]]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class CommandSignal:
     """A measured command signal: ``values`` in the SI ``unit`` at the strictly increasing times
     ``t`` [s]; ``unit`` None when given as arrays (then taken to be the input's unit);
-    ``source`` names where it came from in messages."""
+    ``source`` names where it came from in messages. Compared by identity (it holds arrays)."""
 
     name: str
     t: FloatArray
