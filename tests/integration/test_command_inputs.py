@@ -183,3 +183,14 @@ def test_a_changed_input_default_is_another_model_for_the_cache():
     a, b = QuarterCar(effects=[SemiActiveDamper()]), QuarterCar(effects=[NominalHigher()])
     assert content_hash(a) != content_hash(b)
     assert list(load_core_model(b).default_inputs) == [0.0, 0.0, 0.9]
+
+
+def test_a_signal_that_ends_before_a_later_segment_is_refused_before_the_run(tmp_path):
+    from shockheat.errors import InputError
+    from shockheat.simulation import simulate_to_file
+
+    short = _scenario(duration=2.0, segment_duration=0.5, signals={"I_valve": ([0.0, 1.0], [0.5, 0.5])})
+    out = tmp_path / "run.csv"
+    with pytest.raises(InputError, match=r"covers \[0, 1\] s but the run needs \[0, 2\] s"):
+        simulate_to_file(short, out)
+    assert not out.exists()

@@ -12,8 +12,8 @@ Channel mapping: a channel is *compared* when it is an observable of the model
 the file (``I_valve [A]``, a second accelerometer, a temperature the model does not predict) is
 *auxiliary*: it is kept and tested for what the residuals depend on. An auxiliary channel the
 model reads as a command input (an effect's declared input of that name, e.g. ``I_valve`` of the
-semi-active damper) is an input instead (:meth:`Experiment.with_command_inputs`): it drives the model and is
-no longer tested as an explanation of the residuals.
+semi-active damper) is an input instead (:meth:`Experiment.with_command_inputs`): it drives the
+model and is no longer tested as an explanation of the residuals.
 
 Sampling: the file's times must be uniform to within 1e-6 of the median step. A file that is not
 is refused, or with ``nonuniform="resample"`` every channel is put on the uniform grid of the

@@ -28,7 +28,7 @@ from ..io.table import format_number
 from ..model.named import NamedModel
 from ..model.quantities import Quantity
 
-__all__ = ["CommandSignal", "SignalSource", "check_signal_names", "command_columns", "command_signal"]
+__all__ = ["CommandSignal", "SignalSource", "check_signal_names", "check_signals", "command_columns", "command_signal"]
 
 FloatArray = NDArray[np.float64]
 
@@ -128,6 +128,17 @@ def check_signal_names(model: NamedModel, signals: Mapping[str, object]) -> None
             raise InputError(f"no effect of the model reads a signal {name!r}; its command inputs: {known}", key=name)
 
 
+def check_signals(model: NamedModel, signals: Mapping[str, CommandSignal], span: tuple[float, float]) -> None:
+    """Every check :func:`command_columns` makes, at once for a whole run over ``span`` [s]: the
+    names, and each signal's unit, time range and values (a long run is refused before it starts,
+    not at the segment the signal ends in)."""
+    check_signal_names(model, signals)
+    owners = _owners(model)
+    for q in model.command_inputs:
+        if q.name in signals:
+            _check_fit(signals[q.name], q, owners[q.name], span)
+
+
 def command_columns(
     model: NamedModel,
     signals: Mapping[str, CommandSignal],
@@ -146,20 +157,15 @@ def command_columns(
     lie within the input's declared ``lower``/``upper`` bounds, and a signal read from a file must
     be in the input's unit. An input without a signal keeps its ``default``.
     """
-    check_signal_names(model, signals)
+    check_signals(model, signals, span)
     inputs = model.command_inputs
     if not inputs or not signals:
         return None
-    owners = _owners(model)
     nodes = t0 + dt * np.arange(n_nodes)
     columns = np.empty((len(inputs), n_nodes))
     for k, q in enumerate(inputs):
         signal = signals.get(q.name)
-        if signal is None:
-            columns[k] = q.default
-            continue
-        _check_fit(signal, q, owners[q.name], span)
-        columns[k] = np.interp(nodes, signal.t, signal.values)
+        columns[k] = q.default if signal is None else np.interp(nodes, signal.t, signal.values)
     return columns
 
 

@@ -11,14 +11,13 @@ or that changes the spring or tyre force, does not apply and is refused by name.
 
 States ``x``: the damper work ``A`` [J] (the quadrature of eq. 7, ``dA/dt = F_sh dv``: a dyno
 model without effect states still has something to integrate), then the effects' states (e.g.
-``T_sh``). Outputs: ``dz``, ``dv``, ``F_sh``, ``P``, ``A``, the effects' states, the command inputs and the
-effects' outputs.
+``T_sh``). Outputs: ``dz``, ``dv``, ``F_sh``, ``P``, ``A``, the effects' states, the command
+inputs and the effects' outputs.
 
-The model fulfils the generated-code contract (``cpp/README.md``): the core's road table carries
-its two driving inputs, ``dz`` in the ``zr`` column and ``dv`` in the ``zr_dot`` column (the command
-inputs in the command columns). The core's
-Hermite interpolation makes ``u[1]`` the exact derivative of ``u[0]`` between the table nodes,
-which is what a stroke and its velocity are.
+The model fulfils the generated-code contract (``cpp/README.md``): the core's input table carries
+its two driving inputs, ``dz`` in the ``zr`` column and ``dv`` in the ``zr_dot`` column, and the
+command inputs in the command columns. The core's Hermite interpolation makes ``u[1]`` the exact
+derivative of ``u[0]`` between the table nodes, which is what a stroke and its velocity are.
 """
 
 from __future__ import annotations

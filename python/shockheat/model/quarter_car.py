@@ -8,8 +8,9 @@ States ``x`` [SI]: ``z1, z2`` [m] unsprung and sprung displacement from static e
 ``v1, v2`` [m/s], the quadratures ``A`` [J] damper work (eq. 7), ``W_road`` [J] work done by the
 road on the car through the tyre, ``A_other`` [J] energy dissipated outside the damper; then the
 states of the effects. Inputs ``u = (zr [m], zr_dot [m/s], *command inputs)``: the road, then the
-command signals the effects declare (e.g. ``I_valve [A]``), each also an output channel. Energy balance, exact for the
-equations: ``W_road = A + A_other + E - E(0)`` with ``E`` the stored mechanical energy.
+command signals the effects declare (e.g. ``I_valve [A]``), each also an output channel. Energy
+balance, exact for the equations: ``W_road = A + A_other + E - E(0)`` with ``E`` the stored
+mechanical energy.
 """
 
 from __future__ import annotations
@@ -219,7 +220,7 @@ class QuarterCar(NamedModel):
     def initial_state(self, p: np.ndarray | None = None) -> np.ndarray:
         """The initial-state expression at ``p`` (default: the defaults), positions at 0 [SI]."""
         p = self.default_parameters() if p is None else np.asarray(p, dtype=float)
-        return np.asarray(self._rest_point.state(np.zeros(2), p), dtype=float).ravel()  # q = (z1, z2) = 0
+        return np.asarray(self._rest_point.state(np.zeros(2), p), dtype=float).ravel()
 
     def rest_point(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
         """Rest state x0(p) on a flat road [SI]: positions where the accelerations vanish

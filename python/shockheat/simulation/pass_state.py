@@ -16,7 +16,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..engine import CoreRequest, command_columns
-from ..engine.commands import check_signal_names
+from ..engine.commands import check_signals
 from ..errors import ParameterError
 from ..model import QuarterCar
 from ..road import RoadTable
@@ -136,7 +136,7 @@ class RunState:
     def prepare(cls, index: int, scenario: Scenario, sensitivities: Sequence[str], sink: Sink | None) -> RunState:
         """Resolve ``scenario`` (model, parameters, segments); input errors raise here."""
         model = scenario.model()
-        check_signal_names(model, scenario.signals)
+        check_signals(model, scenario.command_signals(), (0.0, scenario.output_times()[-1]))
         p = scenario.parameter_vector(model)
         names = model.parameter_names
         unknown = [s for s in sensitivities if s not in names]
@@ -202,8 +202,9 @@ class RunState:
         )
         return CoreRequest(
             p=self.p, x0=x0, t_out=t_out, t0=float(t_out[0]), road_t0=road.t0, road_dt=road.dt, road_zr=road.zr,
-            road_zr_dot=road.zr_dot, road_inputs=commands, method=s.method, rtol=s.rtol, atol=s.atol, fixed_step=s.fixed_step,
-            max_steps=max_steps, max_steps_per_second=s.max_steps_per_second, sens_params=self.sens_indices, sx0=sx0,
+            road_zr_dot=road.zr_dot, road_inputs=commands, method=s.method, rtol=s.rtol, atol=s.atol,
+            fixed_step=s.fixed_step, max_steps=max_steps, max_steps_per_second=s.max_steps_per_second,
+            sens_params=self.sens_indices, sx0=sx0,
         )  # fmt: skip
 
     def absorb(self, out: Mapping[str, Any]) -> float:
