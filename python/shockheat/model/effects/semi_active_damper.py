@@ -21,7 +21,8 @@ class SemiActiveDamper(Effect):
     force affine in the effective current and gives the current a first-order filter
     ``du/dt = -eta (u - v)``; the same structure describes a CDC valve (Savaresi, Poussot-Vassal,
     Spelta, Sename, Dugard, *Semi-Active Suspension Control Design for Vehicles*,
-    Butterworth-Heinemann 2010, ch. 2: the actuator's bandwidth of some 10-20 Hz). Equations::
+    Butterworth-Heinemann 2010, ch. 2, technologies and models: the damper's response to its
+    command as a first-order lag of finite bandwidth). Equations::
 
         tau_valve di_eff/dt = I_valve - i_eff,
         F_valve_force = i⁺ (c_valve dv + F_valve tanh(dv / v_valve)),   i⁺ = max(i_eff, 0),
