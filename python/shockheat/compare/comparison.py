@@ -92,6 +92,7 @@ def compare(
     settle: float | None = None,
     nonuniform: str = "error",
     method: str = "rk4",
+    default_inputs: bool = False,
     parameters: Mapping[str, float] | None = None,
 ) -> Comparison:
     """Compare the model of ``vehicle`` (with ``effects``) with a measurement file.
@@ -102,11 +103,15 @@ def compare(
     ``settle`` [s] the settling window excluded from the start (default: ten time constants of
     the slowest mode for a vehicle, 0 for a dyno); ``nonuniform`` ``"error"`` or ``"resample"``;
     ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`);
-    ``parameters`` overrides of model parameter values by name [SI] (a fit's values).
-    Nothing passed in is modified.
+    ``default_inputs`` accepts an effect's declared input default where the file has no channel
+    of the input's name (else that is an error). A channel read as a command input is an input of
+    the comparison, not an auxiliary channel. ``parameters``: overrides of model parameter values
+    by name [SI] (a fit's values). Nothing passed in is modified.
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
-    prediction = predict(experiment, vehicle, tuple(effects), settle, method, parameters=parameters)
+    prediction = predict(experiment, vehicle, tuple(effects), settle, method, default_inputs=default_inputs,
+                         parameters=parameters)  # fmt: skip
+    experiment = experiment.with_command_inputs(prediction.command_inputs)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
         from ..errors import MeasurementFileError

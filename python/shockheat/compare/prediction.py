@@ -15,6 +15,11 @@ Modal frequencies (the band edges of the spectral views) are the undamped natura
 ``ω / 2π`` [Hz] of the quarter car linearised at its rest point (ω² the eigenvalues of M⁻¹K, the
 stiffness block of the Jacobian): the body mode (the lower) and the wheel hop (the higher); for
 a dyno those of the vehicle set the damper belongs to.
+
+Command inputs: an effect that declares an input (e.g. the semi-active damper's valve current
+``I_valve [A]``) reads the file's channel of that name, in vehicle and dyno runs alike
+(:func:`experiment_signals`); a file without it is refused, naming the channel and the effect,
+unless the input's declared default is accepted (``default_inputs=True``).
 """
 
 from __future__ import annotations
@@ -25,17 +30,21 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from ..engine import CoreRequest, load_core_model, run
+from ..engine import CommandSignal, CoreRequest, command_columns, load_core_model, run
 from ..errors import InputError
 from ..model import QuarterCar, effect_by_name
 from ..model.damper_dyno import DamperDyno, DynoEffectError
+from ..model.named import NamedModel
 from ..parameters import ParameterSet
 from ..road import MeasuredExcitation
 from ..simulation import Scenario, simulate
 from .experiment import Experiment, FloatArray
 from .metrics import inner
 
-__all__ = ["Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "predict", "quarter_car_modes"]
+__all__ = [
+    "Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "experiment_signals", "predict",
+    "quarter_car_modes",
+]  # fmt: skip
 
 #: The vehicle compared when neither the call nor the sidecar names one: the set whose damper
 #: dissipates at realistic rates (the paper's Table 1 read literally in SI barely damps).
@@ -69,10 +78,11 @@ class Prediction:
 
     ``settle`` [s] the excluded settling window; ``keep`` the boolean mask of the compared
     samples; ``derivative_cutoff`` [Hz] the Savitzky–Golay cut-off of the input's derivative;
-    ``model_description`` one line. When asked for, ``sensitivities[channel]`` (time,
-    parameter) are d channel / d parameter [channel unit per parameter unit] for the names
-    ``sensitivity_parameters`` (a name the model of the kind does not have, e.g. a mass on a
-    dyno, has a zero column); ``parameters`` the model's values [SI] of the run.
+    ``model_description`` one line; ``command_inputs`` the file's channels the model read as
+    command inputs. When asked for, ``sensitivities[channel]`` (time, parameter) are d channel /
+    d parameter [channel unit per parameter unit] for the names ``sensitivity_parameters`` (a
+    name the model of the kind does not have, e.g. a mass on a dyno, has a zero column);
+    ``parameters`` the model's values [SI] of the run.
     """
 
     channels: dict[str, FloatArray]
@@ -82,6 +92,7 @@ class Prediction:
     modes: Modes
     derivative_cutoff: float
     model_description: str
+    command_inputs: tuple[str, ...] = ()
     sensitivities: dict[str, FloatArray] = field(default_factory=dict)
     sensitivity_parameters: tuple[str, ...] = ()
     parameters: dict[str, float] = field(default_factory=dict)
@@ -92,7 +103,7 @@ def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
     s = model.symbolic()
     jac = ca.Function("jac_x", [s.x, s.u, s.p], [ca.jacobian(s.rhs, s.x)])
     x0 = model.rest_point(p)
-    J = np.asarray(jac(x0, np.zeros(2), p), dtype=float)
+    J = np.asarray(jac(x0, model.default_inputs(), p), dtype=float)
     positions = [model.state_names.index(n) for n in ("z1", "z2")]
     velocities = [model.state_names.index(n) for n in ("v1", "v2")]
     # d(acceleration)/d(position) = -M^-1 K: its eigenvalues are -omega^2 of the undamped modes,
@@ -111,6 +122,31 @@ def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
     return float(inner(force, dv)) / denominator if denominator > 0 else float("nan")
 
 
+def experiment_signals(
+    experiment: Experiment, model: NamedModel, default_inputs: bool = False
+) -> dict[str, CommandSignal]:
+    """The command signals of ``model``'s inputs from the experiment's channels of the same
+    names (SI, times from the record's start). A missing channel is an
+    :class:`~shockheat.errors.InputError` naming it and the effect that reads it, unless
+    ``default_inputs``: then that input keeps its declared default."""
+    signals: dict[str, CommandSignal] = {}
+    t = experiment.t - experiment.t[0]
+    for effect in model.effects:
+        for q in effect.inputs:
+            if q.name in experiment.channels:
+                signals[q.name] = CommandSignal(
+                    q.name, t, experiment.channels[q.name], experiment.units.get(q.name), experiment.source
+                )
+            elif not default_inputs:
+                raise InputError(
+                    f"effect {effect.name!r} reads the command input {q.label}, but the file has no channel "
+                    f"{q.name!r} (it has {', '.join(experiment.channels)}); add the channel, or accept the "
+                    f"input's default {q.default:g} {q.unit} (default_inputs=True, --default-inputs)",
+                    source=experiment.source, key=q.name,
+                )  # fmt: skip
+    return signals
+
+
 def derivative_cutoff(modes: Modes, sample_rate: float) -> float:
     """Cut-off [Hz] of the Savitzky–Golay derivative of a measured input: 2.5 times the wheel-hop
     frequency (the highest the quarter car responds to, with its passband kept flat), at most
@@ -125,11 +161,16 @@ def predict(
     settle: float | None = None,
     method: str = "rk4",
     *,
+    default_inputs: bool = False,
     parameters: Mapping[str, float] | None = None,
     sensitivities: Sequence[str] = (),
     cutoff: float | None = None,
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
+
+    The effects' command inputs read the file's channels of their names; ``default_inputs``
+    accepts an input's declared default where the file has no such channel (else that is an
+    :class:`~shockheat.errors.InputError`, see :func:`experiment_signals`).
 
     ``method``: the vehicle's integrator, ``"rk4"`` (default; fixed step at most
     :data:`MAX_FIXED_STEP`, an integration error far below the sensor noise, checked in the tests
@@ -161,9 +202,14 @@ def predict(
         raise InputError(f"no parameter {unknown[0]!r} for sensitivities; the model has {car.parameter_names}",
                          key=unknown[0])  # fmt: skip
     if experiment.kind == "vehicle":
-        channels, units, description, sens, used = _predict_vehicle(experiment, scenario, cutoff, method, wrt)
+        signals = experiment_signals(experiment, car, default_inputs)
+        channels, units, description, sens, used = _predict_vehicle(
+            experiment, replace(scenario, signals=signals), cutoff, method, wrt
+        )
     else:
-        channels, units, description, sens, used = _predict_dyno(experiment, scenario, car, p_car, cutoff, wrt)
+        channels, units, description, sens, used, signals = _predict_dyno(
+            experiment, scenario, car, p_car, cutoff, wrt, default_inputs
+        )
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
     default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
     window = default_settle if settle is None else float(settle)
@@ -181,7 +227,8 @@ def predict(
             key="settle",
         )
     keep = (experiment.t - experiment.t[0]) >= window
-    return Prediction(channels, units, window, keep, modes, cutoff, description, sens, wrt, used)
+    return Prediction(channels, units, window, keep, modes, cutoff, description, command_inputs=tuple(signals),
+                      sensitivities=sens, sensitivity_parameters=wrt, parameters=used)  # fmt: skip
 
 
 #: What a model run of an experiment gives: channels, units, description, sensitivities by
@@ -219,8 +266,8 @@ def _predict_vehicle(
 
 def _predict_dyno(
     experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float,
-    wrt: tuple[str, ...],
-) -> _Run:  # fmt: skip
+    wrt: tuple[str, ...], default_inputs: bool,
+) -> tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float], dict[str, CommandSignal]]:  # fmt: skip
     pset = scenario.parameter_set()
     names = list(pset.effects) + [e for e in scenario.effects if isinstance(e, str) and e not in pset.effects]
     try:
@@ -240,9 +287,11 @@ def _predict_dyno(
     t = experiment.t - experiment.t[0]
     own = [n for n in wrt if n in dyno.parameter_names]  # a mass or a spring is not on a dyno
     indices = [dyno.parameter_names.index(n) for n in own]
+    signals = experiment_signals(experiment, dyno, default_inputs)
+    commands = command_columns(dyno, signals, 0.0, experiment.sample_step, t.size, (0.0, float(t[-1])))
     request = CoreRequest(
         p=p, x0=dyno.initial_state(p), t_out=t, road_t0=0.0, road_dt=experiment.sample_step,
-        road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv),
+        road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv), road_inputs=commands,
         max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size), sens_params=indices,
         sx0=dyno.initial_state_sensitivity(p)[:, indices] if indices else None,
     )  # fmt: skip
@@ -258,4 +307,4 @@ def _predict_dyno(
             column[:, [wrt.index(n) for n in own]] = dy[:, j, :]
             sens[q.name] = column
     used = dict(zip(dyno.parameter_names, p.tolist()))
-    return channels, units, f"{dyno!r} driven by the measured dz, {how}", sens, used
+    return channels, units, f"{dyno!r} driven by the measured dz, {how}", sens, used, signals
