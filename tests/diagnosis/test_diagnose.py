@@ -98,21 +98,21 @@ def test_an_unreadable_file_stops_before_any_work(bad: str) -> None:
 
 
 def test_a_failure_no_registered_effect_explains_is_characterised() -> None:
-    """A force the registry has no effect for: a valve current I (zero mean, slow) scaling a
-    dissipative force, F_sh += 40 N/A * I * sign(dv). No effect may be accepted; the residual is
-    said to follow I."""
+    """A force the registry has no effect for: a signal Y [V] (zero mean, slow) of a sensor the
+    model does not know adds F_sh += 40 N/V * Y. No effect may be accepted; the residual is said
+    to follow Y, with a term linear in Y suggested."""
     from shockheat.io import Measurement
 
     m = synthesize((), "damper_dyno", 300, duration=DURATION, rate=RATE)
     rng = np.random.default_rng(300)
     t = m.t
-    current = np.mean([np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in (0.3, 0.7, 1.1)], axis=0)
-    channels = dict(m.channels) | {"I_valve": current}
-    channels["F_sh"] = m.channels["F_sh"] + 40.0 * current * np.sign(m.channels["dv"])
-    units = dict(m.units) | {"I_valve": "A"}
+    signal = np.mean([np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in (0.3, 0.7, 1.1)], axis=0)
+    channels = dict(m.channels) | {"Y": signal}
+    channels["F_sh"] = m.channels["F_sh"] + 40.0 * signal
+    units = dict(m.units) | {"Y": "V"}
     d = diagnose([Measurement(None, t, channels, units, dict(m.metadata))])
     assert d.verdict["effects"] == []
     assert d.verdict["finding"] == "a located failure no registered effect explains"
     residual = d.verdict["residual"][0]
-    assert "I_valve" in residual["auxiliary_followed"]
-    assert any("I_valve" in s for s in residual["suggested_terms"])
+    assert "Y" in residual["auxiliary_followed"]
+    assert "a term linear in Y" in residual["suggested_terms"]

@@ -10,11 +10,13 @@ effect's score is one-sided (:attr:`Switch.direction`).
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
 from functools import cache
 
 from ..errors import InputError
 from ..model import effect_by_name, registered_effects
+from ..model.effects import effect_class
 from ..model.damper_dyno import DamperDyno, DynoEffectError
 from ..model.quantities import Quantity
 
@@ -70,13 +72,18 @@ def _applies_to_dyno(effect: str) -> bool:
     return True
 
 
-def applicable_effects(kind: str) -> tuple[str, ...]:
+def applicable_effects(kind: str, channels: Collection[str] | None = None) -> tuple[str, ...]:
     """Registered effects (sorted by name) that a ``kind`` test can show: every effect for a
     vehicle; for a damper dyno those acting on the damper force alone. Effects without a switch
-    parameter are left out (nothing to test)."""
+    parameter are left out (nothing to test), and, when the records' ``channels`` are given, so
+    are effects driven by a command input (a valve current) the records do not hold: without its
+    command such an effect acts at a constant default input, a copy of the effects without one
+    that the data cannot tell from them."""
     if kind not in KINDS:
         raise InputError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}", key="kind")
     names = [n for n, cls in registered_effects().items() if any(q.off is not None for q in cls.parameters)]
     if kind == "damper_dyno":
         names = [n for n in names if _applies_to_dyno(n)]
+    if channels is not None:
+        names = [n for n in names if all(q.name in channels for q in getattr(effect_class(n), "inputs", ()))]
     return tuple(names)

@@ -159,14 +159,16 @@ def diagnose(
     """Diagnose the model of ``vehicle`` (default: the first sidecar's, else the consistent set)
     against the measurement files ``data`` (see the module's description). ``free``: the base
     parameters fitted (default :data:`DEFAULT_FREE` of the kind); ``candidates``: the effects
-    tried (default: every registered effect that applies to the kind)."""
+    tried (default: every registered effect that applies to the kind and whose command inputs,
+    if it has any, every record holds)."""
     say = progress or (lambda message: None)
     clock = {"baseline_fit": 0.0, "locate": 0.0, "screen": 0.0, "refits": 0.0}
     measurements, experiments = load_records(data, kind)
     kind = experiments[0].kind
     vehicle = vehicle if vehicle is not None else experiments[0].metadata.get("vehicle", DEFAULT_VEHICLE)
     free = tuple(free) if free is not None else DEFAULT_FREE[kind]
-    pool = list(candidates) if candidates is not None else list(applicable_effects(kind))
+    common = set.intersection(*(set(e.channels) for e in experiments))
+    pool = list(candidates) if candidates is not None else list(applicable_effects(kind, common))
 
     tic = time.perf_counter()
     say(f"baseline: fitting {', '.join(free)} on the training blocks of {len(experiments)} record(s)")

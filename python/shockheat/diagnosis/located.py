@@ -34,11 +34,12 @@ _BAND_TERMS = {
     "wheel_hop": "a term at the wheel hop (tyre, unsprung mass, damper dynamics)",
     "above_wheel_hop": "a fast term above the wheel hop (compliance, lag, sensor dynamics)",
 }
+#: The auxiliary-dependence features of :mod:`shockheat.compare.locate_dependence`, worded.
 _AUXILIARY_FEATURES = {
-    "r": "a term linear in {c}",
-    "r*sign(dv)": "a dissipative force scaled by {c} (e.g. F = k {c} sign(dv))",
-    "|r|": "a gain modulated by {c}",
-    "c^2": "a term quadratic in {c}",
+    "linear": "a term linear in {c}",
+    "times_sign_dv": "a dissipative force scaled by {c} (e.g. F = k {c} sign(dv))",
+    "magnitude": "a gain modulated by {c}",
+    "quadratic": "a term quadratic in {c}",
 }
 
 
