@@ -16,8 +16,8 @@ from functools import cache
 
 from ..errors import InputError
 from ..model import effect_by_name, registered_effects
-from ..model.effects import effect_class
 from ..model.damper_dyno import DamperDyno, DynoEffectError
+from ..model.effects import effect_class
 from ..model.quantities import Quantity
 
 __all__ = ["Switch", "applicable_effects", "switches"]
