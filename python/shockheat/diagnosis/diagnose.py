@@ -23,7 +23,11 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
    falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
    ``off``; and the fall agrees with the located failure (agreement ratio ≥ 1, or no evidence).
-   The accepted candidate with the lowest BIC joins the model, and the screen runs again on the
+   A candidate that passes is confirmed against the smaller model refitted from its solution
+   with the effect at off (where that fits better, the optimizer had stopped short, and the fall
+   the base parameters reach alone is not credited to the effect).
+   The accepted candidate with the lowest BIC joins the model (refitted once more from its own
+   solution: the trust-region solver may stop short when a new effect moves the base parameters far), and the screen runs again on the
    remaining effects (greedy forward addition), up to :data:`MAX_EFFECTS` rounds. After each
    addition every effect accepted before is checked backward: the model without it is refitted,
    and it must pass the acceptance tests against that model again, or it is dropped (an effect
@@ -62,6 +66,7 @@ from .steps import (
     SMALL_STEP,
     Candidate,
     free_values,
+    polished,
     refit,
     screen,
     still_needed,
@@ -211,7 +216,10 @@ def diagnose(
                 c.accepted = False
                 c.failed.append(f"not the lowest BIC of the round ({best.effect})")
         assert best.fit is not None
-        say(f"round {round_number}: accepted {best.effect}")
+        say(f"round {round_number}: accepted {best.effect}; refitting it from its own solution")
+        tic = time.perf_counter()
+        best.fit = polished(records, best.fit)
+        clock["refits"] += time.perf_counter() - tic
         current = best.fit
         sequence.append(current)
         for earlier in [c for c in tried if c.accepted and c is not best]:

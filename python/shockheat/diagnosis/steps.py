@@ -29,7 +29,7 @@ from .selection import (
     likelihood_ratio_test,
 )
 
-__all__ = ["ALPHA", "Candidate", "ordered", "refit", "screen", "still_needed", "verdict"]
+__all__ = ["ALPHA", "Candidate", "ordered", "polished", "refit", "screen", "still_needed", "verdict"]
 
 #: False-alarm probability of every acceptance test (that of the comparison's views).
 ALPHA = FALSE_ALARM
@@ -179,8 +179,31 @@ def refit(
         return
     candidate.fit, candidate.refitted = fit, True
     candidate.tests = acceptance_tests(current, fit, table, refits, located)
+    if all(candidate.tests["passed"].values()):
+        # Confirmation: the smaller model refitted from the candidate's solution with the effect
+        # at off. Where it fits better than before, the optimizer had stopped short, and the
+        # candidate must pass against the better smaller fit: a fall the base parameters can
+        # reach alone is not the effect's.
+        names = {s.name for s in table}
+        start = {k: v for k, v in fit.values.items() if k not in names and k in current.values}
+        try:
+            again = fit_model(records.problem(current.effects, current.free, start), records.channels)
+        except RUN_FAILURES:
+            again = current
+        if again.train_rss < current.train_rss:
+            candidate.tests = acceptance_tests(again, fit, table, refits, located)
+            candidate.tests["confirmed_against"] = "the smaller model refitted from this candidate's solution"
     candidate.failed = [name for name, passed in candidate.tests["passed"].items() if not passed]
     candidate.accepted = not candidate.failed
+
+
+def polished(records: Records, fit: ModelFit) -> ModelFit:
+    """``fit`` refitted from its own solution; the better of the two (by training RSS)."""
+    try:
+        again = fit_model(records.problem(fit.effects, fit.free, fit.values), records.channels)
+    except RUN_FAILURES:
+        return fit
+    return again if again.train_rss < fit.train_rss else fit
 
 
 def still_needed(
