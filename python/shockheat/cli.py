@@ -387,10 +387,9 @@ def build_parser() -> argparse.ArgumentParser:
     fit = add_fit_parser(sub, SET_HELP, parameter_setting)
     fit.formatter_class = DefaultsHelpFormatter
 
-    from .diagnosis.command import add_diagnose_parser, add_synth_parser
+    from .diagnosis.command import add_parsers as add_diagnosis_parsers
 
-    add_synth_parser(sub, parameter_setting, SET_HELP)
-    add_diagnose_parser(sub)
+    add_diagnosis_parsers(sub, fit, parameter_setting, SET_HELP)
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)

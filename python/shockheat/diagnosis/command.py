@@ -22,6 +22,15 @@ from ..io.output import check_output_directory
 SYNTH_HELP = "write a synthetic record with hidden effects (the truth in the sidecar's 'truth'), to test diagnose on"
 
 
+def add_parsers(
+    subparsers: Any, fit: argparse.ArgumentParser, setting: Callable[[str], tuple[str, float]], set_help: str
+) -> None:
+    """Add ``synth`` and ``diagnose`` to ``subparsers`` and ``--add`` to the ``fit`` command."""
+    add_synth_parser(subparsers, setting, set_help)
+    add_diagnose_parser(subparsers)
+    add_sequence_option(fit)
+
+
 def add_synth_parser(subparsers: Any, setting: Callable[[str], tuple[str, float]], set_help: str) -> None:
     """Add ``synth`` to ``subparsers``; ``setting`` parses ``--set NAME=VALUE``."""
     from ..compare.prediction import DEFAULT_VEHICLE
@@ -114,6 +123,22 @@ def run_synth(args: argparse.Namespace) -> int:
     )  # fmt: skip
     print(f"wrote {path} (hidden: {', '.join(args.effect) or 'no effect'})")
     return 0
+
+
+def add_sequence_option(fit: argparse.ArgumentParser) -> None:
+    """Give the ``fit`` command ``--add EFFECT``: with it, ``fit`` refits base -> + effect -> ...
+    (:func:`run_sequence`) instead of one model."""
+    fit.add_argument("--add", action="append", default=[], metavar="EFFECT",
+                     help="watch the error fall: refit base -> + EFFECT -> + the next (repeatable; its switch "
+                     "parameters fitted too), training and held-out error across the sequence")  # fmt: skip
+    fit_only = fit.get_default("func")
+
+    def run(args: argparse.Namespace) -> int:
+        if args.add:
+            return run_sequence(args, [n for group in args.free for n in group])
+        return int(fit_only(args))
+
+    fit.set_defaults(func=run)
 
 
 def run_sequence(args: argparse.Namespace, free: list[str]) -> int:

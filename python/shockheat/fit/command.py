@@ -61,9 +61,6 @@ def add_parser(subparsers: Any, set_help: str, parameter_setting: Any) -> argpar
     fit.add_argument("--vehicle", help="parameter-set name or TOML path (default: each file's sidecar's, else "
                      "zastava1100-consistent); the start values")  # fmt: skip
     fit.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
-    fit.add_argument("--add", action="append", default=[], metavar="EFFECT",
-                     help="watch the error fall: refit base -> + EFFECT -> + the next (repeatable; its switch "
-                     "parameters fitted too), training and held-out error across the sequence")  # fmt: skip
     fit.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE",
                      help=set_help + "; a free parameter starts there")  # fmt: skip
     fit.add_argument("--kind", choices=("vehicle", "damper_dyno"), help="test kind (default: the sidecar's)")
@@ -95,10 +92,6 @@ def run(args: argparse.Namespace) -> int:
     if args.max_evaluations < 1:
         raise InputError(f"must be an integer >= 1, got {args.max_evaluations}", source="--max-evaluations")
     free = [n for group in args.free for n in group]
-    if args.add:
-        from ..diagnosis.command import run_sequence
-
-        return run_sequence(args, free)
     problem = FitProblem(args.data, free, vehicle=args.vehicle, effects=tuple(args.effect), fixed=dict(args.set),
                          settle=args.settle, kind=args.kind, nonuniform="resample" if args.resample else "error")  # fmt: skip
     bar = FitProgressLine(enabled=args.progress)
