@@ -12,7 +12,10 @@ A synthetic record is made by a *truth model* the diagnosis is not told:
   (:mod:`shockheat.model.observables`) on every measured channel; the driving inputs (the road
   ``zr`` of a vehicle, the stroke ``dz``, ``dv`` of a dyno) are exact, as a comparison takes them;
 - optional **sensor bias**: a constant offset per measured channel, uniform in ±3 noise
-  deviations (``bias=True``).
+  deviations (``bias=True``);
+- the **command** of an effect that reads one (the valve current of a semi-active damper),
+  recorded as a channel of its name: the input's default times ``1 + 0.6 s(t)`` with ``s`` a
+  seeded slow multi-sine of peak 1.
 
 Every record carries a damper thermocouple ``T_sh``: the truth model always holds the
 ``damper_temperature`` effect, at its ``off`` value (no fade, ``beta = 0``: the base model's
@@ -188,6 +191,25 @@ def modelled_channels(
     return {n: prediction.channels[n] for n in prediction.channels}
 
 
+def _command_channels(effects: Mapping[str, Any], t: FloatArray, seed: int) -> dict[str, FloatArray]:
+    """The recorded command of each effect input (a valve current): the input's default times
+    ``1 + 0.6 s(t)``, s a seeded sum of three sines of 0.2-1.5 Hz scaled to peak 1, inside the
+    input's bounds: a command that moves over most of its range, slowly against the damper's lag."""
+    rng = np.random.default_rng(30_000 + seed)
+    out = {}
+    for name in effects:
+        for q in getattr(effect_by_name(name), "inputs", ()):
+            freqs = rng.uniform(0.2, 1.5, 3)
+            wave = np.sum([np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in freqs], axis=0)
+            wave /= max(float(np.max(np.abs(wave))), 1e-12)
+            out[q.name] = np.clip(q.default * (1.0 + 0.6 * wave), q.lower, q.upper)
+    return out
+
+
+def _command_units(effects: Mapping[str, Any]) -> dict[str, str]:
+    return {q.name: q.unit for name in effects for q in getattr(effect_by_name(name), "inputs", ())}
+
+
 def synthesize(
     effects: Sequence[str] = (),
     kind: str = "vehicle",
@@ -214,6 +236,8 @@ def synthesize(
         raise InputError(f"duration {duration:g} s and rate {rate:g} Hz must be > 0", key="duration")
     drive = _input_channels(kind, seed, duration, rate, speed, road)
     t = drive.pop("t")
+    commands = _command_channels(truth.effects, t, seed)
+    drive |= commands
     metadata: dict[str, Any] = {"kind": kind, "vehicle": vehicle}
     if kind == "vehicle":
         metadata |= {"speed_m_s": float(speed), "road_name": road, "road_seed": int(seed)}
@@ -233,7 +257,7 @@ def synthesize(
     truth = Truth(truth.kind, truth.vehicle, truth.effects, truth.parameters, truth.offsets, noise,
                   {n: b for n, b in offsets.items() if b != 0.0})  # fmt: skip
     metadata["truth"] = truth.as_dict()
-    units = {n: _UNITS[n] for n in channels}
+    units = {n: _UNITS[n] for n in channels if n not in commands} | _command_units(truth.effects)
     return Measurement(None, t, channels, units, metadata)
 
 
