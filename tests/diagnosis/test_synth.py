@@ -77,3 +77,12 @@ def test_vehicle_record_and_the_cli(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert sidecar["truth"]["effects"]["tyre_damping"] == {"c_t": 100.0}
     assert main(["synth", "--effect", "tyre_damping", "--kind", "damper_dyno", "--out", str(tmp_path)]) == 2
     assert "does not act in a damper_dyno test" in capsys.readouterr().err
+
+
+def test_an_effect_with_a_command_input_gets_its_command_recorded() -> None:
+    m = synthesize(["semi_active_damper"], "damper_dyno", seed=2, duration=3.0, rate=250.0)
+    current = m["I_valve"]
+    assert m.units["I_valve"] == "A"
+    # the input's default 0.5 A times 1 +- 0.6 at the peaks, inside its bounds [0, 3] A
+    assert 0.5 * 0.4 - 1e-9 <= current.min() < 0.5 < current.max() <= 0.5 * 1.6 + 1e-9
+    assert synthesize(["coulomb_friction"], "damper_dyno", seed=2, duration=1.0).channels.keys().isdisjoint({"I_valve"})
