@@ -17,9 +17,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .cli_options import (
+    SET_HELP,
     SIGNAL_HELP,
     DefaultsHelpFormatter,
     nonnegative_int,
+    parameter_setting,
     positive_float,
     report_user_errors,
     signal_setting,
@@ -45,24 +47,6 @@ def _positive_int(option: str) -> Callable[[str], int]:
         return value
 
     return parse
-
-
-SET_HELP = (
-    "set the model parameter NAME to VALUE in its SI unit (repeatable): e.g. --set c1=45000 (N/m), "
-    "--set F_c=50 (N, with --effect coulomb_friction); 'shockheat list' shows every parameter with its unit "
-    "and bounds"
-)
-
-
-def parameter_setting(text: str) -> tuple[str, float]:
-    """``NAME=VALUE`` of ``--set`` as (name, value [SI]); argparse reports a malformed one."""
-    name, sep, value = text.partition("=")
-    try:
-        if not sep or not name.strip():
-            raise ValueError
-        return name.strip(), float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:

@@ -21,6 +21,8 @@ __all__ = [
     "EXIT_USER_ERROR",
     "DefaultsHelpFormatter",
     "nonnegative_int",
+    "parameter_setting",
+    "SET_HELP",
     "SIGNAL_HELP",
     "positive_float",
     "report_user_errors",
@@ -113,3 +115,22 @@ def report_user_errors(command: Callable[[], int], prog: str = "shockheat") -> i
             raise
         print(f"{prog}: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_USER_ERROR
+
+
+#: Help of ``--set NAME=VALUE`` (simulate, export-c, fit, synth).
+SET_HELP = (
+    "set the model parameter NAME to VALUE in its SI unit (repeatable): e.g. --set c1=45000 (N/m), "
+    "--set F_c=50 (N, with --effect coulomb_friction); 'shockheat list' shows every parameter with its unit "
+    "and bounds"
+)
+
+
+def parameter_setting(text: str) -> tuple[str, float]:
+    """``NAME=VALUE`` of ``--set`` as (name, value [SI]); argparse reports a malformed one."""
+    name, sep, value = text.partition("=")
+    try:
+        if not sep or not name.strip():
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None

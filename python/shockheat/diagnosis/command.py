@@ -81,7 +81,8 @@ def run_diagnose(args: argparse.Namespace) -> int:
     import sys
 
     from ..io.output import check_output_file
-    from .diagnose import diagnose, load_records
+    from .diagnose import diagnose
+    from .fitting import load_records
     from .outputs import summary, write_figures, write_json, write_report
 
     check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")

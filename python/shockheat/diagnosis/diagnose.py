@@ -50,12 +50,10 @@ from typing import Any
 import numpy as np
 
 from ..compare.comparison import Comparison, compare
-from ..compare.experiment import Experiment, load_experiment
 from ..compare.prediction import DEFAULT_VEHICLE
-from ..errors import InputError
-from ..io import Measurement, read_measurement
+from ..io import Measurement
 from .candidates import applicable_effects
-from .fitting import ModelFit, base_fit, noise_floor_nrmse
+from .fitting import ModelFit, base_fit, load_records, noise_floor_nrmse
 from .located import located_samples
 from .sequence import ModelSequence
 from .steps import (
@@ -136,20 +134,6 @@ def ranked(candidates: Sequence[Candidate]) -> list[Candidate]:
         return (2, c.score.p_value, -c.score.statistic)
 
     return sorted(candidates, key=key)
-
-
-def load_records(
-    data: Sequence[str | os.PathLike[str] | Measurement], kind: str | None
-) -> tuple[list[Measurement], list[Experiment]]:
-    """Every record read and checked before any work; all of one kind."""
-    if not data:
-        raise InputError("diagnose needs at least one measurement file", key="data")
-    measurements = [d if isinstance(d, Measurement) else read_measurement(d) for d in data]
-    experiments = [load_experiment(m, kind=kind) for m in measurements]
-    kinds = {e.kind for e in experiments}
-    if len(kinds) > 1:
-        raise InputError(f"the files are of different kinds ({', '.join(sorted(kinds))}); give one kind", key="kind")
-    return measurements, experiments
 
 
 def diagnose(

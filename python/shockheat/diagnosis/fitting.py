@@ -9,6 +9,7 @@ and its Jacobian with respect to any parameters, for the score test.
 
 from __future__ import annotations
 
+import os
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -17,10 +18,12 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import NDArray
 
-from ..compare.experiment import Experiment
+from ..compare.experiment import Experiment, load_experiment
 from ..compare.metrics import high_frequency_floor, norm
+from ..errors import InputError
 from ..fit import FitProblem, FitResult, UnidentifiableWarning, estimate
 from ..fit.covariance import Z95
+from ..io import Measurement, read_measurement
 from .selection import blocked_split, effective_sample_size
 from .training import RowView
 
@@ -31,6 +34,7 @@ __all__ = [
     "base_fit",
     "fit_model",
     "jacobian_series",
+    "load_records",
     "noise_floor_nrmse",
     "noise_levels",
 ]
@@ -150,6 +154,20 @@ class Records:
                            for e, n in zip(experiments, self.noise)]  # fmt: skip
         return FitProblem(experiments, tuple(free), vehicle=self.vehicle, effects=tuple(effects), fixed=dict(fixed),
                           settle=self.settle)  # fmt: skip
+
+
+def load_records(
+    data: Sequence[str | os.PathLike[str] | Measurement], kind: str | None
+) -> tuple[list[Measurement], list[Experiment]]:
+    """Every record read and checked before any work; all of one kind."""
+    if not data:
+        raise InputError("diagnose needs at least one measurement file", key="data")
+    measurements = [d if isinstance(d, Measurement) else read_measurement(d) for d in data]
+    experiments = [load_experiment(m, kind=kind) for m in measurements]
+    kinds = {e.kind for e in experiments}
+    if len(kinds) > 1:
+        raise InputError(f"the files are of different kinds ({', '.join(sorted(kinds))}); give one kind", key="kind")
+    return measurements, experiments
 
 
 def base_fit(experiments: Sequence[Experiment], vehicle: Any, free: Sequence[str]) -> tuple[Records, ModelFit]:

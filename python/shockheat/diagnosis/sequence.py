@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 from ..io import Measurement
 from ..plots import new_figure, save_figure
 from .candidates import switches
-from .fitting import ModelFit, base_fit, fit_model, noise_floor_nrmse
+from .fitting import ModelFit, base_fit, fit_model, load_records, noise_floor_nrmse
 from .steps import SMALL_STEP, ordered
 
 __all__ = ["ModelSequence", "error_figure", "model_sequence", "sequence_figure"]
@@ -64,8 +64,6 @@ def model_sequence(
     progress: Callable[[str], None] | None = None,
 ) -> ModelSequence:
     """Fit base → base + ``add[0]`` → ... on ``data``; ``free`` the base parameters fitted."""
-    from .diagnose import load_records
-
     say = progress or (lambda message: None)
     _, experiments = load_records(data, kind)
     for name in add:
