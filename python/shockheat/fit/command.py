@@ -53,7 +53,10 @@ def _names(text: str) -> list[str]:
 
 def add_parser(subparsers: Any, set_help: str, parameter_setting: Any) -> argparse.ArgumentParser:
     """Add ``fit`` to ``subparsers``; ``--set`` takes ``parameter_setting`` values (``cli.py``'s)."""
-    fit: argparse.ArgumentParser = subparsers.add_parser("fit", help=DESCRIPTION, description=DESCRIPTION)
+    # argparse expands "%" in a help text (the "95 %" would be a format): escaped
+    fit: argparse.ArgumentParser = subparsers.add_parser(
+        "fit", help=DESCRIPTION.replace("%", "%%"), description=DESCRIPTION
+    )
     fit.add_argument("data", nargs="+", help="measurement CSV files sharing the parameters (name [unit] columns, "
                      "optional JSON sidecar)")  # fmt: skip
     fit.add_argument("--free", action="append", required=True, type=_names, metavar="NAMES",
