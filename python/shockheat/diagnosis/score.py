@@ -73,11 +73,30 @@ def score_test(
 ) -> ScoreTest:
     """The score test of switch parameters from the weighted residual series ``residuals`` and the
     matching rows of ``J⊥`` (:func:`orthogonal_to`), one array (n_i × k) per series;
-    ``directions`` per parameter: +1 (may only grow from off), -1 (may only fall), 0 (both)."""
+    ``directions`` per parameter: +1 (may only grow from off), -1 (may only fall), 0 (both).
+    A Jacobian or residual that is not finite, or overflows (a run at the edge of stability),
+    gives the untestable outcome: statistic 0, p-value 1."""
     k = len(directions)
-    a = sum((j.T @ j for j in perpendicular), np.zeros((k, k)))
-    score = sum((j.T @ r for j, r in zip(perpendicular, residuals, strict=True)), np.zeros(k))
-    s = sum((newey_west(j * r[:, None]) for j, r in zip(perpendicular, residuals, strict=True)), np.zeros((k, k)))
+    untestable = ScoreTest(0.0, 1.0, np.zeros(k), np.full(k, np.inf), k)
+    if not all(np.all(np.isfinite(j)) and np.all(np.isfinite(r)) for j, r in zip(perpendicular, residuals)):
+        return untestable  # a run at the edge of stability: no first-order information
+    try:
+        return _score_test(residuals, perpendicular, directions) or untestable
+    except (np.linalg.LinAlgError, linalg.LinAlgError):
+        return untestable
+
+
+def _score_test(
+    residuals: Sequence[FloatArray], perpendicular: Sequence[FloatArray], directions: Sequence[int]
+) -> ScoreTest | None:
+    """:func:`score_test`'s statistic; None where the sums overflow."""
+    k = len(directions)
+    with np.errstate(over="ignore", invalid="ignore"):
+        a = sum((j.T @ j for j in perpendicular), np.zeros((k, k)))
+        score = sum((j.T @ r for j, r in zip(perpendicular, residuals, strict=True)), np.zeros(k))
+        s = sum((newey_west(j * r[:, None]) for j, r in zip(perpendicular, residuals, strict=True)), np.zeros((k, k)))
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(score)) and np.all(np.isfinite(s))):
+        return None
     scale = np.sqrt(np.maximum(np.diag(a), 1e-300))
     a_n = a / np.outer(scale, scale)
     if np.linalg.cond(a_n) > 1e12 or not np.all(np.diag(a) > 0):

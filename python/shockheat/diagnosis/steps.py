@@ -14,7 +14,6 @@ from scipy import stats
 
 from ..compare.comparison import Comparison
 from ..compare.metrics import FALSE_ALARM
-from ..engine import SolverError
 from ..errors import ParameterError
 from ..simulation.batch import SigmaDzConvergenceError
 from .candidates import Switch, switches
@@ -46,9 +45,17 @@ STEP_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
 SMALL_STEP = STEP_FRACTIONS[0]
 #: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
 VANISHING = 1e-9
-#: How a run fails where the model does not run: the integrator gives up, the deflection's
-#: standard deviation does not settle, the output is not finite.
-RUN_FAILURES = (SolverError, SigmaDzConvergenceError, ParameterError)
+
+
+def run_failures() -> tuple[type[Exception], ...]:
+    """How a run fails where the model does not run: the integrator gives up (the core's
+    ``SolverError``, looked up when needed so that importing this module needs no compiled core),
+    the deflection's standard deviation does not settle, the output is not finite."""
+    from ..engine import SolverError
+
+    return (SolverError, SigmaDzConvergenceError, ParameterError)
+
+
 #: Effects that lag the force of the effects before them go last in a model's effect list.
 _LAST = ("damper_compliance",)
 
@@ -131,7 +138,7 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
             try:
                 near_problem = records.problem(near_effects, current.free, near)
                 r_near, j_near = jacobian_series(near_problem, near, near_wrt, channels)
-            except RUN_FAILURES:  # a law too stiff for the integrator this close to off
+            except run_failures():  # a law too stiff for the integrator this close to off
                 continue
             stepped = (r_near, _stack(j_near), near_wrt, fraction)
             break
@@ -173,7 +180,7 @@ def refit(
     free = tuple(current.free) + tuple(s.name for s in table)
     try:
         fit = fit_model(records.problem(effects, free, start), records.channels)
-    except RUN_FAILURES as err:  # the refit went where the model does not run
+    except run_failures() as err:  # the refit went where the model does not run
         candidate.refitted = True
         candidate.failed = [f"refit: {err}"]
         return
@@ -188,7 +195,7 @@ def refit(
         start = {k: v for k, v in fit.values.items() if k not in names and k in current.values}
         try:
             again = fit_model(records.problem(current.effects, current.free, start), records.channels)
-        except RUN_FAILURES:
+        except run_failures():
             again = current
         if again.train_rss < current.train_rss:
             candidate.tests = acceptance_tests(again, fit, table, refits, located)
@@ -201,7 +208,7 @@ def polished(records: Records, fit: ModelFit) -> ModelFit:
     """``fit`` refitted from its own solution; the better of the two (by training RSS)."""
     try:
         again = fit_model(records.problem(fit.effects, fit.free, fit.values), records.channels)
-    except RUN_FAILURES:
+    except run_failures():
         return fit
     return again if again.train_rss < fit.train_rss else fit
 
@@ -220,7 +227,7 @@ def still_needed(
     start = {k: v for k, v in current.values.items() if k not in names}
     try:
         reduced = fit_model(records.problem(effects, free, start), records.channels)
-    except RUN_FAILURES:
+    except run_failures():
         return None
     tests = acceptance_tests(reduced, current, table, 1, located)
     if all(tests["passed"].values()):
