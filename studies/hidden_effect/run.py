@@ -28,7 +28,7 @@ HERE = Path(__file__).resolve().parent
 #: force by 0.4 % per kelvin, inside the declared bound of 1 %/K.
 SETTINGS = {"damper_temperature": {"beta": 0.004}}
 #: Record length [s] and sampling rate [Hz] per kind.
-RECORDS = {"damper_dyno": (8.0, 500.0), "vehicle": (30.0, 200.0)}
+RECORDS = {"damper_dyno": (8.0, 500.0), "vehicle": (20.0, 200.0)}
 #: Pairs of effects hidden together, per kind.
 PAIRS = {
     "damper_dyno": [("coulomb_friction", "digressive_valve"), ("coulomb_friction", "damper_compliance")],
@@ -157,13 +157,14 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="two seeds, the dyno only")
-    parser.add_argument("--seeds", type=int, default=4, help="seeds per case")
+    parser.add_argument("--seeds", type=int, default=4, help="seeds per dyno case")
+    parser.add_argument("--vehicle-seeds", type=int, default=3, help="seeds per vehicle case")
     parser.add_argument("--out", default=str(HERE), help="output folder (default: beside this script)")
     args = parser.parse_args(argv)
     kinds = ["damper_dyno"] if args.quick else ["damper_dyno", "vehicle"]
-    seeds = range(2 if args.quick else args.seeds)
     rows = []
     for kind in kinds:
+        seeds = range(2 if args.quick else args.seeds if kind == "damper_dyno" else args.vehicle_seeds)
         cases = [()] + [(e,) for e in applicable_effects(kind)] + [tuple(p) for p in PAIRS[kind]]
         for effects in cases:
             for seed in seeds:
