@@ -58,6 +58,9 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
   auto call = [&](Fn f, double t, const double* x, const double* u, double* out) {
     if (model.eval(f, t, x, u, req.p.data(), d.data(), out, ws) != 0) throw failed(model.fn(f), t);
   };
+  // The inputs at a stage time: the road's zr, zr_dot and command columns, the model's default
+  // inputs where the table has no command column (as integrate_rk4 does).
+  std::vector<double> ua = model.default_inputs(), um = ua, ue = ua;
   // k = f(t, x) and dk = jac_x S + jac_p[:, sens_params] at one stage.
   auto stage = [&](double t, const double* u, const Eigen::VectorXd& x, const Matrix& S,
                    Eigen::VectorXd& k, Matrix& dk) {
@@ -71,11 +74,10 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
   };
   auto emit = [&](std::size_t k, double t, const Eigen::VectorXd& x, const Matrix& S) {
     std::copy(x.data(), x.data() + nx, res.x.begin() + k * nx);
-    double u[2];
-    road.eval(t, u);
-    call(Fn::outputs, t, x.data(), u, res.y.data() + k * ny);
-    call(Fn::out_jac_x, t, x.data(), u, ojx.data());
-    call(Fn::out_jac_p, t, x.data(), u, ojp.data());
+    road.eval(t, ue.data());
+    call(Fn::outputs, t, x.data(), ue.data(), res.y.data() + k * ny);
+    call(Fn::out_jac_x, t, x.data(), ue.data(), ojx.data());
+    call(Fn::out_jac_p, t, x.data(), ue.data(), ojp.data());
     dy.noalias() = ojx * S;
     double* out = res.sens.data() + k * ny * ns;  // row-major (ny, ns) per time
     for (int j = 0; j < ny; ++j)
@@ -85,9 +87,8 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
   std::size_t k_out = 0;
   while (k_out < nt && req.t_out[k_out] <= t0) emit(k_out++, t0, xa, Sa);
 
-  double ua[2], um[2];  // road at a stage time
-  road.eval(t0, ua);
-  stage(t0, ua, xa, Sa, fa, dfa);
+  road.eval(t0, ua.data());
+  stage(t0, ua.data(), xa, Sa, fa, dfa);
   const double span = (t_end - t0) / h;
   const long n_steps = span > 0 ? static_cast<long>(std::ceil(span - 1e-9)) : 0;
 
@@ -96,18 +97,18 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
     const double tb = (n + 1 == n_steps) ? t_end : t0 + static_cast<double>(n + 1) * h;
     const double hh = tb - ta, half = 0.5 * hh, tm = ta + half;
 
-    road.eval(tm, um);
+    road.eval(tm, um.data());
     // Element-wise as in integrate_rk4 (x_a + c h k, in that order), so x is bit-identical.
     for (int i = 0; i < nx; ++i) xs[i] = xa[i] + half * fa[i];
     Ss = Sa + half * dfa;
-    stage(tm, um, xs, Ss, k2, dk2);
+    stage(tm, um.data(), xs, Ss, k2, dk2);
     for (int i = 0; i < nx; ++i) xs[i] = xa[i] + half * k2[i];
     Ss = Sa + half * dk2;
-    stage(tm, um, xs, Ss, k3, dk3);
-    road.eval(tb, ua);
+    stage(tm, um.data(), xs, Ss, k3, dk3);
+    road.eval(tb, ua.data());
     for (int i = 0; i < nx; ++i) xs[i] = xa[i] + hh * k3[i];
     Ss = Sa + hh * dk3;
-    stage(tb, ua, xs, Ss, k4, dk4);
+    stage(tb, ua.data(), xs, Ss, k4, dk4);
     const double h6 = hh / 6.0;
     bool finite = true;
     for (int i = 0; i < nx; ++i) {
@@ -123,7 +124,7 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
           << " s; the run is unstable at this step size or the model diverges)";
       throw SolverError(msg.str(), tb, solver_flag::nonfinite);
     }
-    stage(tb, ua, xb, Sb, fb, dfb);
+    stage(tb, ua.data(), xb, Sb, fb, dfb);
 
     // Dense output: cubic Hermite on [ta, tb] from (xa, fa) and (xb, fb), and its derivative.
     while (k_out < nt && req.t_out[k_out] <= tb) {
