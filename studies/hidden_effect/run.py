@@ -142,13 +142,23 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
         fig.tight_layout()
         save_figure(fig, out / "figures" / f"error_falls_{kind}.png", dpi=100)
         lines += ["", f"![error falls](figures/error_falls_{kind}.png)", ""]
-        missed = sorted({" + ".join(r["hidden"]) for r in mine if r["hidden"] and set(r["named"]) != set(r["hidden"])})
-        if missed:
-            lines += [f"Not always named: {', '.join(missed)}. Where the record never reaches the effect's range "
-                      "(an end stop beyond the stroke, a tyre that never lifts off, a temperature that barely "
-                      "rises in a short record) the data cannot show it, and 'no missing effect' is the right "
-                      "answer; where two effects act alike on the data (a compression-only scaling and the base "
-                      "model's own compression slope) the simpler model is kept.", ""]  # fmt: skip
+        missed = [r for r in mine if r["hidden"] and set(r["named"]) != set(r["hidden"])]
+        invisible = sorted({" + ".join(r["hidden"]) for r in missed if r["error_before"] <= 1.1 * r["noise_floor"]})
+        visible = [r for r in missed if r["error_before"] > 1.1 * r["noise_floor"]]
+        if invisible:
+            lines += [f"Not named where the base model already reaches the noise floor (held-out NRMSE within 10 % "
+                      f"of it: the record does not show the effect, and 'no missing effect' is the right answer): "
+                      f"{', '.join(invisible)}.", ""]  # fmt: skip
+        if visible:
+            lines += [
+                "Not named although the record shows a failure (the base model's held-out NRMSE more than "
+                "10 % above the floor): diagnosis misses, listed with what was named and the error left:",
+                "",
+            ]
+            lines += [f"- {' + '.join(r['hidden'])} (seed {r['seed']}): named {', '.join(r['named']) or 'none'}, "
+                      f"{r['finding']}; held-out NRMSE {r['error_before']:.4g} -> {r['error_after']:.4g} "
+                      f"(floor {r['noise_floor']:.4g})" for r in visible]  # fmt: skip
+            lines.append("")
     return write_text_atomic(out / "REPORT.md", "\n".join(lines) + "\n")
 
 
@@ -160,7 +170,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=4, help="seeds per dyno case")
     parser.add_argument("--vehicle-seeds", type=int, default=3, help="seeds per vehicle case")
     parser.add_argument("--out", default=str(HERE), help="output folder (default: beside this script)")
+    parser.add_argument("--report-only", action="store_true", help="rewrite the report from results.json")
     args = parser.parse_args(argv)
+    if args.report_only:
+        rows = json.loads((Path(args.out) / "results.json").read_text())
+        print(f"wrote {write_outputs(rows, Path(args.out), sorted({r['kind'] for r in rows}))}")
+        return 0
     kinds = ["damper_dyno"] if args.quick else ["damper_dyno", "vehicle"]
     rows = []
     for kind in kinds:
