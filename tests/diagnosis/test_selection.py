@@ -124,19 +124,33 @@ def test_heldout_improvement_is_uniform_under_the_null_and_sees_a_real_fall() ->
     assert p < 1e-6 and z > 0
 
 
-def test_agreement_ratio_above_one_when_the_fall_is_where_the_failure_was_located() -> None:
-    n = 1000
+def test_agreement_ratio_and_its_test() -> None:
+    n = 4000
     located = np.zeros(n, dtype=bool)
-    located[200:300] = True
+    located[800:1200] = True
     noise = np.random.default_rng(0).standard_normal(n)
     before = noise + np.where(located, 2.0, 0.0)
-    assert agreement([before], [noise], [located]) == float("inf")  # nothing fell outside
+    ratio, p = agreement([before], [noise], [located])
+    assert ratio == float("inf") and p > 0.5  # all the fall where the failure is: agrees
     both = noise + np.where(located, 2.0, 0.5)  # falls of 4 per sample inside, 0.25 outside
-    ratio = agreement([both], [noise], [located])
-    assert ratio is not None and ratio > 4.0
-    elsewhere = noise + np.where(~located, 0.5, 0.0)
-    assert agreement([elsewhere], [noise], [located]) is None  # nothing fell inside
-    mostly = noise + np.where(located, 0.3, 0.6)
-    ratio = agreement([mostly], [noise], [located])
-    assert ratio is not None and ratio < 1.0
-    assert agreement([before], [noise], [np.zeros(n, dtype=bool)]) is None
+    ratio, p = agreement([both], [noise], [located])
+    assert ratio is not None and ratio > 4.0 and p > 0.5
+    mostly = noise + np.where(located, 0.3, 0.6)  # the fall mostly elsewhere: disagrees
+    ratio, p = agreement([mostly], [noise], [located])
+    assert ratio is not None and ratio < 1.0 and p < 0.01
+    assert agreement([noise + np.where(~located, 0.5, 0.0)], [noise], [located]) == (None, 1.0)  # none fell inside
+    assert agreement([before], [noise], [np.zeros(n, dtype=bool)]) == (None, 1.0)  # nothing located
+
+
+def test_an_even_fall_is_no_disagreement() -> None:
+    """A fall spread evenly over the record (an offset removed everywhere) has a ratio near 1 and
+    must not be called a disagreement more often than the test's level: 1 % of 200 draws."""
+    rng = np.random.default_rng(4)
+    n = 2000
+    located = np.zeros(n, dtype=bool)
+    located[500:900] = True
+    calls = 0
+    for _ in range(200):
+        noise = rng.standard_normal(n)
+        calls += agreement([noise + 0.5], [noise], [located])[1] < 0.01
+    assert calls <= 6  # binomial(200, 0.01): P(> 6) < 0.5 %

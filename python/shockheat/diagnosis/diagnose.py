@@ -22,7 +22,8 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
    falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
-   ``off``; and the fall agrees with the located failure (agreement ratio ≥ 1, or no evidence).
+   ``off``; and the fall agrees with the located failure (the fall per sample inside the located
+   samples is not significantly smaller than outside, p ≥ α, or there is no evidence).
    A candidate that passes is confirmed against the smaller model refitted from its solution
    with the effect at off (where that fits better, the optimizer had stopped short, and the fall
    the base parameters reach alone is not credited to the effect).

@@ -139,27 +139,40 @@ def heldout_improvement(before: Sequence[FloatArray], after: Sequence[FloatArray
 
 def agreement(
     before: Sequence[FloatArray], after: Sequence[FloatArray], located: Sequence[NDArray[np.bool_]]
-) -> float | None:
+) -> tuple[float | None, float]:
     """Whether a candidate's fall of the squared error lies where the failure was located.
 
     ``located`` marks, per series, the samples of the located failure (flagged windows and marked
-    state bins). Returns the fall per sample inside the located samples over the fall per sample
-    outside them: about 1 for a fall spread evenly, above 1 when the candidate removes error
-    preferentially where the failure is, below 1 when it removes error elsewhere (``inf`` when
-    nothing falls outside). ``None`` (no evidence either way) when the located samples are under
+    state bins). Returns ``(ratio, p)``: the fall per sample inside the located samples over the
+    fall per sample outside them (about 1 for a fall spread evenly, above 1 when the candidate
+    removes error where the failure is, ``inf`` when nothing falls outside), and the one-sided
+    p-value of "the fall inside is smaller than outside" (a Welch z of the two mean falls with
+    their effective sample sizes): the candidate disagrees with the location only when that is
+    significant. ``(None, 1)`` (no evidence either way) when the located samples are under
     :data:`AGREEMENT_MIN_SHARE` or over ``1 -`` that of the record, or nothing fell inside.
     """
-    fall_in = fall_out = 0.0
-    n_in = n_all = 0
+    inside: list[FloatArray] = []
+    outside: list[FloatArray] = []
     for b, a, mask in zip(before, after, located, strict=True):
         fall = np.asarray(b, dtype=float) ** 2 - np.asarray(a, dtype=float) ** 2
-        fall_in += float(fall[mask].sum())
-        fall_out += float(fall[~mask].sum())
-        n_in += int(mask.sum())
-        n_all += mask.size
-    share = n_in / n_all if n_all else 0.0
+        inside += _runs(fall, mask)
+        outside += _runs(fall, ~mask)
+    n_in, n_out = sum(x.size for x in inside), sum(x.size for x in outside)
+    share = n_in / (n_in + n_out) if n_in + n_out else 0.0
+    fall_in = float(sum(x.sum() for x in inside))
+    fall_out = float(sum(x.sum() for x in outside))
     if not (AGREEMENT_MIN_SHARE <= share <= 1.0 - AGREEMENT_MIN_SHARE) or fall_in <= 0.0:
-        return None
-    if fall_out <= 0.0:
-        return float("inf")
-    return (fall_in / n_in) / (fall_out / (n_all - n_in))
+        return None, 1.0
+    mean_in, mean_out = fall_in / n_in, fall_out / n_out
+    ratio = float("inf") if fall_out <= 0.0 else mean_in / mean_out
+    var_in = float(np.var(np.concatenate(inside))) / max(effective_sample_size(inside), 1.0)
+    var_out = float(np.var(np.concatenate(outside))) / max(effective_sample_size(outside), 1.0)
+    spread = np.sqrt(var_in + var_out)
+    z = (mean_in - mean_out) / spread if spread > 0 else 0.0
+    return ratio, float(stats.norm.cdf(z))
+
+
+def _runs(x: FloatArray, mask: NDArray[np.bool_]) -> list[FloatArray]:
+    """The contiguous runs of ``x`` where ``mask`` holds (each a series of its own)."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(np.int8), [0]])))
+    return [x[i:j] for i, j in zip(edges[::2], edges[1::2])]

@@ -253,13 +253,15 @@ def acceptance_tests(
     z, p_held = heldout_improvement(smaller.held_residuals(), larger.held_residuals())
     excludes = {s.name: not (larger.ci95[s.name][0] <= s.off <= larger.ci95[s.name][1]) for s in table
                 if s.name in larger.ci95}  # fmt: skip
-    ratio = agreement(smaller.residuals, larger.residuals, located) if _aligned(larger, located) else None
+    ratio, p_disagree = (
+        agreement(smaller.residuals, larger.residuals, located) if _aligned(larger, located) else (None, 1.0)
+    )
     passed = {
         "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
         "delta_bic": large.bic - small.bic < 0.0,
         "heldout_falls": p_held < ALPHA,
         "ci_excludes_off": any(excludes.values()),
-        "agreement": ratio is None or ratio >= 1.0,
+        "agreement": p_disagree >= ALPHA,
     }
     return {
         "n": n, "n_eff": n_eff, "delta_bic": large.bic - small.bic, "delta_aicc": large.aicc - small.aicc,
@@ -267,7 +269,7 @@ def acceptance_tests(
                              "null": lr.null, "level": ALPHA / max(1, refits)},
         "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
                     "nrmse_after": larger.combined_nrmse("held")},
-        "ci_excludes_off": excludes, "agreement_ratio": ratio, "passed": passed,
+        "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree, "passed": passed,
     }  # fmt: skip
 
 
