@@ -69,7 +69,9 @@ def test_a_parameter_the_dyno_lacks_has_a_zero_column():
 def test_rk4_sensitivities_agree_with_cvodes_and_leave_the_run_unchanged():
     """The core's RK4 sensitivities (the discrete scheme's derivative) against CVODES at tight
     tolerance (the ODE's), on the default road; the states of the run bit-identical to a run
-    without sensitivities."""
+    without sensitivities. The two differ by RK4's own error: a few 1e-3 of the scale in the
+    positions, up to 1e-2 in the accelerations and the force, where a step straddles the damper's
+    switch of slope at dv = 0 (twice a period; within that step RK4 is first order)."""
     base = Scenario(duration=5.0, parameters={"sigma_dz": 0.005}, method="rk4", fixed_step=5e-4)
     names = ["m2", "c1", "k_rebound", "c3"]
     rk4 = simulate(base, sensitivities=names)
