@@ -34,7 +34,7 @@ def test_fit_writes_the_json_layout_and_a_toml_that_simulate_and_compare_run(dri
     data = json.loads(report.read_text())
     assert list(data)[:5] == ["parameters", "nrmse_before", "nrmse_after", "correlation", "unidentifiable"]
     assert set(data["parameters"]) == {"k_rebound", "c1", "k_compression"}
-    for name, entry in data["parameters"].items():
+    for entry in data["parameters"].values():
         assert set(entry) >= {"value", "ci95", "start"}
         low, high = entry["ci95"]
         assert low < entry["value"] < high
