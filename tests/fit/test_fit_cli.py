@@ -95,3 +95,37 @@ def test_a_file_with_no_compared_channel_is_refused(tmp_path, capsys):
                              {"zr": "m", "I_valve": "A"}, m.metadata)  # fmt: skip
     assert main(["fit", str(path), "--free", "c1"]) == 2
     assert "no channel the vehicle model can be compared on" in capsys.readouterr().err
+
+
+def test_an_effect_parameter_is_fitted_and_written_as_the_effects_table(tmp_path, capsys):
+    """A dyno record with 40 N of seal friction, fitted with the friction effect from F_c = 20 N:
+    the interval holds 40 N, and fitted.toml carries [effects.coulomb_friction] that builds the
+    same model when read back."""
+    from shockheat.parameters import load_parameter_set
+
+    m = dyno_record({"F_c": 40.0}, seed=5, duration=4.0, effects=("coulomb_friction",))
+    path = write_measurement(tmp_path / "dyno.csv", m.t, m.channels, m.units, m.metadata)
+    out = tmp_path / "out"
+    assert main(["fit", str(path), "--effect", "coulomb_friction", "--free", "F_c,k_rebound", "--set", "F_c=20",
+                 "--out", str(out)]) == 0  # fmt: skip
+    data = json.loads((out / "fit.json").read_text())
+    low, high = data["parameters"]["F_c"]["ci95"]
+    assert low <= 40.0 <= high and data["parameters"]["F_c"]["start"] == 20.0
+    fitted = load_parameter_set(out / "fitted.toml")
+    assert fitted.effects["coulomb_friction"]["F_c"] == pytest.approx(data["parameters"]["F_c"]["value"])
+    assert fitted.values["k2"] == pytest.approx(data["parameters"]["k_rebound"]["value"])  # rebound_coefficient k2
+
+
+def test_the_progress_line_reports_evaluations_and_cost():
+    import io
+
+    from shockheat.fit.command import FitProgressLine
+
+    stream = io.StringIO()
+    line = FitProgressLine(stream, enabled=True, delay=0.0)
+    line(3, 1234.5)
+    line.close()
+    assert "3 evaluations, cost 1234.5" in stream.getvalue() and stream.getvalue().endswith("\n")
+    quiet = io.StringIO()
+    FitProgressLine(quiet, enabled=False)(3, 1.0)
+    assert quiet.getvalue() == ""
