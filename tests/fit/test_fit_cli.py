@@ -38,9 +38,12 @@ def test_fit_writes_the_json_layout_and_a_toml_that_simulate_and_compare_run(dri
         assert set(entry) >= {"value", "ci95", "start"}
         low, high = entry["ci95"]
         assert low < entry["value"] < high
-    # the record was made with these values (the set's for k_compression)
-    assert data["parameters"]["k_rebound"]["ci95"][0] <= 2200.0 <= data["parameters"]["k_rebound"]["ci95"][1]
-    assert data["parameters"]["c1"]["ci95"][0] <= 46_000.0 <= data["parameters"]["c1"]["ci95"][1]
+    # the record was made with these values (the set's for k_compression): within three standard
+    # deviations (1.53 half-widths of the 95 % interval; a miss by chance has odds of 1 in 370)
+    for name, true in (("k_rebound", 2200.0), ("c1", 46_000.0), ("k_compression", 662.8)):
+        entry = data["parameters"][name]
+        half = (entry["ci95"][1] - entry["ci95"][0]) / 2
+        assert abs(entry["value"] - true) < 1.53 * half, name
     assert all(data["nrmse_after"][c] < data["nrmse_before"][c] for c in data["nrmse_before"])
     assert data["correlation"]["c1"]["c1"] == pytest.approx(1.0)
     assert json.loads((out / "fit.json").read_text()) == data

@@ -29,13 +29,15 @@ from scipy.optimize import least_squares
 from ..compare.experiment import FloatArray
 from ..compare.metrics import channel_metrics
 from .covariance import CORRELATION_LIMIT, RELATIVE_SINGULAR_VALUE, Confidence, confidence
+from .noise import REWEIGHT_CHANGE
 from .problem import Evaluation, FitProblem
 
 __all__ = ["FitResult", "UnidentifiableWarning", "estimate"]
 
-#: Cost decrease [-] below which the solver stops: a hundredth of the 0.5 by which the cost rises
-#: one standard deviation from the optimum.
-COST_TOLERANCE = 5e-3
+#: Cost decrease [-] of a step below which the solver stops: a fiftieth of the 0.5 by which the
+#: cost rises one standard deviation from the optimum (along unidentifiable directions the solver
+#: would otherwise crawl on for many Jacobians).
+COST_TOLERANCE = 0.01
 #: ``progress(evaluations, cost)``: model evaluations so far and the best cost [-] so far.
 FitProgress = Callable[[int, float], None]
 
@@ -152,30 +154,21 @@ def _nrmse(problem: FitProblem, ev: Evaluation) -> tuple[dict[str, float], list[
     return stacked, per_file
 
 
-def estimate(
+def _solve(
     problem: FitProblem,
-    *,
-    max_evaluations: int = 100,
-    progress: FitProgress | None = None,
-    cost_tolerance: float = COST_TOLERANCE,
-    step_tolerance: float = 1e-6,
-) -> FitResult:
-    """Fit ``problem``'s free parameters; at most ``max_evaluations`` residual evaluations;
-    ``progress(evaluations, best cost)`` after each evaluation. Warns
-    (:class:`UnidentifiableWarning`) naming unidentifiable parameters.
-
-    Stopping: when a step lowers the cost by less than ``cost_tolerance`` [-] (absolute, in units
-    of half the weighted sum of squares; a parameter one standard deviation from the optimum
-    raises the cost by 0.5), or moves the scaled parameters by less than ``step_tolerance``
-    relatively (scipy's ``ftol`` is set to ``cost_tolerance`` over the expected cost at the
-    optimum, n/2, and ``xtol`` to ``step_tolerance``)."""
-    started = time.perf_counter()
+    start: dict[str, float],
+    max_evaluations: int,
+    progress: FitProgress | None,
+    cost_tolerance: float,
+    step_tolerance: float,
+    counts: list[int],
+) -> Any:
+    """One ``least_squares`` solve of ``problem`` from ``start``; ``counts`` (residual, Jacobian)
+    evaluations, added to."""
     names = problem.free
-    x0 = np.array([problem.start[n] for n in names])
+    x0 = np.array([start[n] for n in names])
     lower = np.array([problem.bounds[n][0] for n in names])
     upper = np.array([problem.bounds[n][1] for n in names])
-    scale = _scale(problem)
-    counts = [0, 0]
     best = [math.inf]
 
     def residual(theta: FloatArray) -> FloatArray:
@@ -192,16 +185,54 @@ def estimate(
         assert ev.jacobian is not None
         return ev.jacobian
 
-    start_evaluation = problem.evaluate(problem.start, wrt=())
-    solution = least_squares(
-        residual, x0, jac=jacobian, bounds=(lower, upper), method="trf", x_scale=scale, max_nfev=max_evaluations,
-        ftol=cost_tolerance / max(0.5 * problem.size, 1.0), xtol=step_tolerance, gtol=1e-10,
+    return least_squares(
+        residual, x0, jac=jacobian, bounds=(lower, upper), method="trf", x_scale=_scale(problem),
+        max_nfev=max_evaluations, ftol=cost_tolerance / max(0.5 * problem.size, 1.0), xtol=step_tolerance,
+        gtol=1e-10,
     )  # fmt: skip
+
+
+def estimate(
+    problem: FitProblem,
+    *,
+    max_evaluations: int = 100,
+    progress: FitProgress | None = None,
+    cost_tolerance: float = COST_TOLERANCE,
+    step_tolerance: float = 1e-6,
+) -> FitResult:
+    """Fit ``problem``'s free parameters; at most ``max_evaluations`` residual evaluations;
+    ``progress(evaluations, best cost)`` after each evaluation. Warns
+    (:class:`UnidentifiableWarning`) naming unidentifiable parameters.
+
+    Stopping: when a step lowers the cost by less than ``cost_tolerance`` [-] (absolute, in units
+    of half the weighted sum of squares; a parameter one standard deviation from the optimum
+    raises the cost by 0.5), or moves the scaled parameters by less than ``step_tolerance``
+    relatively (scipy's ``ftol`` is set to ``cost_tolerance`` over the expected cost at the
+    optimum, n/2, and ``xtol`` to ``step_tolerance``). The estimated noise levels are estimated
+    again at that optimum and, where one moved by more than 10 %, the fit is solved again from
+    there with the new weights (:mod:`shockheat.fit.noise`); the result is on the final weights."""
+    started = time.perf_counter()
+    names = problem.free
+    counts = [0, 0]
+    solution = _solve(problem, problem.start, max_evaluations, progress, cost_tolerance, step_tolerance, counts)
+    first = problem.evaluate(problem.values(solution.x), wrt=())
+    again = problem.reweighted(first)
+    moved = [
+        abs(a.sigma / b.sigma - 1.0) for f, g in zip(again.files, problem.files)
+        for a, b in zip(f.noise.values(), g.noise.values())
+    ]  # fmt: skip
+    if max(moved) > REWEIGHT_CHANGE:
+        problem = again
+        left = max(1, max_evaluations - counts[0])
+        solution = _solve(problem, problem.values(solution.x), left, progress, cost_tolerance, step_tolerance, counts)
+    start_evaluation = problem.evaluate(problem.start, wrt=())
     values = problem.values(solution.x)
     final = problem.evaluate(values, wrt=names)
     assert final.jacobian is not None
     files = [[problem.channel_slices(i)[c] for c in f.channels] for i, f in enumerate(problem.files)]
-    conf = confidence(names, final.jacobian, final.residual, files, np.maximum(np.abs(solution.x), scale * 1e-6))
+    conf = confidence(
+        names, final.jacobian, final.residual, files, np.maximum(np.abs(solution.x), _scale(problem) * 1e-6)
+    )
     ci95: dict[str, tuple[float, float] | None] = {}
     for i, n in enumerate(names):
         h = conf.half_width[i]

@@ -8,7 +8,9 @@ In this order, for every file and channel:
    residual's median power spectral density between 60 % and 95 % of the Nyquist frequency,
    far above the quarter car's wheel-hop band (:func:`shockheat.compare.metrics.high_frequency_floor`),
    of the residual at the start values (the model takes out the signal, so what is left up there
-   is the sensor's floor);
+   is the sensor's floor), estimated once more at the first optimum (where a start far off no
+   longer leaves model error up there) and the fit solved again from there with those weights
+   when a level moved by more than :data:`REWEIGHT_CHANGE` (:func:`shockheat.fit.estimate`);
 3. ``"sensor default"``: only where that band holds no power at all (a noise-free record), the
    typical sensor of :mod:`shockheat.model.observables`, with a warning.
 
@@ -28,11 +30,13 @@ import numpy as np
 from ..compare.metrics import high_frequency_floor
 from ..model.observables import OBSERVABLES
 
-__all__ = ["NOISE_SOURCES", "NoiseLevel", "noise_level"]
+__all__ = ["NOISE_SOURCES", "REWEIGHT_CHANGE", "NoiseLevel", "noise_level"]
 
 #: Where a noise level came from, in the order they are tried.
 NOISE_SOURCES = ("sidecar", "high-frequency floor", "sensor default")
 _SENSOR_NOISE = {o.name: o.sigma for o in OBSERVABLES}
+#: Relative change of an estimated noise level at the first optimum that makes the fit solve again.
+REWEIGHT_CHANGE = 0.1
 
 
 @dataclass(frozen=True)

@@ -38,10 +38,11 @@ start values (the standard deviation of the modelled ``dz`` over the whole recor
 
 from __future__ import annotations
 
+import copy
 import difflib
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -54,7 +55,7 @@ from ..model import QuarterCar, registered_effects
 from ..model.quantities import Quantity
 from ..parameters import ParameterSet
 from ..simulation import Scenario
-from .noise import NoiseLevel, noise_level
+from .noise import NOISE_SOURCES, NoiseLevel, noise_level
 
 __all__ = ["Block", "Evaluation", "FileSetup", "FitProblem", "HELD_PARAMETERS"]
 
@@ -314,6 +315,22 @@ class FitProblem:
     def channel_slices(self, file: int) -> dict[str, slice]:
         """The slice of each channel of file ``file`` in the stacked vector."""
         return {b.channel: b.slice for b in self.blocks if b.file == file}
+
+    def reweighted(self, evaluation: Evaluation) -> FitProblem:
+        """A copy whose estimated noise levels (those not stated by a sidecar) are estimated
+        again, the same way, from ``evaluation``'s residual (e.g. at a first optimum, where the
+        model no longer leaves signal at high frequency)."""
+        files = []
+        for i, f in enumerate(self.files):
+            noise = dict(f.noise)
+            for channel, block in self.channel_slices(i).items():
+                if noise[channel].source == NOISE_SOURCES[1]:
+                    raw = evaluation.residual[block] * noise[channel].sigma
+                    noise[channel] = noise_level(channel, raw, f.experiment.sample_rate, {}, f.source)
+            files.append(replace(f, noise=noise))
+        other = copy.copy(self)
+        other.files = tuple(files)
+        return other
 
     # ------------------------------------------------------------------ evaluation
     def values(self, theta: Sequence[float] | np.ndarray) -> dict[str, float]:
