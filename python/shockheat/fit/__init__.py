@@ -7,7 +7,10 @@
 - :mod:`~shockheat.fit.estimate`: :func:`estimate` (bounded least squares) and its
   :class:`FitResult`;
 - :mod:`~shockheat.fit.covariance`: Fisher information, the HAC widening for autocorrelated
-  residuals, correlations and identifiability.
+  residuals, correlations and identifiability;
+- :mod:`~shockheat.fit.parameter_file`: the fitted vehicle as a parameter set (``fitted.toml``);
+  :mod:`~shockheat.fit.report`: the JSON, the table and the overlays; :mod:`~shockheat.fit.command`:
+  ``shockheat fit``.
 """
 
 from .covariance import Confidence

@@ -166,7 +166,8 @@ class FitProblem:
     effects:
         registered effect names added to the model.
     fixed:
-        parameter values [SI] applied to every file (``--set``); a free one starts there.
+        parameter values [SI] applied to every file (``--set``); a free one starts there. The
+        other start values are the (first file's) vehicle's.
     settle:
         settling window [s] excluded from every file's start (default: ten body time constants
         for a vehicle, none for a dyno).
