@@ -83,3 +83,22 @@ def test_rk4_sensitivities_agree_with_cvodes_and_leave_the_run_unchanged():
         a, b = rk4.sensitivities[channel], cvodes.sensitivities[channel]
         scale = np.max(np.abs(b), axis=0)
         assert np.all(np.max(np.abs(a - b), axis=0) < tolerance * scale), channel
+
+
+def test_the_jacobian_at_an_effects_off_value_is_the_one_sided_derivative():
+    """What a score test of a missing effect needs: the effect present at its off value (F_c = 0,
+    on its lower bound: the base model exactly) and the Jacobian column of its parameter, which is
+    not free. It equals the forward difference into the allowed side, and the residual at off is
+    the base model's."""
+    record = dyno_record({}, seed=6, duration=2.0)
+    base = FitProblem([record], free=["k_rebound"])
+    with_effect = FitProblem([record], free=["k_rebound"], effects=["coulomb_friction"])
+    at_off = with_effect.evaluate({"F_c": 0.0}, wrt=["k_rebound", "F_c"])
+    # the two problems weight by their own noise estimates (made at their start values): compare in N
+    newtons = at_off.residual * with_effect.files[0].noise["F_sh"].sigma
+    assert np.allclose(newtons, base.evaluate(wrt=()).residual * base.files[0].noise["F_sh"].sigma, atol=1e-9)
+    h = 1e-3  # N; the residual is linear in F_c (the friction force is F_c times a shape)
+    forward = (with_effect.evaluate({"F_c": h}, wrt=()).residual - at_off.residual) / h
+    assert at_off.jacobian is not None
+    column = at_off.jacobian[:, 1]
+    assert np.max(np.abs(column - forward)) < 1e-3 * np.max(np.abs(forward))
