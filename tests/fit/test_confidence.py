@@ -26,8 +26,9 @@ def test_hac_intervals_cover_under_autocorrelated_residuals_where_fisher_does_no
     """Linear regression y = a + b s(t) + AR(1) noise (phi = 0.8), s a slow regressor: least
     squares is exact in one step, so the estimate's spread is known by simulation. The Fisher
     interval assumes white residuals and covers far less than 95 % (the variance of a mean of
-    AR(1) noise is (1 + phi)/(1 - phi) = 9 times the white one's); the HAC interval covers about
-    95 %."""
+    AR(1) noise is (1 + phi)/(1 - phi) = 9 times the white one's); the HAC intervals come close to
+    the nominal joint coverage of both (about 90 %; 84 % measured on these seeds, the Bartlett
+    kernel's known finite-sample shortfall), so the bound is 80 %."""
     rng = np.random.default_rng(0)
     n, trials = 2000, 200
     t = np.arange(n) / n
