@@ -10,7 +10,10 @@ back from a start 10-20 % off (seeded), sigma_dz held.
    and compared samples) with 2-point finite differences through ``scipy.integrate.solve_ivp``
    (RK45, rtol 1e-6, atol 1e-9) of the NumPy transcription of the same equations
    (``tests/oracle_numpy.py``), driven by the same road table (the cubic Hermite the core
-   interpolates, evaluated in pure Python). It runs until its cost comes within
+   interpolates, evaluated in pure Python), with a relative difference step ``--diff-step``
+   (default 1e-3, about the square root of the integrator's rtol: scipy's own default, 1.5e-8,
+   differences the adaptive integrator's noise and the solver stalls at the start, as measured
+   with ``--diff-step 0``). It runs until its cost comes within
    :data:`COST_MARGIN` of shockheat's final cost, or until ``--budget`` seconds; the ratio of the
    times is printed (a lower bound when the budget ran out). Target >= 30x.
 3. **Where the time goes** with CVODES instead of RK4 (the levers measured): steps per simulated
@@ -132,14 +135,14 @@ class OracleResidual:
         return r
 
 
-def baseline(problem: FitProblem, target: float, budget: float) -> tuple[str, float, OracleResidual]:
+def baseline(problem: FitProblem, target: float, budget: float, diff_step: float) -> tuple[str, float, OracleResidual]:
     fun = OracleResidual(problem, budget, target)
     x0 = np.array([problem.start[n] for n in FREE])
     lower, upper = zip(*(problem.bounds[n] for n in FREE))
     try:
         least_squares(fun, x0, jac="2-point", bounds=(lower, upper), method="trf", x_scale=np.abs(x0),
-                      ftol=1e-10, xtol=1e-10, gtol=1e-10)  # fmt: skip
-        outcome = "converged without reaching the cost"
+                      ftol=1e-10, xtol=1e-10, gtol=1e-10, diff_step=diff_step or None)  # fmt: skip
+        outcome = "stopped without reaching the cost"
     except _Reached:
         outcome = "reached the cost"
     except _Budget:
@@ -174,6 +177,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--budget", type=float, default=900.0, help="wall time of the baseline [s]")
+    parser.add_argument("--diff-step", type=float, default=1e-3, help="baseline's relative FD step (0: scipy's)")
     args = parser.parse_args()
     duration, rate = (10.0, 200.0) if args.quick else (60.0, 200.0)
     budget = 60.0 if args.quick else args.budget
