@@ -200,15 +200,16 @@ def main() -> None:
           f"unidentifiable: {', '.join(result.unidentifiable) or 'none'}"
           + ("" if args.quick else f"; target <= 30 s: {'meets' if ours <= 30 else 'MISSES'}"))  # fmt: skip
     target = result.cost + COST_MARGIN
-    outcome, elapsed, fun = baseline(problem, target, budget)
+    outcome, elapsed, fun = baseline(result.problem, target, budget, args.diff_step)  # the final weights
     ratio = elapsed / ours
-    bound = "" if outcome == "reached the cost" else " at least"
-    print(
-        f"baseline least_squares + 2-point FD through solve_ivp (RK45) on the NumPy model: {outcome} after "
-        f"{elapsed:.1f} s, {fun.evaluations} simulations, best cost {fun.best:.6g} (target {target:.6g})"
-    )
-    print(f"ratio baseline / shockheat:{bound} {ratio:.1f}x" + ("" if args.quick else
-          f"; target >= 30x: {'meets' if ratio >= 30 else 'MISSES' if not bound else 'meets (lower bound)' if ratio >= 30 else 'undecided'}"))  # fmt: skip
+    print(f"baseline least_squares + 2-point FD (relative step {args.diff_step or 'scipy default'}) through "
+          f"solve_ivp (RK45) on the NumPy model: {outcome} after {elapsed:.1f} s, {fun.evaluations} simulations, "
+          f"best cost {fun.best:.6g} (target {target:.6g})")  # fmt: skip
+    if outcome == "reached the cost":
+        verdict = "" if args.quick else f"; target >= 30x: {'meets' if ratio >= 30 else 'MISSES'}"
+        print(f"ratio baseline / shockheat: {ratio:.1f}x{verdict}")
+    else:
+        print(f"ratio baseline / shockheat: more than {ratio:.1f}x (the baseline did not reach the cost)")
     print("where the time goes (one run of the record):")
     levers(duration, rate, m)
 
