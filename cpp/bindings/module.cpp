@@ -29,7 +29,8 @@ using ModelPtr = std::shared_ptr<Model>;
 const std::set<std::string> kRequestKeys = {
     "p",      "x0",         "t_out",    "t0",         "road_t0",      "road_dt",
     "road_zr", "road_zr_dot", "method",  "rtol",       "atol",         "max_step",
-    "max_steps", "max_steps_per_second", "initial_step", "fixed_step", "sens_params", "sx0"};
+    "max_steps", "max_steps_per_second", "initial_step", "fixed_step", "sens_params", "sx0",
+    "multistep"};
 
 std::vector<double> vector_arg(const py::dict& d, const char* key) {
   if (!d.contains(key)) throw RequestError(std::string("missing request key '") + key + "'");
@@ -87,8 +88,17 @@ Request parse_request(const Model& model, const py::dict& d) {
     else
       throw RequestError("method must be 'cvodes' or 'rk4', got '" + m + "'");
   }
+  if (d.contains("multistep") && !d["multistep"].is_none()) {
+    std::string m = py::str(d["multistep"]);
+    if (m == "bdf")
+      r.multistep = shockheat::Multistep::bdf;
+    else if (m == "adams")
+      r.multistep = shockheat::Multistep::adams;
+    else
+      throw RequestError("multistep must be 'bdf' or 'adams', got '" + m + "'");
+  }
   r.rtol = scalar_arg(d, "rtol", r.rtol);
-  r.atol = scalar_arg(d, "atol", r.atol);
+  if (d.contains("atol") && !d["atol"].is_none()) r.atol = vector_arg(d, "atol");
   r.max_step = scalar_arg(d, "max_step", r.max_step);
   r.initial_step = scalar_arg(d, "initial_step", r.initial_step);
   r.fixed_step = scalar_arg(d, "fixed_step", r.fixed_step);

@@ -4,6 +4,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -95,9 +96,11 @@ class CvodesRun {
   // Declaration order = reverse destruction order: CVODE memory first, the context last.
   ContextPtr ctx_;
   VectorPtr y_;
+  VectorPtr atol_;  // per-state absolute tolerances (when the request gives nx of them)
   VectorArray yS_;
   MatrixPtr A_;
   SolverPtr LS_;
+  NonlinearSolverPtr NLS_, NLS_sens_;  // Adams: the fixed-point iterations
   CvodePtr mem_;
 };
 
@@ -132,17 +135,29 @@ void CvodesRun::setup() {
   y_.reset(check(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
   std::copy(req_.x0.begin(), req_.x0.end(), N_VGetArrayPointer(y_.get()));
 
-  mem_.reset(check(CVodeCreate(CV_BDF, ctx), "CVodeCreate"));
+  const bool adams = req_.multistep == Multistep::adams;
+  mem_.reset(check(CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx), "CVodeCreate"));
   void* mem = mem_.get();
   check(sun::capture_errors(ctx, mem, &last_message_), "CVodeSetErrHandlerFn");
   check(CVodeInit(mem, rhs_cb, req_.t0, y_.get()), "CVodeInit");
   check(CVodeSetUserData(mem, &cb_), "CVodeSetUserData");
-  check(CVodeSStolerances(mem, req_.rtol, req_.atol), "CVodeSStolerances");
+  if (req_.atol.size() == 1) {
+    check(CVodeSStolerances(mem, req_.rtol, req_.atol[0]), "CVodeSStolerances");
+  } else {
+    atol_.reset(check(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
+    std::copy(req_.atol.begin(), req_.atol.end(), N_VGetArrayPointer(atol_.get()));
+    check(CVodeSVtolerances(mem, req_.rtol, atol_.get()), "CVodeSVtolerances");
+  }
 
-  A_.reset(check(SUNDenseMatrix(nx_, nx_, ctx), "SUNDenseMatrix"));
-  LS_.reset(check(SUNLinSol_Dense(y_.get(), A_.get(), ctx), "SUNLinSol_Dense"));
-  check(CVodeSetLinearSolver(mem, LS_.get(), A_.get()), "CVodeSetLinearSolver");
-  check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
+  if (adams) {  // fixed-point iteration: no Jacobian, no linear solver
+    NLS_.reset(check(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx), "SUNNonlinSol_FixedPoint"));
+    check(CVodeSetNonlinearSolver(mem, NLS_.get()), "CVodeSetNonlinearSolver");
+  } else {
+    A_.reset(check(SUNDenseMatrix(nx_, nx_, ctx), "SUNDenseMatrix"));
+    LS_.reset(check(SUNLinSol_Dense(y_.get(), A_.get(), ctx), "SUNLinSol_Dense"));
+    check(CVodeSetLinearSolver(mem, LS_.get(), A_.get()), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
+  }
 
   if (req_.max_step > 0) check(CVodeSetMaxStep(mem, req_.max_step), "CVodeSetMaxStep");
   if (req_.initial_step > 0) check(CVodeSetInitStep(mem, req_.initial_step), "CVodeSetInitStep");
@@ -159,6 +174,11 @@ void CvodesRun::setup() {
       for (int i = 0; i < nx_; ++i) s[i] = req_.sx0.empty() ? 0.0 : req_.sx0[i * ns_ + k];
     }
     check(CVodeSensInit(mem, ns_, CV_STAGGERED, sens_cb, yS_.get()), "CVodeSensInit");
+    if (adams) {
+      NLS_sens_.reset(check(SUNNonlinSol_FixedPointSens(ns_, yS_[0], 0, ctx),
+                            "SUNNonlinSol_FixedPointSens"));
+      check(CVodeSetNonlinearSolverSensStg(mem, NLS_sens_.get()), "CVodeSetNonlinearSolverSensStg");
+    }
     // Tolerances of s_k scaled by the parameter's magnitude (atol / |p_k|).
     std::vector<double> pbar(ns_);
     for (int k = 0; k < ns_; ++k) {
@@ -179,16 +199,20 @@ void CvodesRun::accumulate_stats() {
   add("steps", v);
   check(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals");
   add("rhs_evals", v);
-  check(CVodeGetNumJacEvals(mem, &v), "CVodeGetNumJacEvals");
-  add("jac_evals", v);
+  if (req_.multistep == Multistep::bdf) {  // the linear solver's counters (Adams has none)
+    check(CVodeGetNumJacEvals(mem, &v), "CVodeGetNumJacEvals");
+    add("jac_evals", v);
+  }
   check(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails");
   add("error_test_fails", v);
   check(CVodeGetNumNonlinSolvIters(mem, &v), "CVodeGetNumNonlinSolvIters");
   add("nonlinear_iters", v);
   check(CVodeGetNumNonlinSolvConvFails(mem, &v), "CVodeGetNumNonlinSolvConvFails");
   add("nonlinear_conv_fails", v);
-  check(CVodeGetNumLinSolvSetups(mem, &v), "CVodeGetNumLinSolvSetups");
-  add("lin_setups", v);
+  if (req_.multistep == Multistep::bdf) {
+    check(CVodeGetNumLinSolvSetups(mem, &v), "CVodeGetNumLinSolvSetups");
+    add("lin_setups", v);
+  }
   if (model_.ng() > 0) {
     check(CVodeGetNumGEvals(mem, &v), "CVodeGetNumGEvals");
     add("switch_evals", v);

@@ -65,7 +65,15 @@ void validate(const Model& model, const Request& r) {
   }
   if (r.method == Method::cvodes) {
     require_positive(r.rtol, "rtol");
-    require_positive(r.atol, "atol");
+    if (r.atol.size() != 1 && static_cast<int>(r.atol.size()) != model.nx())
+      throw RequestError("atol has " + std::to_string(r.atol.size()) +
+                         " values; give one (every state) or nx = " + std::to_string(model.nx()) +
+                         " (one per state)");
+    for (std::size_t i = 0; i < r.atol.size(); ++i) {
+      const std::string key = r.atol.size() == 1 ? "atol" : "atol[" + std::to_string(i) + "] (" +
+                                                                model.state_names()[i] + ")";
+      require_positive(r.atol[i], key.c_str());
+    }
     if (r.max_step < 0 || !std::isfinite(r.max_step))
       throw RequestError("max_step must be >= 0 (0 = unlimited)");
     if (r.initial_step < 0 || !std::isfinite(r.initial_step))

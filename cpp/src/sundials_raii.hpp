@@ -7,6 +7,7 @@
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nonlinearsolver.h>
 #include <sundials/sundials_nvector.h>
 
 #include <memory>
@@ -26,6 +27,9 @@ struct MatrixFree {
 struct SolverFree {
   void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
 };
+struct NonlinearSolverFree {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
 struct CvodeFree {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
@@ -33,6 +37,8 @@ using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextFre
 using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorFree>;
 using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixFree>;
 using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverFree>;
+using NonlinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverFree>;
 using CvodePtr = std::unique_ptr<void, CvodeFree>;
 
 // The N_Vector array of the forward sensitivities (N_VCloneVectorArray / N_VDestroyVectorArray).

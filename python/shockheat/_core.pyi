@@ -76,8 +76,9 @@ class Request(TypedDict, total=False):
     road_t0: float  # [s], default 0
     t0: float  # initial time [s], default road_t0
     method: Literal["cvodes", "rk4"]  # default "cvodes"
+    multistep: Literal["bdf", "adams"]  # CVODES family, default "bdf"
     rtol: float  # CVODES, default 1e-6
-    atol: float  # CVODES, scalar, default 1e-8
+    atol: float | ArrayLike  # CVODES, one value or nx (one per state), default 1e-8
     max_step: float  # CVODES [s], default 0 = unlimited
     initial_step: float  # CVODES [s], default 0 = CVODES's estimate
     max_steps: int | None  # CVODES, cap on the steps of the whole run; default None: per second

@@ -71,7 +71,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
-        parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
+        multistep=args.multistep, parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
         max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
     )  # fmt: skip
     provenance = {"road_name": args.road, "road_seed": args.seed}  # what only the command line knows
@@ -252,6 +252,12 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--effect", action="append", default=[], help=effect_help)
     sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
+    sim.add_argument(
+        "--multistep",
+        default="auto",
+        choices=("auto", "bdf", "adams"),
+        help="CVODES family: BDF (stiff), Adams (non-stiff) or auto (Adams unless the model is stiff at rest)",
+    )
     sim.add_argument(
         "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
     )

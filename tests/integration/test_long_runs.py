@@ -7,6 +7,7 @@ one, the plain CSV for the gzip one, and the step count of a run that succeeded 
 
 from __future__ import annotations
 
+import dataclasses
 import gzip
 import os
 from pathlib import Path
@@ -114,11 +115,12 @@ def test_failed_stream_leaves_no_file(tmp_path: Path) -> None:
 
 
 def test_max_steps_caps_the_whole_run_across_segments() -> None:
-    base = Scenario(duration=6.0, segment_duration=2.0)
+    # sigma_dz fixed: one pass (the cap holds per pass, and an iterated sigma_dz's first pass may take more steps)
+    base = Scenario(duration=6.0, segment_duration=2.0, parameters={"sigma_dz": 0.005})
     steps = simulate(base).stats["steps"]  # the steps the three segments took together
-    assert simulate(Scenario(duration=6.0, segment_duration=2.0, max_steps=int(steps))).stats["steps"] == steps
+    assert simulate(dataclasses.replace(base, max_steps=int(steps))).stats["steps"] == steps
     with pytest.raises(RuntimeError, match=r"CV_TOO_MUCH_WORK") as err:
-        simulate(Scenario(duration=6.0, segment_duration=2.0, max_steps=int(steps) - 1))
+        simulate(dataclasses.replace(base, max_steps=int(steps) - 1))
     assert "zastava1100-consistent at 10 m/s" in str(err.value)  # the scenario named
 
 
@@ -151,9 +153,9 @@ def test_cli_refuses_a_bad_every() -> None:
 
 
 def test_a_drive_longer_than_the_old_whole_run_budget_reaches_its_end() -> None:
-    # The consistent set on the default road takes about 1 270 CVODES steps per simulated second:
+    # The consistent set on the default road takes about 1 270 BDF steps per simulated second:
     # 450 s need more than the 500 000 steps that once capped a whole run (it stopped near 400 s).
-    r = simulate(Scenario(duration=450.0, parameters={"sigma_dz": 0.002}))
+    r = simulate(Scenario(duration=450.0, parameters={"sigma_dz": 0.002}, multistep="bdf"))
     assert r.t[-1] == pytest.approx(450.0)
     assert r.stats["steps"] > 500_000
     assert r.warnings == []

@@ -12,6 +12,7 @@ from shockheat.engine import CoreRequest, load_core_model, run, shared_model
 from shockheat.model import DamperTemperature, QuarterCar
 from shockheat.parameters import load_parameter_set
 from shockheat.road import cached_time_table, clear_table_cache, polyharmonic_good_asphalt, table_cache
+from shockheat.simulation.pass_state import ADAMS_RATE_LIMIT
 
 SHORT = 2.0  # s: long enough for the damper to heat and the road to excite both modes
 
@@ -24,10 +25,11 @@ def _from_scratch(scenario: Scenario) -> dict[str, np.ndarray]:
     p = scenario.parameter_vector(model)
     table = scenario.road.time_table(scenario.speed, scenario.duration, dt=scenario.road_step)
     x0 = model.rest_point(p)
+    multistep = "adams" if model.fastest_rate(p) <= ADAMS_RATE_LIMIT else "bdf"  # the rule of multistep="auto"
     x0[:2] += table.zr[0]
     request = CoreRequest(
         p=p, x0=x0, t_out=scenario.output_times(), road_t0=table.t0, road_dt=table.dt, road_zr=table.zr,
-        road_zr_dot=table.zr_dot, method=scenario.method, rtol=scenario.rtol, atol=scenario.atol,
+        road_zr_dot=table.zr_dot, method=scenario.method, multistep=multistep, rtol=scenario.rtol, atol=scenario.atol,
         fixed_step=scenario.fixed_step, max_steps=scenario.max_steps,
     )  # fmt: skip
     out = run(load_core_model(model), [request])[0]

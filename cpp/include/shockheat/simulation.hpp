@@ -15,6 +15,11 @@ namespace shockheat {
 
 enum class Method { cvodes, rk4 };
 
+// CVODES's linear multistep family: BDF with Newton iteration and the dense linear solver
+// (stiff problems), or Adams-Moulton with fixed-point iteration (non-stiff: no Jacobian, no
+// linear solves).
+enum class Multistep { bdf, adams };
+
 struct Request {
   std::vector<double> p;        // np, SI, manifest order
   std::vector<double> x0;       // nx, state at t0
@@ -22,8 +27,11 @@ struct Request {
   std::vector<double> t_out;    // s; non-decreasing, t_out[0] >= t0, within the road table
   RoadTable road;
   Method method = Method::cvodes;
+  Multistep multistep = Multistep::bdf;  // CVODES only
   double rtol = 1e-6;           // CVODES relative tolerance
-  double atol = 1e-8;           // CVODES absolute tolerance (scalar, units of the states)
+  // CVODES absolute tolerances in the units of the states: one value for every state, or nx
+  // values, one per state (CVodeSVtolerances).
+  std::vector<double> atol = {1e-8};
   double max_step = 0.0;        // CVODES max step [s]; 0 = unlimited
   double initial_step = 0.0;    // CVODES first step [s]; 0 = CVODES's estimate
   // CVODES step budget of the whole run (across restarts), see step_budget(): max_steps when

@@ -8,10 +8,11 @@ the package imports without the compiled core.
 from typing import Any
 
 from .models import core_module, load_core_model, shared_model
-from .request import METHODS, CoreRequest, run, run_each
+from .request import METHODS, MULTISTEPS, CoreRequest, run, run_each
 
 __all__ = [
     "METHODS",
+    "MULTISTEPS",
     "CoreRequest",
     "ModelError",
     "SolverError",

@@ -12,6 +12,10 @@ import numpy as np
 from .models import core_module
 
 METHODS = ("cvodes", "rk4")
+#: CVODES's linear multistep families: BDF with Newton iteration and the dense linear solver (stiff
+#: problems), Adams-Moulton with fixed-point iteration (non-stiff problems: no Jacobian, no linear
+#: solves, and fewer, cheaper steps where the step is set by accuracy rather than stability).
+MULTISTEPS = ("bdf", "adams")
 
 
 @dataclass
@@ -20,7 +24,8 @@ class CoreRequest:
 
     ``p`` parameter vector, ``x0`` initial state, ``t_out`` output times [s]; the road table
     ``road_t0`` [s], ``road_dt`` [s], ``road_zr`` [m], ``road_zr_dot`` [m/s]; ``method``
-    ``"cvodes"`` (BDF, tolerances ``rtol``, ``atol``, ``max_step`` [s]) or ``"rk4"`` (step
+    ``"cvodes"`` (``multistep`` one of :data:`MULTISTEPS`, tolerances ``rtol``, ``atol`` (one
+    value, or one per state in the state's unit), ``max_step`` [s]) or ``"rk4"`` (step
     ``fixed_step`` [s]); ``sens_params`` parameter indices for forward sensitivities and ``sx0``
     (nx × ns) their initial values, column k = ``dx0/dp[sens_params[k]]`` (None: zeros).
     ``t0`` [s] the initial time (None: ``road_t0``). CVODES step budget: ``max_steps`` caps the
@@ -36,8 +41,9 @@ class CoreRequest:
     road_zr: np.ndarray
     road_zr_dot: np.ndarray
     method: str = "cvodes"
+    multistep: str = "bdf"
     rtol: float = 1e-6
-    atol: float = 1e-9
+    atol: float | np.ndarray = 1e-9
     max_step: float = 0.0
     max_steps: int | None = None
     max_steps_per_second: float = 20_000.0
@@ -57,8 +63,9 @@ class CoreRequest:
             "road_zr": np.ascontiguousarray(self.road_zr, dtype=float),
             "road_zr_dot": np.ascontiguousarray(self.road_zr_dot, dtype=float),
             "method": self.method,
+            "multistep": self.multistep,
             "rtol": float(self.rtol),
-            "atol": float(self.atol),
+            "atol": np.ascontiguousarray(self.atol, dtype=float),
             "max_step": float(self.max_step),
             "max_steps": None if self.max_steps is None else int(self.max_steps),
             "max_steps_per_second": float(self.max_steps_per_second),

@@ -239,6 +239,25 @@ class QuarterCar(NamedModel):
     def _rest_points(self) -> dict[tuple[bytes, float, int], np.ndarray]:
         return {}
 
+    def fastest_rate(self, p: np.ndarray, x0: np.ndarray | None = None) -> float:
+        """The rate [1/s] of the fastest mode of the linearisation at the rest point ``x0`` of ``p``
+        (computed when not given): the largest magnitude of the eigenvalues of ``df/dx``. Cached
+        with the rest point, by ``p``."""
+        p = np.asarray(p, dtype=float)
+        key = p.tobytes()
+        rate = self._fastest_rates.get(key)
+        if rate is None:
+            x0 = self.rest_point(p) if x0 is None else np.asarray(x0, dtype=float)
+            rate = self._rest_point.fastest_rate(x0, p)
+            if len(self._fastest_rates) >= _REMEMBERED_REST_POINTS:
+                self._fastest_rates.pop(next(iter(self._fastest_rates)))
+            self._fastest_rates[key] = rate
+        return rate
+
+    @cached_property
+    def _fastest_rates(self) -> dict[bytes, float]:
+        return {}
+
     def rest_point_sensitivity(self, p: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
         """``dx0/dp`` (nx × np) at the rest point ``x0`` of ``p`` (computed when not given), by the
         implicit-function theorem on the rest-point equations, through the effect states' initial

@@ -1,4 +1,5 @@
-"""The rest point of the quarter car on a flat road and its derivative with respect to p.
+"""The rest point of the quarter car on a flat road, its derivative with respect to p, and the
+rates of the linearisation there.
 
 Every run starts at rest: velocities and quadratures 0, effect states at their initial
 expression, and the positions ``(z1, z2)`` where the accelerations vanish. The paper measures z
@@ -36,6 +37,7 @@ class RestPointFunctions:
     residual: ca.Function
     state: ca.Function
     sensitivity: ca.Function
+    jacobian: ca.Function
 
     @classmethod
     def of(cls, s: SymbolicModel) -> RestPointFunctions:
@@ -47,11 +49,19 @@ class RestPointFunctions:
         da_dq, da_dp = ca.jacobian(a, q), ca.jacobian(a, s.p)
         dq_dp = -ca.solve(da_dq, da_dp)
         dx0_dp = ca.vertcat(dq_dp, ca.jacobian(rest[len(POSITIONS) :], s.p))
+        at_rest = ca.substitute([ca.jacobian(s.rhs, s.x)], [s.u, s.t], [flat_road, ca.SX(0)])[0]
         return cls(
+            jacobian=ca.Function("rest_jacobian", [s.x, s.p], [ca.densify(at_rest)], ["x", "p"], ["df_dx"]),
             residual=ca.Function("rest_residual", [q, s.p], [a, da_dq], ["q", "p"], ["a", "da_dq"]),
             state=ca.Function("rest_state", [q, s.p], [rest], ["q", "p"], ["x0"]),
             sensitivity=ca.Function("rest_sensitivity", [q, s.p], [dx0_dp], ["q", "p"], ["dx0_dp"]),
         )
+
+    def fastest_rate(self, x0: np.ndarray, p: np.ndarray) -> float:
+        """The largest magnitude [1/s] of the eigenvalues of ``df/dx`` at the rest state ``x0``
+        (flat road): the rate of the model's fastest mode there, what makes it stiff."""
+        eigenvalues = np.linalg.eigvals(np.asarray(self.jacobian(x0, p), dtype=float))
+        return float(np.max(np.abs(eigenvalues))) if eigenvalues.size else 0.0
 
     def solve(self, p: np.ndarray, tol: float = 1e-12, max_iterations: int = 50) -> np.ndarray:
         """The positions q [m] of the rest point for the parameters p: Newton's method from 0."""

@@ -170,7 +170,10 @@ class ParameterSet:
         return dataclasses.replace(self, values=values, **changes)
 
     def at_mileage(self, mileage_km: float) -> ParameterSet:
-        """The set after ``mileage_km`` [km] of service (eq. 11; degrades from this set's values)."""
+        """The set after ``mileage_km`` [km] of service (eq. 11; degrades from this set's values);
+        the set itself when it is at that mileage already (sets are immutable)."""
+        if float(mileage_km) == self.mileage_km:
+            return self
         return dataclasses.replace(self, mileage_km=float(mileage_km))
 
     def value_keys(self) -> tuple[str, ...]:

@@ -29,6 +29,7 @@ __all__ = [
     "SIGMA_DZ_START",
     "SIGMA_DZ_TOLERANCE",
     "STEP_BUDGET_FLOOR",
+    "ADAMS_RATE_LIMIT",
     "MemorySink",
     "RunState",
     "Sink",
@@ -47,6 +48,15 @@ STEP_BUDGET_FLOOR = 500_000
 ROAD_CACHE_NODES = 4_000_000
 #: sigma_dz [m] to start the iteration from, and to keep where dz does not move.
 SIGMA_DZ_START = 0.01
+#: Fastest rate [1/s] of the linearisation at the rest point up to which ``multistep="auto"``
+#: integrates with Adams-Moulton (fixed-point iteration) rather than BDF (Newton). On the package's
+#: roads the quarter car takes about 1 CVODES step per millisecond, set by accuracy; a mode much
+#: faster than that makes the fixed-point iteration and Adams' small stability region set the
+#: step instead. Measured (10.24 s, consistent set, steps Adams / BDF, the cost of a step about
+#: equal): the vehicle's own damper (69 1/s at rest) 0.64; with the series compliance of the
+#: damper mounts at 2e-6 m/N (704 1/s) 0.71, 1e-6 m/N (1436 1/s) 0.90, 5e-7 m/N (2899 1/s) 1.36,
+#: 2e-7 m/N (7289 1/s) 2.4.
+ADAMS_RATE_LIMIT = 2000.0
 
 
 class Sink(Protocol):
@@ -67,6 +77,9 @@ class MemorySink:
 
     def arrays(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Time [s] and channels of every sample written."""
+        if len(self.blocks) == 1:  # one segment: its arrays as they are
+            t, channels = self.blocks[0]
+            return t, dict(channels)
         t = np.concatenate([b[0] for b in self.blocks])
         names = self.blocks[0][1].keys()
         return t, {n: np.concatenate([b[1][n] for b in self.blocks]) for n in names}
@@ -113,6 +126,7 @@ class RunState:
     segments: list[tuple[int, int]]
     sink: Sink | None
     label: str
+    multistep: str = "bdf"
     model_key: str = ""
     finished: bool = False
     failure: SimulationFailure | None = None
@@ -151,7 +165,12 @@ class RunState:
         if sensitivities:
             segments = [(0, scenario.output_count() - 1)]  # the core's sensitivities start from sx0 once
         label = scenario.label or f"{pset.name} at {scenario.speed:g} m/s, {scenario.mileage_km:g} km"
-        return cls(index, scenario, model, p, [names.index(s) for s in sensitivities], iterate, segments, sink, label)
+        multistep = scenario.multistep
+        if multistep == "auto":  # from the parameters the run starts with, for all its passes (rk4: unused)
+            stiff = scenario.method != "cvodes" or model.fastest_rate(p) > ADAMS_RATE_LIMIT
+            multistep = "bdf" if stiff else "adams"
+        return cls(index, scenario, model, p, [names.index(s) for s in sensitivities], iterate, segments, sink, label,
+                   multistep)  # fmt: skip
 
     # ------------------------------------------------------------------ a pass
     @property
@@ -164,10 +183,11 @@ class RunState:
         return self._segment == len(self.segments)
 
     def start_pass(self) -> None:
-        self._segment, self._x, self._dz, self.stats = 0, None, _RunningMoments(), {}
+        self._segment, self._x, self._dz = 0, None, _RunningMoments()
+        self.stats = {"multistep": self.multistep} if self.scenario.method == "cvodes" else {}
         self._memory = MemorySink() if self.sink is None else None
         parameters = dict(zip(self.model.parameter_names, self.p.tolist()))
-        tyre = self.scenario.parameter_set().tyre_reference
+        tyre = self.model.tyre_reference
         self._monitor = RangeMonitor(parameters, tyre, self.scenario.output_count()) if self.recording else None
 
     def next_request(self) -> CoreRequest:
@@ -197,7 +217,7 @@ class RunState:
             max_steps = STEP_BUDGET_FLOOR if s.max_steps_per_second * span < STEP_BUDGET_FLOOR else None
         return CoreRequest(
             p=self.p, x0=x0, t_out=t_out, t0=float(t_out[0]), road_t0=road.t0, road_dt=road.dt, road_zr=road.zr,
-            road_zr_dot=road.zr_dot, method=s.method, rtol=s.rtol, atol=s.atol, fixed_step=s.fixed_step,
+            road_zr_dot=road.zr_dot, method=s.method, multistep=self.multistep, rtol=s.rtol, atol=s.atol, fixed_step=s.fixed_step,
             max_steps=max_steps, max_steps_per_second=s.max_steps_per_second, sens_params=self.sens_indices, sx0=sx0,
         )  # fmt: skip
 
@@ -206,8 +226,9 @@ class RunState:
         first, last = self.segments[self._segment]
         skip = 0 if self._segment == 0 else 1  # the boundary sample ended the segment before
         t = np.asarray(out["t"])[skip:].copy()
-        y = np.asarray(out["y"])[skip:]
-        channels = {n: y[:, j].copy() for j, n in enumerate(self.model.output_names)}
+        # one copy, transposed: every channel a contiguous row of it
+        rows = np.ascontiguousarray(np.asarray(out["y"])[skip:].T)
+        channels = dict(zip(self.model.output_names, rows))
         self._x = np.asarray(out["x"])[-1].copy()
         for key, value in out.get("stats", {}).items():
             if isinstance(value, (int, float)):
@@ -220,7 +241,7 @@ class RunState:
                 self.first_A = float(channels["A"][0])
             self.last_A = float(channels["A"][-1])
             assert self._monitor is not None
-            self._monitor.update(first + skip, t, channels)
+            self._monitor.update(first + skip, t, channels, all_finite=bool(np.isfinite(rows).all()))
             (self._memory if self._memory is not None else self.sink).write(first + skip, t, channels)  # type: ignore[union-attr]
             if self.sens_indices:
                 self._sens = np.asarray(out["sens"])

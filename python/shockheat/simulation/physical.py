@@ -34,9 +34,17 @@ INJECTION_NOISE = 1e-6
 def tyre_second_zero(c3: float, c4: float, c5: float) -> float | None:
     """The negative root D* [m] nearest 0 of c3 + c4 D + c5 D^2 (the equilibrium-referenced tyre
     cubic's second zero of force, a spurious rest point), or None if it has none."""
-    roots = np.roots([c5, c4, c3]) if c5 != 0 else (np.array([-c3 / c4]) if c4 != 0 else np.array([]))
-    real = [float(r.real) for r in np.atleast_1d(roots) if abs(r.imag) < 1e-12 and r.real < 0]
-    return max(real) if real else None
+    if c5 == 0:
+        roots = [-c3 / c4] if c4 != 0 else []
+    else:
+        discriminant = c4 * c4 - 4.0 * c5 * c3
+        if discriminant < 0:
+            return None
+        # the root of larger magnitude first, the other from Vieta's c3 / c5 (no cancellation)
+        q = -0.5 * (c4 + math.copysign(math.sqrt(discriminant), c4))
+        roots = [q / c5, c3 / q] if q != 0 else [0.0]
+    negative = [r for r in roots if r < 0]
+    return max(negative) if negative else None
 
 
 @dataclass
@@ -133,13 +141,16 @@ class RangeMonitor:
         self._static_load = (p["m1"] + p["m2"]) * p["g"]  # [N], the tyre's force at rest
         self._tail_from = self.n_samples - max(1, (self.n_samples - self.start) // 10)
 
-    def update(self, first: int, t: np.ndarray, channels: Mapping[str, np.ndarray]) -> None:
-        """Take samples ``first .. first + len(t) - 1`` (``t`` [s]; channels D, F_t, dz, P in SI)."""
+    def update(
+        self, first: int, t: np.ndarray, channels: Mapping[str, np.ndarray], all_finite: bool | None = None
+    ) -> None:
+        """Take samples ``first .. first + len(t) - 1`` (``t`` [s]; channels D, F_t, dz, P in SI).
+        ``all_finite``: the caller's test of every channel at once (None: each is tested here)."""
         found = self._findings
         if first != self._seen:
             raise ValueError(f"samples must come in order: expected sample {self._seen}, got {first}")
         self._seen += t.size
-        if found.nonfinite is None:
+        if found.nonfinite is None and not all_finite:
             for name, values in channels.items():
                 if not np.all(np.isfinite(values)):
                     found.nonfinite = name

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine import METHODS, shared_model
+from ..engine import METHODS, MULTISTEPS, shared_model
 from ..errors import InputError
 from ..model import Effect, QuarterCar, effect_by_name
 from ..parameters import ParameterSet, load_parameter_set, model_parameter_values
@@ -40,7 +40,11 @@ class Scenario:
     with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points at 0.01 s), a whole
     number of ``output_step`` [s]; ``effects``: effect instances or registered names (or one), added to
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
-    model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
+    model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``multistep``
+    (cvodes): ``"bdf"`` (BDF, Newton iteration with the model's Jacobian: stiff models),
+    ``"adams"`` (Adams-Moulton, fixed-point iteration: non-stiff models, no Jacobian) or
+    ``"auto"`` (the default: Adams when the fastest mode at the rest point is slower than
+    :data:`~shockheat.simulation.pass_state.ADAMS_RATE_LIMIT`, else BDF); ``rtol``,
     ``atol`` (cvodes); ``fixed_step`` [s] (rk4); ``road_step`` [s], the step of the road table
     the core interpolates. CVODES step budget: ``max_steps``, the most steps of the whole run,
     when given; by default (None) ``max_steps_per_second`` [1/s] steps per simulated second
@@ -64,6 +68,7 @@ class Scenario:
     effects: tuple[Effect | str, ...] = ()
     parameters: Mapping[str, float] = field(default_factory=dict)
     method: str = "cvodes"
+    multistep: str = "auto"
     rtol: float = 1e-6
     atol: float = 1e-9
     fixed_step: float = 1e-3
@@ -111,6 +116,10 @@ class Scenario:
         _positive("segment_duration [s]", self.segment_duration)
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; choose one of {METHODS}")
+        if self.multistep not in ("auto", *MULTISTEPS):
+            raise InputError(
+                f"unknown multistep {self.multistep!r}; choose one of {('auto', *MULTISTEPS)}", key="multistep"
+            )
         # A single effect name is that one effect (a str is not split into letters).
         effects = (self.effects,) if isinstance(self.effects, (str, Effect)) else self.effects
         object.__setattr__(self, "effects", tuple(effects))
