@@ -177,7 +177,7 @@ def read_measurement(path: str | os.PathLike[str]) -> Measurement:
     source, line = table.source, table.header_line
     names: list[str] = []
     units: dict[str, str] = {}
-    data = table.data.copy()
+    columns = np.ascontiguousarray(table.data.T)  # one copy: every column a contiguous row of it
     for column, cell in enumerate(table.header, start=1):
         parsed = parse_header_cell(cell)
         if parsed is None:
@@ -197,13 +197,14 @@ def read_measurement(path: str | os.PathLike[str]) -> Measurement:
             raise MeasurementFileError(f"channel {name} appears twice", source=source, line=line, column=column)
         names.append(name)
         units[name] = si.si
-        data[:, column - 1] = si.factor * data[:, column - 1] + si.offset
+        if si.factor != 1.0 or si.offset != 0.0:  # SI columns as they are
+            columns[column - 1] = si.factor * columns[column - 1] + si.offset
     if "t" not in names:
         raise MeasurementFileError("no time column 't [s]' in the header", source=source, line=line)
-    if data.shape[0] < 2:
-        raise MeasurementFileError(f"{data.shape[0]} sample(s); a measurement needs at least two", source=source)
+    if columns.shape[1] < 2:
+        raise MeasurementFileError(f"{columns.shape[1]} sample(s); a measurement needs at least two", source=source)
     it = names.index("t")
-    t = data[:, it]
+    t = columns[it]
     steps = np.diff(t)
     bad = np.flatnonzero(steps <= 0.0)
     if bad.size:
@@ -215,9 +216,9 @@ def read_measurement(path: str | os.PathLike[str]) -> Measurement:
             line=table.line_of(k),
             column=it + 1,
         )
-    channels = {n: np.ascontiguousarray(data[:, j]) for j, n in enumerate(names) if n != "t"}
+    channels = {n: columns[j] for j, n in enumerate(names) if n != "t"}
     del units["t"]
-    return Measurement(path, np.ascontiguousarray(t), channels, units, _read_sidecar(path))
+    return Measurement(path, t, channels, units, _read_sidecar(path))
 
 
 def write_measurement(

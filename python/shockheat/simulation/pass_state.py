@@ -197,7 +197,7 @@ class RunState:
         t_out = np.arange(first, last + 1) * s.output_step
         road = self._roads.get(self._segment)
         if road is None:
-            road = s.road_table(float(t_out[0]), float(t_out[-1]))
+            road = s.road_table(float(t_out[0]), float(t_out[-1]), cache_segment=self.sink is None)
             if (self.iterate_sigma or len(self.segments) == 1) and s.duration / s.road_step <= ROAD_CACHE_NODES:
                 self._roads[self._segment] = road
         sx0 = None

@@ -154,16 +154,21 @@ class Scenario:
         values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters, own)
         return np.array(list(values.values()), dtype=float)
 
-    def road_table(self, t0: float = 0.0, t_end: float | None = None) -> RoadTable:
+    def road_table(self, t0: float = 0.0, t_end: float | None = None, cache_segment: bool = False) -> RoadTable:
         """The road under the tyre as the core's table over [t0, t_end] [s] (default: the run),
         checked for a plausible roughness (:func:`~shockheat.road.check_road_roughness`).
 
         The whole run's table is built once per road and grid and shared (read-only arrays);
         a segment's table is built for its segment only, so a long streamed run's memory stays
-        flat in its duration."""
+        flat in its duration, unless ``cache_segment`` (a run kept in memory, which holds its
+        outputs anyway) puts it in the bounded table cache too
+        (:func:`~shockheat.road.cached_time_table`), so that the same run again builds none."""
         road = self.road if isinstance(self.road, Road) else _default_road()
-        if t0 == 0.0 and (t_end is None or t_end >= self.duration - 0.5 * self.output_step):  # the whole run
+        whole_run = t0 == 0.0 and (t_end is None or t_end >= self.duration - 0.5 * self.output_step)
+        if whole_run:
             table = cached_time_table(road, self.speed, self.duration, dt=self.road_step)
+        elif cache_segment:
+            table = cached_time_table(road, self.speed, self.duration if t_end is None else t_end, self.road_step, t0)
         else:
             table = road.time_table(self.speed, self.duration if t_end is None else t_end, dt=self.road_step, t0=t0)
         return check_road_roughness(table, self.speed)
