@@ -8,8 +8,9 @@
 2. ``read_measurement`` of 10^6 rows x 8 channels (written by ``write_measurement``), against a bare
    ``numpy.loadtxt`` of the same file. Target <= 3 s.
 3. A 1-hour drive with ``damper_temperature`` (consistent set, 10 m/s), end to end: RK4 (target
-   <= 1 s) and CVODES (target <= 5 s); "cold" builds the road table (a new road object), "warm"
-   reuses it; the core's own time beside it.
+   <= 1 s) and CVODES (target <= 5 s; the default ``multistep="auto"`` takes Adams here, and BDF,
+   the family of earlier versions, is run beside it as the baseline); "cold" builds the road
+   tables (a new road object), "warm" reuses them; the core's own time beside it.
 
     python benchmarks/bench_user.py [--quick]
 
@@ -76,12 +77,12 @@ def reader(rows: int) -> tuple[float, float]:
     return t_read, t_loadtxt
 
 
-def long_drive(method: str, duration: float) -> dict[str, float]:
-    """End-to-end seconds of a thermal drive, cold (new road) and warm (its table cached)."""
-    road = polyharmonic_good_asphalt(seed=11)  # a new object: its table is not cached yet
+def long_drive(method: str, duration: float, multistep: str = "auto") -> dict[str, float]:
+    """End-to-end seconds of a thermal drive, cold (new road) and warm (its tables cached)."""
+    road = polyharmonic_good_asphalt(seed=11)  # a new object: its tables are not cached yet
     scenario = Scenario(vehicle="zastava1100-consistent", speed=10.0, duration=duration, road=road, method=method,
                         effects=("damper_temperature",), parameters={"sigma_dz": 0.005},
-                        max_steps=20_000_000)  # fmt: skip
+                        max_steps=20_000_000, multistep=multistep)  # fmt: skip
     simulate(Scenario(vehicle="zastava1100-consistent", effects=("damper_temperature",), duration=0.1))  # load
     figures = {}
     for run in ("cold", "warm"):
@@ -91,6 +92,7 @@ def long_drive(method: str, duration: float) -> dict[str, float]:
         figures[f"{run}_core"] = float(result.stats["wall_time_s"])
         figures["steps"] = float(result.stats["steps"])
     figures["T_rise_K"] = float(result["T_sh"][-1] - result["T_sh"][0])
+    figures["heat_W"] = result.mean_heat_flux
     return figures
 
 
@@ -120,14 +122,19 @@ def main(argv: list[str] | None = None) -> int:
 
     duration = 3600.0 * scale
     print(f"\n3. {duration:g} s drive with damper_temperature, consistent set, 10 m/s, end to end")
-    for method, target in (("rk4", 1.0), ("cvodes", 5.0)):
-        f = long_drive(method, duration)
-        print(f"   {method:<7} cold {f['cold']:7.2f} s (core {f['cold_core']:.2f} s)   warm {f['warm']:7.2f} s "
+    drives = {}
+    for method, multistep, target in (("rk4", "auto", 1.0), ("cvodes", "auto", 5.0), ("cvodes", "bdf", 5.0)):
+        f = drives[method, multistep] = long_drive(method, duration, multistep)
+        label = method if method == "rk4" else f"{method}, {multistep}"
+        print(f"   {label:<14} cold {f['cold']:7.2f} s (core {f['cold_core']:.2f} s)   warm {f['warm']:7.2f} s "
               f"(core {f['warm_core']:.2f} s, end to end / core = {f['warm'] / f['warm_core']:.2f})   "
               f"T_sh rise {f['T_rise_K']:.2f} K;  cold {verdict(f['cold'] / scale, target)}, "
               f"warm {verdict(f['warm'] / scale, target)}")  # fmt: skip
-        print(f"   {'':<7} {f['steps'] / duration:,.0f} steps per simulated second, "
-              f"{1e6 * f['warm_core'] / f['steps']:.2f} us of core per step")  # fmt: skip
+        print(f"   {'':<14} {f['steps'] / duration:,.0f} steps per simulated second, "
+              f"{1e6 * f['warm_core'] / f['steps']:.2f} us of core per step, mean heat flux {f['heat_W']:.7g} W")  # fmt: skip
+    auto, bdf = drives["cvodes", "auto"], drives["cvodes", "bdf"]
+    print(f"   CVODES auto / BDF: warm end to end {auto['warm'] / bdf['warm']:.2f}, core {auto['warm_core'] / bdf['warm_core']:.2f}, "
+          f"heat differs by {abs(auto['heat_W'] / bdf['heat_W'] - 1):.1e} (relative)")  # fmt: skip
     if quick:
         print("\n(--quick: figures of a tenth of the work, scaled up for the verdicts; rerun without it)")
     return 0
