@@ -26,7 +26,7 @@ import numpy as np
 from scipy.optimize import minimize
 from shockheat import Scenario, simulate
 from shockheat.analysis.comfort import ride_metrics
-from shockheat.optimize import DamperDesign, DesignLimits, verify_design
+from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, verify_design
 from shockheat.road import HarmonicRoad
 
 TYRE_LOAD_LIMIT = 0.1
@@ -45,14 +45,9 @@ def scenario(duration: float) -> Scenario:
     return Scenario(vehicle="zastava1100-consistent", speed=10.0, road=road, duration=duration)
 
 
-def on_core(base: Scenario, k_rebound: float, k_compression: float, sigma_dz: float) -> dict[str, float]:
-    """Heat [W] and ride metrics of the real model (C++ core, CVODES) with these slopes [N*s/m]."""
-    run = dataclasses.replace(
-        base,
-        output_step=1e-3,
-        parameters={"k_rebound": k_rebound, "k_compression": k_compression, "sigma_dz": sigma_dz},
-    )
-    result = simulate(run)
+def on_core(drive: Scenario, values: dict[str, float]) -> dict[str, float]:
+    """Heat [W] and ride metrics of the real model (C++ core, CVODES) with these parameter values [SI]."""
+    result = simulate(dataclasses.replace(drive, output_step=1e-3, parameters=values))
     return {"heat": result.mean_heat_flux, **dataclasses.asdict(ride_metrics(result))}
 
 
@@ -79,6 +74,77 @@ def ipopt_growth() -> None:
         )
 
 
+def slsqp_baseline(
+    design: DesignResult, problem: DamperDesign, fixed: dict[str, float], limits: DesignLimits, ipopt_time: float
+) -> None:
+    """SLSQP over core simulations (finite differences) from IPOPT's start, against IPOPT's optimum
+    re-simulated on the core: the time to reach its heat (within :data:`SAME_OBJECTIVE`), or
+    SLSQP's best feasible heat and its time."""
+    drive, variables = problem.scenario, problem.design_variables
+    target = on_core(drive, {**fixed, **design.values})
+    print(
+        f"  IPOPT's optimum on the core: heat {target['heat']:.5g} W, a_w {target['weighted_acceleration_rms']:.5g} m/s^2"
+    )
+    cache: dict[tuple[float, ...], dict[str, float]] = {}
+    log: list[tuple[float, float, bool]] = []
+    began = time.perf_counter()
+
+    def metrics(x: np.ndarray) -> dict[str, float]:
+        key = tuple(float(v) for v in x)
+        if key not in cache:
+            values = {var.name: key[i] * var.scale for i, var in enumerate(variables)}
+            cache[key] = m = on_core(drive, {**fixed, **values})
+            feasible = all(m[k] <= limit * (1 + 1e-6) for k, limit in limits.active().items())
+            log.append((time.perf_counter() - began, m["heat"], feasible))
+        return cache[key]
+
+    constraints = [
+        {"type": "ineq", "fun": lambda x, k=k, limit=limit: 1.0 - metrics(x)[k] / limit}
+        for k, limit in limits.active().items()
+    ]
+    x0 = np.array([design.initial_values[v.name] / v.scale for v in variables])
+    sol = minimize(
+        lambda x: metrics(x)["heat"] / target["heat"],
+        x0,
+        method="SLSQP",
+        bounds=[(v.lower / v.scale, v.upper / v.scale) for v in variables],
+        constraints=constraints,
+        # forward differences of FD_STEP * scale (1 N*s/m): well above the noise of CVODES at rtol
+        # 1e-6 (SciPy's default, 1.5e-8 of a unit, differences that noise and stops at the start)
+        options={"maxiter": 100, "ftol": 1e-9, "eps": FD_STEP},
+    )
+    slsqp_time = time.perf_counter() - began
+    reached = [t for t, heat, ok in log if ok and heat <= target["heat"] * (1 + SAME_OBJECTIVE)]
+    best = min((heat for _, heat, ok in log if ok), default=float("nan"))
+    print(f"  SLSQP over core simulations (finite differences, {len(variables)} decisions): {sol.message} after "
+          f"{sol.nit} iterations, {len(cache)} simulations ({1e3 * slsqp_time / max(len(cache), 1):.0f} ms each), "
+          f"{slsqp_time:.2f} s; best feasible heat {best:.5g} W")  # fmt: skip
+    if reached:
+        ratio = reached[0] / ipopt_time
+        verdict = "met" if ratio >= TARGET_RATIO else "MISSED"
+        print(f"  reached IPOPT's heat (within {SAME_OBJECTIVE:g}) after {reached[0]:.2f} s: time SLSQP / IPOPT = "
+              f"{ratio:.2f}; target >= {TARGET_RATIO:g}: {verdict}")  # fmt: skip
+    else:
+        print(f"  never reached IPOPT's heat {target['heat']:.5g} W within {SAME_OBJECTIVE:g} (best feasible "
+              f"{best:.5g} W, {best / target['heat'] - 1:+.2%}); it stopped after {slsqp_time / ipopt_time:.2f} "
+              f"times IPOPT's time: no time ratio to the same objective exists, and the target >= "
+              f"{TARGET_RATIO:g} is judged MISSED on wall time alone")  # fmt: skip
+
+
+def piecewise_problem(base: Scenario, limits: DesignLimits) -> None:
+    """The piecewise-linear characteristic (4 rebound + 4 compression slopes): IPOPT against SLSQP."""
+    problem = DamperDesign.piecewise(base, limits=limits)
+    start = time.perf_counter()
+    design = problem.solve()
+    ipopt_time = time.perf_counter() - start
+    print(f"\npiecewise characteristic ({len(problem.design_variables)} slopes), IPOPT "
+          f"(Hessian: {problem.hessian_method()}):\n" + design.summary())  # fmt: skip
+    print(
+        f"  solved in {ipopt_time:.2f} s (best local solve {design.iterations} iterations, {design.solve_time:.2f} s)"
+    )
+    slsqp_baseline(design, problem, {}, limits, ipopt_time)
+
+
 def main() -> None:
     ipopt_growth()
     base = scenario(10.24)
@@ -90,66 +156,9 @@ def main() -> None:
     print("\nstandard problem, IPOPT:\n" + design.summary())
     verdict = "met" if ipopt_time <= TARGET_SECONDS else "MISSED"
     print(f"  standard problem (10.24 s record) solved in {ipopt_time:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
-    target = on_core(base, design.values["k_rebound"], design.values["k_compression"], sigma)
-    print(f"  on the core: heat {target['heat']:.5g} W, a_w {target['weighted_acceleration_rms']:.5g} m/s^2")
 
-    # ------------------------------------------------------------------ SLSQP baseline
-    cache: dict[tuple[float, float], dict[str, float]] = {}
-    log: list[tuple[float, float, bool]] = []
-    began = time.perf_counter()
-
-    def metrics(x: np.ndarray) -> dict[str, float]:
-        key = (float(x[0]), float(x[1]))
-        if key not in cache:
-            cache[key] = on_core(base, key[0] * SCALE, key[1] * SCALE, sigma)
-            m = cache[key]
-            feasible = all(m[k] <= limit * (1 + 1e-6) for k, limit in limits.active().items())
-            log.append((time.perf_counter() - began, m["heat"], feasible))
-        return cache[key]
-
-    constraints = [
-        {"type": "ineq", "fun": lambda x, k=k, limit=limit: 1.0 - metrics(x)[k] / limit}
-        for k, limit in limits.active().items()
-    ]
-    x0 = np.array([design.initial_values["k_rebound"], design.initial_values["k_compression"]]) / SCALE
-    sol = minimize(
-        lambda x: metrics(x)["heat"] / target["heat"],
-        x0,
-        method="SLSQP",
-        bounds=[(0.2, 20.0), (0.2, 20.0)],
-        constraints=constraints,
-        # forward differences of 1 N*s/m: well above the noise of CVODES at rtol 1e-6 (SciPy's
-        # default, 1.5e-8 of a unit, differences that noise and stops at the start)
-        options={"maxiter": 100, "ftol": 1e-9, "eps": FD_STEP},
-    )
-    slsqp_time = time.perf_counter() - began
-    reached = [t for t, heat, ok in log if ok and heat <= target["heat"] * (1 + SAME_OBJECTIVE)]
-    print(f"\nSLSQP over core simulations (finite differences): {sol.message} after {sol.nit} iterations, ")
-    print(
-        f"  {len(cache)} simulations, {slsqp_time:.2f} s; end at {sol.x * SCALE} N*s/m, heat {sol.fun * target['heat']:.5g} W"
-    )
-    if reached:
-        ratio = reached[0] / ipopt_time
-        print(f"  reached IPOPT's objective (within {SAME_OBJECTIVE:g}) after {reached[0]:.2f} s: "
-              f"time ratio SLSQP / IPOPT = {ratio:.2f}")  # fmt: skip
-        if ratio >= TARGET_RATIO:
-            print(f"  target >= {TARGET_RATIO:g}x faster: met")
-        else:
-            print(f"  target >= {TARGET_RATIO:g}x faster: MISSED ({ratio:.2f}x). Reason: with two decisions SLSQP needs "
-                  f"only {len(cache)} core simulations of {1e3 * slsqp_time / max(len(cache), 1):.0f} ms each, while "
-                  f"IPOPT's time goes to the grid that seeds its second start, the exact Hessian through "
-                  f"{round(base.duration / design.step)} RK4 steps, and the unreachable-limit checks; the ratio "
-                  "grows with the number of decisions (finite differences cost one simulation per decision).")  # fmt: skip
-    else:
-        best = min((heat for _, heat, ok in log if ok), default=float("nan"))
-        print(f"  never reached IPOPT's objective {target['heat']:.5g} W (best feasible {best:.5g} W); "
-              f"ran {slsqp_time / ipopt_time:.2f} times IPOPT's time")  # fmt: skip
-        print(f"  target >= {TARGET_RATIO:g}x faster to the same objective: not reached by SLSQP at all, so the "
-              f"ratio is unbounded in that sense; in wall time SLSQP stopped after {slsqp_time / ipopt_time:.2f}x "
-              "IPOPT's time, short of the 20x the target asks for: with two decisions finite differences cost only "
-              "three core simulations per iteration, so the speed target is MISSED on time while SLSQP's answer "
-              "is worse (it stops on the non-convex heat's other local minimum or on the noise of the core's "
-              "finite differences).")  # fmt: skip
+    slsqp_baseline(design, DamperDesign(base, limits=limits), {"sigma_dz": sigma}, limits, ipopt_time)
+    piecewise_problem(base, limits)
 
     # ------------------------------------------------------------------ stationarity
     check = verify_design(design, base, length_factor=4.0)

@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 from shockheat import Scenario
 from shockheat.cli import build_parser, main
+from shockheat.errors import InputError
 from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, verify_design
 from shockheat.optimize.piecewise import DEFAULT_KNOTS, fit_piecewise
 from shockheat.parameters import ParameterSet, load_parameter_set
@@ -139,3 +140,23 @@ def test_the_command_refuses_a_toml_file_as_its_output_folder(
 ) -> None:
     assert main(["optimize", "--out", str(tmp_path / "d.toml")]) == 2
     assert "--out is a folder" in capsys.readouterr().err
+
+
+def test_the_limited_memory_hessian_reaches_the_exact_hessians_optimum(
+    design: DamperDesign, optimum: DesignResult
+) -> None:
+    # eight decisions: "auto" takes IPOPT's limited-memory update; the exact Hessian (CasADi's AD)
+    # solves the same NLP, so both stop at the same local optimum to IPOPT's tolerance
+    assert design.hessian_method() == "limited-memory"
+    exact = dataclasses.replace(design, hessian="exact").solve()
+    assert exact.converged, exact.status
+    assert optimum.objective == pytest.approx(exact.objective, rel=1e-6)
+    for name, value in exact.values.items():
+        assert optimum.values[name] == pytest.approx(value, abs=1e-3 * 20_000.0), name  # 0.1 % of the slope bound
+
+
+def test_the_hessian_option_is_checked() -> None:
+    assert DamperDesign(SCENARIO, limits=LIMITS).hessian_method() == "exact"  # the two slopes of eq. 3
+    with pytest.raises(InputError, match="hessian must be one of") as err:
+        DamperDesign(SCENARIO, limits=LIMITS, hessian="bfgs")
+    assert err.value.key == "hessian"

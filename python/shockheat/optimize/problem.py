@@ -7,12 +7,10 @@ acceleration, the RMS dynamic tyre load and the suspension travel (:class:`Desig
 
 Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
-constraints scaled by their limits squared, exact Hessian of the Lagrangian by CasADi's AD. With
-two or three decisions the Hessian is a few sweeps through the rollout, so exact second
-derivatives cost little and IPOPT converges in 10-20 iterations (``benchmarks/bench_optimize.py``).
-On an earlier prototype of this problem, limited-memory BFGS had not converged after 200
-iterations, and full-horizon multiple shooting (1024 intervals x 4 states) ran 500 iterations in
-560 s without converging.
+constraints scaled by their limits squared, the exact Hessian of the Lagrangian by CasADi's AD
+for a few decisions, IPOPT's limited-memory update for more (:data:`EXACT_HESSIAN_DECISIONS`;
+``benchmarks/bench_optimize.py``). On an earlier prototype, full-horizon multiple shooting (1024
+intervals x 4 states) ran 500 iterations in 560 s without converging.
 """
 
 from __future__ import annotations
@@ -46,6 +44,14 @@ FEASIBILITY_TOLERANCE = 1e-6
 RK4_STEP_LIMIT = 2.0
 #: Starts of the search for the least value of a limit that cannot be met.
 LEAST_STARTS = 3
+#: Most decisions for which ``hessian="auto"`` takes the exact Hessian (one forward sweep through
+#: the rollout per decision on top of the adjoint), beyond which IPOPT's limited-memory update:
+#: with the 2 slopes of eq. 3 exact second derivatives are cheap (limited-memory BFGS had not
+#: converged after 200 iterations on a prototype); with the 8 of the piecewise characteristic one
+#: exact Hessian cost 6x the gradient and Jacobian (10.24 s record) and limited-memory BFGS reached
+#: the same optimum in 49 iterations (exact: 13) in 0.64 of the time.
+EXACT_HESSIAN_DECISIONS = 3
+HESSIANS = ("auto", "exact", "limited-memory")
 
 
 @dataclass(frozen=True)
@@ -59,7 +65,9 @@ class DamperDesign:
     rebound/compression switch (and, for a piecewise-linear damper, each knot) is smoothed inside
     the problem; ``max_iterations``, ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled
     problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
-    start (see :meth:`solve`). :meth:`piecewise` designs the slopes of a piecewise-linear
+    start (see :meth:`solve`); ``hessian``: ``"exact"`` (CasADi's AD through the rollout),
+    ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
+    :data:`EXACT_HESSIAN_DECISIONS` decisions). :meth:`piecewise` designs the slopes of a piecewise-linear
     characteristic instead of the coefficients of eq. 3.
     """
 
@@ -71,6 +79,7 @@ class DamperDesign:
     max_iterations: int = 200
     tolerance: float = 1e-8
     grid_points: int = 5
+    hessian: str = "auto"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", design_variables(tuple(self.variables)))
@@ -82,6 +91,8 @@ class DamperDesign:
                 or not (math.isfinite(value) and value > 0)
             ):
                 raise InputError(f"{name} must be a number > 0, got {value!r}", key=name)
+        if self.hessian not in HESSIANS:
+            raise InputError(f"hessian must be one of {HESSIANS}, got {self.hessian!r}", key="hessian")
         if isinstance(self.grid_points, bool) or not isinstance(self.grid_points, int) or self.grid_points < 2:
             raise InputError(f"grid_points must be an integer >= 2, got {self.grid_points!r}", key="grid_points")
         n = self.scenario.duration / self.step
@@ -286,7 +297,8 @@ class DamperDesign:
         sol = self._solver(x0=start, p=max(abs(heat0), 1e-3), lbx=nlp.lower, ubx=nlp.upper, ubg=0)
         elapsed = time.perf_counter() - began
         stats = self._solver.stats()
-        theta = np.asarray(sol["x"], dtype=float).ravel()
+        # onto the bounds: IPOPT relaxes them by 1e-8 (a slope bound at 0 comes back as -1e-5 N*s/m)
+        theta = np.clip(np.asarray(sol["x"], dtype=float).ravel(), nlp.lower, nlp.upper)
         return LocalSolution(
             theta, metric_values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
             int(stats["iter_count"]), elapsed,
@@ -319,6 +331,12 @@ class DamperDesign:
         if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
             raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
 
+    def hessian_method(self) -> str:
+        """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
+        if self.hessian != "auto":
+            return self.hessian
+        return "exact" if len(self.design_variables) <= EXACT_HESSIAN_DECISIONS else "limited-memory"
+
     def _ipopt_options(self) -> dict[str, Any]:
         return {
             "ipopt.print_level": 0,
@@ -326,6 +344,7 @@ class DamperDesign:
             "ipopt.sb": "yes",
             "ipopt.max_iter": self.max_iterations,
             "ipopt.tol": self.tolerance,
+            "ipopt.hessian_approximation": "exact" if self.hessian_method() == "exact" else "limited-memory",
         }
 
     def _worst_violation(self, values: dict[str, float]) -> str | None:
