@@ -160,3 +160,15 @@ def test_the_hessian_option_is_checked() -> None:
     with pytest.raises(InputError, match="hessian must be one of") as err:
         DamperDesign(SCENARIO, limits=LIMITS, hessian="bfgs")
     assert err.value.key == "hessian"
+
+
+def test_the_compiled_nlp_solves_to_the_same_design() -> None:
+    # jit=True compiles the NLP's functions to C (640 RK4 steps here: by default they are not);
+    # the same functions in other arithmetic order, so the same optimum to IPOPT's tolerance
+    linear = DamperDesign(SCENARIO, limits=LIMITS)
+    compiled = dataclasses.replace(linear, jit=True).solve()
+    reference = linear.solve()
+    assert compiled.converged, compiled.status
+    assert compiled.objective == pytest.approx(reference.objective, rel=1e-6)
+    for name, value in reference.values.items():
+        assert compiled.values[name] == pytest.approx(value, rel=1e-4), name

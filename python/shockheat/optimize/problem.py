@@ -8,7 +8,7 @@ acceleration, the RMS dynamic tyre load and the suspension travel (:class:`Desig
 Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
 constraints scaled by their limits squared, the exact Hessian of the Lagrangian by CasADi's AD
-for a few decisions, IPOPT's limited-memory update for more (:data:`EXACT_HESSIAN_DECISIONS`;
+for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
 ``benchmarks/bench_optimize.py``). On an earlier prototype, full-horizon multiple shooting (1024
 intervals x 4 states) ran 500 iterations in 560 s without converging.
 """
@@ -35,6 +35,7 @@ from .limits import CONSTRAINT_UNITS, DesignLimits
 from .nlp import LocalSolution, Nlp, metric_values, metrics_from_squares, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
+from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
 from .transcription import ShootingTranscription
 from .variables import DesignVariable, design_variables
 
@@ -44,14 +45,6 @@ FEASIBILITY_TOLERANCE = 1e-6
 RK4_STEP_LIMIT = 2.0
 #: Starts of the search for the least value of a limit that cannot be met.
 LEAST_STARTS = 3
-#: Most decisions for which ``hessian="auto"`` takes the exact Hessian (one forward sweep through
-#: the rollout per decision on top of the adjoint), beyond which IPOPT's limited-memory update:
-#: with the 2 slopes of eq. 3 exact second derivatives are cheap (limited-memory BFGS had not
-#: converged after 200 iterations on a prototype); with the 8 of the piecewise characteristic one
-#: exact Hessian cost 6x the gradient and Jacobian (10.24 s record) and limited-memory BFGS reached
-#: the same optimum in 49 iterations (exact: 13) in 0.64 of the time.
-EXACT_HESSIAN_DECISIONS = 3
-HESSIANS = ("auto", "exact", "limited-memory")
 
 
 @dataclass(frozen=True)
@@ -67,7 +60,8 @@ class DamperDesign:
     problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
     start (see :meth:`solve`); ``hessian``: ``"exact"`` (CasADi's AD through the rollout),
     ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
-    :data:`EXACT_HESSIAN_DECISIONS` decisions). :meth:`piecewise` designs the slopes of a piecewise-linear
+    :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``jit``: compile the NLP's functions to C (None:
+    from :data:`~.solver_options.JIT_STEPS` RK4 steps on). :meth:`piecewise` designs the slopes of a piecewise-linear
     characteristic instead of the coefficients of eq. 3.
     """
 
@@ -80,6 +74,7 @@ class DamperDesign:
     tolerance: float = 1e-8
     grid_points: int = 5
     hessian: str = "auto"
+    jit: bool | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", design_variables(tuple(self.variables)))
@@ -333,19 +328,12 @@ class DamperDesign:
 
     def hessian_method(self) -> str:
         """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
-        if self.hessian != "auto":
-            return self.hessian
-        return "exact" if len(self.design_variables) <= EXACT_HESSIAN_DECISIONS else "limited-memory"
+        return hessian_method(self.hessian, len(self.design_variables))
 
     def _ipopt_options(self) -> dict[str, Any]:
-        return {
-            "ipopt.print_level": 0,
-            "print_time": False,
-            "ipopt.sb": "yes",
-            "ipopt.max_iter": self.max_iterations,
-            "ipopt.tol": self.tolerance,
-            "ipopt.hessian_approximation": "exact" if self.hessian_method() == "exact" else "limited-memory",
-        }
+        steps = round(self.scenario.duration / self.step)
+        compiled = bool(self.jit) if self.jit is not None else steps >= JIT_STEPS
+        return ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact", compiled)
 
     def _worst_violation(self, values: dict[str, float]) -> str | None:
         """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""

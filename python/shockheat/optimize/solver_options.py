@@ -1,0 +1,58 @@
+"""IPOPT's options for the damper-design NLPs: which Hessian, and whether CasADi compiles the
+NLP's functions to C.
+
+The NLP is a single-shooting rollout of thousands of RK4 steps (:mod:`.transcription`); what an
+IPOPT iteration costs is the sweeps through it. The exact Hessian of the Lagrangian (CasADi's AD)
+costs one forward sweep per decision on top of the adjoint; the sweeps run in CasADi's virtual
+machine unless the functions are compiled (CasADi's JIT with the system C compiler, the one that
+builds run-time models too).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from typing import Any
+
+__all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method", "ipopt_options"]
+
+#: Most decisions for which ``hessian="auto"`` takes the exact Hessian (one forward sweep through
+#: the rollout per decision on top of the adjoint), beyond which IPOPT's limited-memory update:
+#: with the 2 slopes of eq. 3 exact second derivatives are cheap (limited-memory BFGS had not
+#: converged after 200 iterations on a prototype); with the 8 of the piecewise characteristic one
+#: exact Hessian cost 6x the gradient and Jacobian (10.24 s record) and limited-memory BFGS reached
+#: the same optimum in 49 iterations (exact: 13) in 0.64 of the time.
+EXACT_HESSIAN_DECISIONS = 3
+HESSIANS = ("auto", "exact", "limited-memory")
+#: RK4 steps of the rollout from which ``jit=None`` compiles the NLP's functions to C (CasADi's
+#: JIT, the system C compiler) instead of running them in CasADi's virtual machine. Measured
+#: (8 slopes): 1280 steps 3.0 s compiled, 2.1 s not (the compilation dominates); 5120 steps
+#: 8.1 s compiled, 21.7 s not.
+JIT_STEPS = 2500
+_JIT_OPTIONS: dict[str, Any] = {
+    "jit": True,
+    "compiler": "shell",
+    "jit_options": {"flags": ["-O2"], "verbose": False, "directory": tempfile.gettempdir() + os.sep},
+}
+
+
+def hessian_method(choice: str, n_decisions: int) -> str:
+    """``"exact"`` or ``"limited-memory"``: ``choice`` itself, or for ``"auto"`` exact up to
+    :data:`EXACT_HESSIAN_DECISIONS` decisions."""
+    if choice != "auto":
+        return choice
+    return "exact" if n_decisions <= EXACT_HESSIAN_DECISIONS else "limited-memory"
+
+
+def ipopt_options(max_iterations: int, tolerance: float, exact_hessian: bool, compiled: bool) -> dict[str, Any]:
+    """The options of ``casadi.nlpsol(..., "ipopt", ...)``: silent, ``max_iter``, ``tol`` (of the
+    scaled problem), the Hessian, and the JIT options when ``compiled``."""
+    return {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.max_iter": max_iterations,
+        "ipopt.tol": tolerance,
+        "ipopt.hessian_approximation": "exact" if exact_hessian else "limited-memory",
+        **(_JIT_OPTIONS if compiled else {}),
+    }
