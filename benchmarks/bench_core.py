@@ -97,6 +97,15 @@ def bench_paths(vehicle: str) -> None:
     t_cv, out = best_time(lambda: core_run("cvodes"))
     err_cv = errors(out["y"][:, iz2], out["x"][-1, 4])
     rows.append(("shockheat core, CVODES BDF rtol 1e-6", t_cv, out["stats"].get("rhs_evals"), *err_cv))
+    t_adams, o = best_time(lambda: core_run("cvodes", multistep="adams"))
+    rows.append(
+        (
+            "shockheat core, CVODES Adams rtol 1e-6",
+            t_adams,
+            o["stats"].get("rhs_evals"),
+            *errors(o["y"][:, iz2], o["x"][-1, 4]),
+        )
+    )
     tighter = {}
     for rtol in (1e-7, 1e-8):
         t_tight, o = best_time(lambda rtol=rtol: core_run("cvodes", rtol=rtol, atol=rtol * 1e-3))
