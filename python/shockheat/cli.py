@@ -15,7 +15,15 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .cli_options import DefaultsHelpFormatter, nonnegative_int, positive_float, report_user_errors
+from .cli_options import (
+    SIGNAL_HELP,
+    DefaultsHelpFormatter,
+    add_integrator_options,
+    nonnegative_int,
+    positive_float,
+    report_user_errors,
+    signal_setting,
+)
 from .io.output import check_output_directory, check_output_file
 from .road.names import ROAD_NAMES_HELP, road_from_name
 
@@ -73,8 +81,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
         multistep=args.multistep, parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
         max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
+        signals=dict(args.signal),
     )  # fmt: skip
-    provenance = {"road_name": args.road, "road_seed": args.seed}  # what only the command line knows
+    provenance: dict[str, object] = {"road_name": args.road, "road_seed": args.seed}  # what only the command line knows
+    if args.signal:
+        provenance["signals"] = [f"{name}={path}" for name, path in args.signal]
     bar = ProgressBar(enabled=args.progress)
     start = time.perf_counter()
     try:
@@ -180,27 +191,43 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from .compare import compare, summary_table, write_json
+    from .compare import compare, summary_table, write_html_report, write_json
     from .io import check_output_directory, check_output_file, write_text_atomic
 
     if args.out:
         check_output_directory(args.out, "--out")
     if args.json:
         check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")
+    if args.report:
+        check_output_file(args.report, "--report", suffixes=(".html", ".htm"), what="HTML report")
     comparison = compare(args.data, vehicle=args.vehicle, effects=tuple(args.effect), kind=args.kind,
-                         settle=args.settle, nonuniform="resample" if args.resample else "error")  # fmt: skip
+                         settle=args.settle, nonuniform="resample" if args.resample else "error",
+                         default_inputs=args.default_inputs)  # fmt: skip
     table = summary_table(comparison)
     print(table, end="")
-    if args.out:
-        from .compare.figures import write_figures
+    images = None
+    if args.out or args.report:
+        from .compare.figures import render_figures, write_figures
 
-        written = write_figures(comparison, args.out)
+        images = render_figures(comparison)  # drawn once for the folder and the report
+    if args.out:
+        written = write_figures(comparison, args.out, images)
         write_text_atomic(Path(args.out) / "summary.txt", table)
         print(f"wrote {len(written)} figures and summary.txt to {args.out}")
     if args.json:
         write_json(comparison, args.json)
         print(f"wrote {args.json}")
+    if args.report:
+        write_html_report(comparison, args.report, images, option="--report", command=_command_line(args))
+        print(f"wrote {args.report}")
     return 0
+
+
+def _command_line(args: argparse.Namespace) -> str:
+    """The command line that ran, as a shell would take it (for a report's provenance)."""
+    import shlex
+
+    return shlex.join(["shockheat", *getattr(args, "argv", [])])
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -219,6 +246,10 @@ def _cmd_list(args: argparse.Namespace) -> int:
     ]:
         for q in quantities:
             print(f"  {q.name} [{q.unit}] in [{q.lower:g}, {q.upper:g}] ({owner}): {q.description}")
+    print("command inputs (--signal NAME=FILE.csv, or the file's channel in compare; default, range):")
+    for owner, cls in registered_effects().items():
+        for q in cls.inputs:
+            print(f"  {q.name} [{q.unit}] = {q.default:g} in [{q.lower:g}, {q.upper:g}] ({owner}): {q.description}")
     return 0
 
 
@@ -251,13 +282,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--dt", type=positive_float, default=0.01, help="output step [s]")
     sim.add_argument("--effect", action="append", default=[], help=effect_help)
     sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
-    sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
-    sim.add_argument(
-        "--multistep",
-        default="auto",
-        choices=("auto", "bdf", "adams"),
-        help="CVODES family: BDF (stiff), Adams (non-stiff) or auto (Adams unless the model is stiff at rest)",
-    )
+    sim.add_argument("--signal", action="append", default=[], type=signal_setting, metavar="NAME=FILE.csv",
+                     help=SIGNAL_HELP)  # fmt: skip
+    add_integrator_options(sim)
     sim.add_argument(
         "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
     )
@@ -267,13 +294,6 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         metavar="N",
         help="write every N-th output sample (1: all)",
-    )
-    sim.add_argument(
-        "--max-steps-per-second",
-        type=float,
-        default=20_000.0,
-        metavar="STEPS",
-        help="CVODES step budget per simulated second [1/s]",
     )
     sim.add_argument(
         "--segment-duration",
@@ -347,8 +367,12 @@ def build_parser() -> argparse.ArgumentParser:
                      "10 body time constants for a vehicle, 0 for a dyno)")  # fmt: skip
     cmp.add_argument("--resample", action="store_true", help="put non-uniform sampling on the median step "
                      "(cubic spline) instead of refusing it")  # fmt: skip
+    cmp.add_argument("--default-inputs", action="store_true", help="run an effect's command input (e.g. "
+                     "I_valve) at its declared default when the file has no channel of its name")  # fmt: skip
     cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")
     cmp.add_argument("--json", help="JSON file of every number")
+    cmp.add_argument("--report", help="self-contained HTML report (.html): the verdict in plain words, the "
+                     "tables and every figure, one file")  # fmt: skip
     cmp.set_defaults(func=_cmd_compare)
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
@@ -364,6 +388,7 @@ def _defaults(parser: argparse.ArgumentParser) -> dict[str, object]:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, 2 for a user's error, 130 after Ctrl-C)."""
     args = build_parser().parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     return report_user_errors(lambda: args.func(args))
 
 

@@ -21,8 +21,10 @@ __all__ = [
     "EXIT_USER_ERROR",
     "DefaultsHelpFormatter",
     "nonnegative_int",
+    "SIGNAL_HELP",
     "positive_float",
     "report_user_errors",
+    "signal_setting",
 ]
 
 #: Exit status of a user's mistake (argparse's own convention for a bad option).
@@ -68,6 +70,21 @@ def positive_float(text: str) -> float:
     return value
 
 
+SIGNAL_HELP = (
+    "feed an effect's command input NAME from the CSV FILE (repeatable): a 't [s]' column and a column "
+    "NAME [unit], e.g. --signal I_valve=valve.csv with --effect semi_active_damper; without it the input "
+    "keeps its declared default"
+)
+
+
+def signal_setting(text: str) -> tuple[str, str]:
+    """``NAME=FILE.csv`` of ``--signal`` as (input name, path); argparse reports a malformed one."""
+    name, sep, path = text.partition("=")
+    if not sep or not name.strip() or not path.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=FILE.csv, got {text!r}")
+    return name.strip(), path.strip()
+
+
 def _is_user_error(err: BaseException) -> bool:
     """The package's own errors, the core's SolverError and ModelError (RuntimeError), values
     refused by a ValueError (the package's validation convention), and OSError (a file that cannot
@@ -96,3 +113,22 @@ def report_user_errors(command: Callable[[], int], prog: str = "shockheat") -> i
             raise
         print(f"{prog}: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_USER_ERROR
+
+
+def add_integrator_options(parser: argparse.ArgumentParser) -> None:
+    """``--method`` (cvodes or rk4), ``--multistep`` (CVODES's family) and ``--max-steps-per-second``
+    (CVODES's step budget) of a command that simulates."""
+    parser.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
+    parser.add_argument(
+        "--multistep",
+        default="auto",
+        choices=("auto", "bdf", "adams"),
+        help="CVODES family: BDF (stiff), Adams (non-stiff) or auto (Adams unless the model is stiff at rest)",
+    )
+    parser.add_argument(
+        "--max-steps-per-second",
+        type=float,
+        default=20_000.0,
+        metavar="STEPS",
+        help="CVODES step budget per simulated second [1/s]",
+    )
