@@ -68,8 +68,16 @@ def road_roughness(table: RoadTable, speed: float) -> float:
 
 def check_road_roughness(table: RoadTable, speed: float, what: str = "the road") -> RoadTable:
     """``table`` if its :func:`road_roughness` at ``speed`` [m/s] is at most
-    :data:`MAX_ROUGHNESS_RMS`; else a :class:`~shockheat.errors.RoadProfileError` (key ``road``)."""
-    rms = road_roughness(table, speed)
+    :data:`MAX_ROUGHNESS_RMS`; else a :class:`~shockheat.errors.RoadProfileError` (key ``road``).
+    The roughness of a table with read-only elevations (a cached table: it cannot change) is
+    computed once per speed and remembered on the table."""
+    if table.zr.flags.writeable:
+        rms = road_roughness(table, speed)
+    else:
+        memo: dict[float, float] = table.__dict__.setdefault("_roughness", {})
+        rms = memo.get(float(speed), math.nan)
+        if math.isnan(rms):
+            rms = memo[float(speed)] = road_roughness(table, speed)
     if rms > MAX_ROUGHNESS_RMS:
         raise RoadProfileError(
             f"{what} has an rms unevenness of {rms:.3g} m about its {ROUGHNESS_BASE_LENGTH:g} m running mean, above "
