@@ -116,7 +116,10 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     """
     source = os.fspath(path)
     text = _decode(source, error)
-    if "\r" in text:
+    carriage_returns = "\r" in text
+    # numpy's reader may read a plain file itself, past the header (faster than from our lines)
+    direct = not source.lower().endswith(".gz") and not carriage_returns
+    if carriage_returns:
         text = text.replace("\r\n", "\n").replace("\r", "\n")
     header_line, start = 0, 0
     while True:
@@ -132,7 +135,9 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     body = text[end + 1 :].rstrip(" \t\n")
     if not body:
         return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
-    plain = _parse_fast(body, len(header))  # no comment or blank line among the rows: the common case
+    # no comment or blank line among the rows: the common case
+    plain = _parse_fast(body, len(header), source, header_line) if direct else None
+    plain = _parse_fast(body, len(header)) if plain is None else plain
     if plain is not None:
         data = plain
         numbers = header_line + 1 + np.arange(data.shape[0], dtype=np.int64)
@@ -157,22 +162,26 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     return NumericTable(source, header, header_line, data, numbers)
 
 
-def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
+def _parse_fast(body: str, n_columns: int, file: str | None = None, skip: int = 0) -> FloatArray | None:
     """All rows at once, or None when a row is a comment or blank, or is not ``n_columns``
     numbers (then the caller filters the rows, or the slow path finds the bad cell). Comment
     and empty lines are found by substring search (whitespace-only lines make the parse fail
     and are filtered then); the rows are parsed by
-    :func:`numpy.loadtxt` (its C reader), which refuses any row with another cell count."""
+    :func:`numpy.loadtxt` (its C reader), which refuses any row with another cell count: from
+    ``body``'s lines, or (``file``: the file ``body`` was read from, uncompressed, with ``\n``
+    line ends) from the file itself after its first ``skip`` lines, where it must find exactly
+    ``body``'s rows."""
     if not body or body[0] == "\n" or "#" in body or "\n\n" in body:
         return None
-    rows = body.split("\n")
+    n_rows = body.count("\n") + 1
+    rows = file if file is not None else body.split("\n")
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # e.g. numpy's warning on an empty row
         try:
-            data = np.loadtxt(rows, delimiter=",", dtype=float, comments=None, ndmin=2)
-        except (ValueError, UserWarning):
+            data = np.loadtxt(rows, delimiter=",", dtype=float, comments=None, ndmin=2, skiprows=skip, encoding="utf-8")
+        except (ValueError, UserWarning, OSError):
             return None
-    if data.shape != (len(rows), n_columns):
+    if data.shape != (n_rows, n_columns):
         return None
     return np.asarray(data, dtype=np.float64)
 
