@@ -107,7 +107,7 @@ class QuarterCar(NamedModel):
         self.damper_shape = getattr(self.damper, "shape", damper_shape)
         self.effects: tuple[Effect, ...] = tuple(effects)
         names = [q.name for q in (*self.parameters, *self.states, *self.inputs)]
-        duplicates = sorted({n for n in names if names.count(n) > 1})
+        duplicates = sorted({n for n in names if names.count(n) > 1}) if len(set(names)) < len(names) else []
         if duplicates:
             raise ValueError(f"effects or elements declare names twice or clash with the base model: {duplicates}")
 
