@@ -35,7 +35,7 @@ from .limits import CONSTRAINT_UNITS, DesignLimits
 from .nlp import LocalSolution, Nlp, metric_values, metrics_from_squares, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
-from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
+from .solver_options import HESSIANS, JIT_STEPS, build_nlpsol, hessian_method, ipopt_options
 from .transcription import ShootingTranscription
 from .variables import DesignVariable, design_variables
 
@@ -284,7 +284,7 @@ class DamperDesign:
         g = ca.vertcat(*[ca.vec(nlp.squares[k]) / limits[k] ** 2 - 1 for k in limits])
         heat_scale = ca.MX.sym("heat_scale")  # the warm start's heat, passed as a parameter
         problem: dict[str, Any] = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
-        return ca.nlpsol("damper_design", "ipopt", problem, self._ipopt_options())
+        return build_nlpsol("damper_design", problem, self._ipopt_options())
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
@@ -358,7 +358,7 @@ class DamperDesign:
             "f": level,
             "g": ca.vec(nlp.squares[key]) / limit**2 - level,
         }
-        solver = ca.nlpsol("least_" + key, "ipopt", problem, self._ipopt_options())
+        solver = build_nlpsol("least_" + key, problem, self._ipopt_options())
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
         best, where = math.inf, nlp.theta0
         for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:

@@ -10,11 +10,14 @@ builds run-time models too).
 
 from __future__ import annotations
 
+import contextlib
+import itertools
 import os
-import tempfile
 from typing import Any
 
-__all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method", "ipopt_options"]
+import casadi as ca
+
+__all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "build_nlpsol", "hessian_method", "ipopt_options"]
 
 #: Most decisions for which ``hessian="auto"`` takes the exact Hessian (one forward sweep through
 #: the rollout per decision on top of the adjoint), beyond which IPOPT's limited-memory update:
@@ -29,11 +32,6 @@ HESSIANS = ("auto", "exact", "limited-memory")
 #: (8 slopes): 1280 steps 3.0 s compiled, 2.1 s not (the compilation dominates); 5120 steps
 #: 8.1 s compiled, 21.7 s not.
 JIT_STEPS = 2500
-_JIT_OPTIONS: dict[str, Any] = {
-    "jit": True,
-    "compiler": "shell",
-    "jit_options": {"flags": ["-O2"], "verbose": False, "directory": tempfile.gettempdir() + os.sep},
-}
 
 
 def hessian_method(choice: str, n_decisions: int) -> str:
@@ -56,3 +54,29 @@ def ipopt_options(max_iterations: int, tolerance: float, exact_hessian: bool, co
         "ipopt.hessian_approximation": "exact" if exact_hessian else "limited-memory",
         **(_JIT_OPTIONS if compiled else {}),
     }
+
+
+def build_nlpsol(name: str, problem: dict[str, Any], options: dict[str, Any]) -> ca.Function:
+    """``casadi.nlpsol(name, "ipopt", problem, options)``. With ``options["jit"]`` the functions
+    are compiled when the solver is built; CasADi writes their C source into the working directory
+    and leaves it there, so it is written under a name of this process's own and removed once the
+    solver is built. Where compiling fails (no C compiler, a read-only working directory), the
+    solver runs the same functions uncompiled."""
+    solver: ca.Function
+    if not options.get("jit"):
+        solver = ca.nlpsol(name, "ipopt", problem, options)
+        return solver
+    source = f"shockheat_nlp_{os.getpid()}_{next(_jit_count)}"
+    try:
+        solver = ca.nlpsol(name, "ipopt", problem, {**options, "jit_name": source, "jit_temp_suffix": False})
+    except RuntimeError:
+        plain = {k: v for k, v in options.items() if k not in ("jit", "compiler", "jit_options")}
+        solver = ca.nlpsol(name, "ipopt", problem, plain)
+    finally:
+        with contextlib.suppress(OSError):
+            os.remove(source + ".c")
+    return solver
+
+
+_jit_count = itertools.count()
+_JIT_OPTIONS: dict[str, Any] = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}}
