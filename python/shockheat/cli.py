@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 from .cli_options import (
     SIGNAL_HELP,
     DefaultsHelpFormatter,
+    add_integrator_options,
     nonnegative_int,
     positive_float,
     report_user_errors,
@@ -78,7 +79,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
-        parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
+        multistep=args.multistep, parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
         max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
         signals=dict(args.signal),
     )  # fmt: skip
@@ -283,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     sim.add_argument("--signal", action="append", default=[], type=signal_setting, metavar="NAME=FILE.csv",
                      help=SIGNAL_HELP)  # fmt: skip
-    sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
+    add_integrator_options(sim)
     sim.add_argument(
         "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
     )
@@ -293,13 +294,6 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         metavar="N",
         help="write every N-th output sample (1: all)",
-    )
-    sim.add_argument(
-        "--max-steps-per-second",
-        type=float,
-        default=20_000.0,
-        metavar="STEPS",
-        help="CVODES step budget per simulated second [1/s]",
     )
     sim.add_argument(
         "--segment-duration",

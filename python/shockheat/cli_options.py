@@ -113,3 +113,22 @@ def report_user_errors(command: Callable[[], int], prog: str = "shockheat") -> i
             raise
         print(f"{prog}: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_USER_ERROR
+
+
+def add_integrator_options(parser: argparse.ArgumentParser) -> None:
+    """``--method`` (cvodes or rk4), ``--multistep`` (CVODES's family) and ``--max-steps-per-second``
+    (CVODES's step budget) of a command that simulates."""
+    parser.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
+    parser.add_argument(
+        "--multistep",
+        default="auto",
+        choices=("auto", "bdf", "adams"),
+        help="CVODES family: BDF (stiff), Adams (non-stiff) or auto (Adams unless the model is stiff at rest)",
+    )
+    parser.add_argument(
+        "--max-steps-per-second",
+        type=float,
+        default=20_000.0,
+        metavar="STEPS",
+        help="CVODES step budget per simulated second [1/s]",
+    )

@@ -7,12 +7,10 @@ acceleration, the RMS dynamic tyre load and the suspension travel (:class:`Desig
 
 Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
-constraints scaled by their limits squared, exact Hessian of the Lagrangian by CasADi's AD. With
-two or three decisions the Hessian is a few sweeps through the rollout, so exact second
-derivatives cost little and IPOPT converges in 10-20 iterations (``benchmarks/bench_optimize.py``).
-On an earlier prototype of this problem, limited-memory BFGS had not converged after 200
-iterations, and full-horizon multiple shooting (1024 intervals x 4 states) ran 500 iterations in
-560 s without converging.
+constraints scaled by their limits squared, the exact Hessian of the Lagrangian by CasADi's AD
+for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
+``benchmarks/bench_optimize.py``). On an earlier prototype, full-horizon multiple shooting (1024
+intervals x 4 states) ran 500 iterations in 560 s without converging.
 """
 
 from __future__ import annotations
@@ -37,6 +35,7 @@ from .limits import CONSTRAINT_UNITS, DesignLimits
 from .nlp import LocalSolution, Nlp, metric_values, metrics_from_squares, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
+from .solver_options import HESSIANS, JIT_STEPS, build_nlpsol, hessian_method, ipopt_options
 from .transcription import ShootingTranscription
 from .variables import DesignVariable, design_variables
 
@@ -59,7 +58,10 @@ class DamperDesign:
     rebound/compression switch (and, for a piecewise-linear damper, each knot) is smoothed inside
     the problem; ``max_iterations``, ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled
     problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
-    start (see :meth:`solve`). :meth:`piecewise` designs the slopes of a piecewise-linear
+    start (see :meth:`solve`); ``hessian``: ``"exact"`` (CasADi's AD through the rollout),
+    ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
+    :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``jit``: compile the NLP's functions to C (None:
+    from :data:`~.solver_options.JIT_STEPS` RK4 steps on). :meth:`piecewise` designs the slopes of a piecewise-linear
     characteristic instead of the coefficients of eq. 3.
     """
 
@@ -71,6 +73,8 @@ class DamperDesign:
     max_iterations: int = 200
     tolerance: float = 1e-8
     grid_points: int = 5
+    hessian: str = "auto"
+    jit: bool | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", design_variables(tuple(self.variables)))
@@ -82,6 +86,8 @@ class DamperDesign:
                 or not (math.isfinite(value) and value > 0)
             ):
                 raise InputError(f"{name} must be a number > 0, got {value!r}", key=name)
+        if self.hessian not in HESSIANS:
+            raise InputError(f"hessian must be one of {HESSIANS}, got {self.hessian!r}", key="hessian")
         if isinstance(self.grid_points, bool) or not isinstance(self.grid_points, int) or self.grid_points < 2:
             raise InputError(f"grid_points must be an integer >= 2, got {self.grid_points!r}", key="grid_points")
         n = self.scenario.duration / self.step
@@ -278,7 +284,7 @@ class DamperDesign:
         g = ca.vertcat(*[ca.vec(nlp.squares[k]) / limits[k] ** 2 - 1 for k in limits])
         heat_scale = ca.MX.sym("heat_scale")  # the warm start's heat, passed as a parameter
         problem: dict[str, Any] = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
-        return ca.nlpsol("damper_design", "ipopt", problem, self._ipopt_options())
+        return build_nlpsol("damper_design", problem, self._ipopt_options())
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
@@ -286,7 +292,8 @@ class DamperDesign:
         sol = self._solver(x0=start, p=max(abs(heat0), 1e-3), lbx=nlp.lower, ubx=nlp.upper, ubg=0)
         elapsed = time.perf_counter() - began
         stats = self._solver.stats()
-        theta = np.asarray(sol["x"], dtype=float).ravel()
+        # onto the bounds: IPOPT relaxes them by 1e-8 (a slope bound at 0 comes back as -1e-5 N*s/m)
+        theta = np.clip(np.asarray(sol["x"], dtype=float).ravel(), nlp.lower, nlp.upper)
         return LocalSolution(
             theta, metric_values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
             int(stats["iter_count"]), elapsed,
@@ -319,14 +326,14 @@ class DamperDesign:
         if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
             raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
 
+    def hessian_method(self) -> str:
+        """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
+        return hessian_method(self.hessian, len(self.design_variables))
+
     def _ipopt_options(self) -> dict[str, Any]:
-        return {
-            "ipopt.print_level": 0,
-            "print_time": False,
-            "ipopt.sb": "yes",
-            "ipopt.max_iter": self.max_iterations,
-            "ipopt.tol": self.tolerance,
-        }
+        steps = round(self.scenario.duration / self.step)
+        compiled = bool(self.jit) if self.jit is not None else steps >= JIT_STEPS
+        return ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact", compiled)
 
     def _worst_violation(self, values: dict[str, float]) -> str | None:
         """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
@@ -351,7 +358,7 @@ class DamperDesign:
             "f": level,
             "g": ca.vec(nlp.squares[key]) / limit**2 - level,
         }
-        solver = ca.nlpsol("least_" + key, "ipopt", problem, self._ipopt_options())
+        solver = build_nlpsol("least_" + key, problem, self._ipopt_options())
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
         best, where = math.inf, nlp.theta0
         for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine import METHODS, CommandSignal, command_signal, shared_model
+from ..engine import METHODS, MULTISTEPS, CommandSignal, command_signal, shared_model
 from ..engine.commands import SignalSource
 from ..errors import InputError
 from ..model import Effect, QuarterCar, effect_by_name
@@ -41,7 +41,11 @@ class Scenario:
     with seed 0); ``duration`` [s] (default 10.24 s, the paper's 1024 points at 0.01 s), a whole
     number of ``output_step`` [s]; ``effects``: effect instances or registered names (or one), added to
     the effects of the parameter set's ``[effects.NAME]`` tables; ``parameters``: overrides of
-    model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``rtol``,
+    model parameter values by name (SI); ``method``: ``"cvodes"`` or ``"rk4"``; ``multistep``
+    (cvodes): ``"bdf"`` (BDF, Newton iteration with the model's Jacobian: stiff models),
+    ``"adams"`` (Adams-Moulton, fixed-point iteration: non-stiff models, no Jacobian) or
+    ``"auto"`` (the default: Adams when the fastest mode at the rest point is slower than
+    :data:`~shockheat.simulation.pass_state.ADAMS_RATE_LIMIT`, else BDF); ``rtol``,
     ``atol`` (cvodes); ``fixed_step`` [s] (rk4); ``road_step`` [s], the step of the road table
     the core interpolates. CVODES step budget: ``max_steps``, the most steps of the whole run,
     when given; by default (None) ``max_steps_per_second`` [1/s] steps per simulated second
@@ -69,6 +73,7 @@ class Scenario:
     effects: tuple[Effect | str, ...] = ()
     parameters: Mapping[str, float] = field(default_factory=dict)
     method: str = "cvodes"
+    multistep: str = "auto"
     rtol: float = 1e-6
     atol: float = 1e-9
     fixed_step: float = 1e-3
@@ -117,6 +122,10 @@ class Scenario:
         _positive("segment_duration [s]", self.segment_duration)
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; choose one of {METHODS}")
+        if self.multistep not in ("auto", *MULTISTEPS):
+            raise InputError(
+                f"unknown multistep {self.multistep!r}; choose one of {('auto', *MULTISTEPS)}", key="multistep"
+            )
         # A single effect name is that one effect (a str is not split into letters).
         effects = (self.effects,) if isinstance(self.effects, (str, Effect)) else self.effects
         object.__setattr__(self, "effects", tuple(effects))
@@ -157,16 +166,21 @@ class Scenario:
         values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters, own)
         return np.array(list(values.values()), dtype=float)
 
-    def road_table(self, t0: float = 0.0, t_end: float | None = None) -> RoadTable:
+    def road_table(self, t0: float = 0.0, t_end: float | None = None, cache_segment: bool = False) -> RoadTable:
         """The road under the tyre as the core's table over [t0, t_end] [s] (default: the run),
         checked for a plausible roughness (:func:`~shockheat.road.check_road_roughness`).
 
         The whole run's table is built once per road and grid and shared (read-only arrays);
         a segment's table is built for its segment only, so a long streamed run's memory stays
-        flat in its duration."""
+        flat in its duration, unless ``cache_segment`` (a run kept in memory, which holds its
+        outputs anyway) puts it in the bounded table cache too
+        (:func:`~shockheat.road.cached_time_table`), so that the same run again builds none."""
         road = self.road if isinstance(self.road, Road) else _default_road()
-        if t0 == 0.0 and (t_end is None or t_end >= self.duration - 0.5 * self.output_step):  # the whole run
+        whole_run = t0 == 0.0 and (t_end is None or t_end >= self.duration - 0.5 * self.output_step)
+        if whole_run:
             table = cached_time_table(road, self.speed, self.duration, dt=self.road_step)
+        elif cache_segment:
+            table = cached_time_table(road, self.speed, self.duration if t_end is None else t_end, self.road_step, t0)
         else:
             table = road.time_table(self.speed, self.duration if t_end is None else t_end, dt=self.road_step, t0=t0)
         return check_road_roughness(table, self.speed)
