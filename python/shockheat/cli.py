@@ -1,5 +1,4 @@
-"""Command line: ``shockheat simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``,
-``fit`` and listings.
+"""Command line: ``shockheat simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``, ``fit``, lists.
 
 Every command that writes checks its output paths before any work starts
 (:mod:`shockheat.io.output`); a user's mistake ends in one line ``shockheat: error: ...`` and
@@ -378,8 +377,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .fit.command import add_parser as add_fit_parser
 
-    fit = add_fit_parser(sub, SET_HELP, parameter_setting)
-    fit.formatter_class = DefaultsHelpFormatter
+    add_fit_parser(sub, SET_HELP, parameter_setting).formatter_class = DefaultsHelpFormatter
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)
