@@ -1,4 +1,4 @@
-"""Command line: ``shockheat simulate``, ``shockheat reproduce-paper``, ``shockheat demo`` and listings.
+"""Command line: ``shockheat simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``, ``fit``, lists.
 
 Every command that writes checks its output paths before any work starts
 (:mod:`shockheat.io.output`); a user's mistake ends in one line ``shockheat: error: ...`` and
@@ -374,6 +374,10 @@ def build_parser() -> argparse.ArgumentParser:
     cmp.add_argument("--report", help="self-contained HTML report (.html): the verdict in plain words, the "
                      "tables and every figure, one file")  # fmt: skip
     cmp.set_defaults(func=_cmd_compare)
+
+    from .fit.command import add_parser as add_fit_parser
+
+    add_fit_parser(sub, SET_HELP, parameter_setting).formatter_class = DefaultsHelpFormatter
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)

@@ -24,7 +24,8 @@ unless the input's declared default is accepted (``default_inputs=True``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -78,7 +79,10 @@ class Prediction:
     ``settle`` [s] the excluded settling window; ``keep`` the boolean mask of the compared
     samples; ``derivative_cutoff`` [Hz] the Savitzky–Golay cut-off of the input's derivative;
     ``model_description`` one line; ``command_inputs`` the file's channels the model read as
-    command inputs.
+    command inputs. When asked for, ``sensitivities[channel]`` (time, parameter) are d channel /
+    d parameter [channel unit per parameter unit] for the names ``sensitivity_parameters`` (a name
+    the model of the kind does not have, e.g. a mass on a dyno, has a zero column);
+    ``parameters`` the model's values [SI] of the run.
     """
 
     channels: dict[str, FloatArray]
@@ -89,6 +93,9 @@ class Prediction:
     derivative_cutoff: float
     model_description: str
     command_inputs: tuple[str, ...] = ()
+    sensitivities: dict[str, FloatArray] = field(default_factory=dict)
+    sensitivity_parameters: tuple[str, ...] = ()
+    parameters: dict[str, float] = field(default_factory=dict)
 
 
 def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
@@ -155,6 +162,9 @@ def predict(
     method: str = "rk4",
     *,
     default_inputs: bool = False,
+    parameters: Mapping[str, float] | None = None,
+    sensitivities: Sequence[str] = (),
+    cutoff: float | None = None,
 ) -> Prediction:
     """Run the experiment's model on its inputs; ``settle`` [s] overrides the default window.
 
@@ -167,19 +177,39 @@ def predict(
     against CVODES) or ``"cvodes"``. The dyno always runs CVODES (no mechanical stiffness, cheap).
 
     ``vehicle``: a parameter-set name, TOML path or set; default the sidecar's ``vehicle``, else
-    :data:`DEFAULT_VEHICLE`."""
+    :data:`DEFAULT_VEHICLE`. ``parameters``: overrides of model parameter values by name [SI]
+    (as :attr:`Scenario.parameters`; a ``sigma_dz`` given here is used as it is, not iterated).
+    ``sensitivities``: model parameter names for forward sensitivities of every channel (the
+    core's: RK4's are the exact derivative of its discrete scheme, CVODES's those of the ODE; the
+    vehicle's start from the rest point's ``dx0/dp``, the dyno's from the initial state's).
+    ``cutoff`` [Hz]: the Savitzky–Golay cut-off of the input's derivative (default
+    :func:`derivative_cutoff` of the model's modes; a fit holds it, so that the input does not
+    move with the parameters)."""
     if vehicle is None:
         vehicle = str(experiment.metadata.get("vehicle", DEFAULT_VEHICLE))
-    scenario = Scenario(vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)))
+    scenario = Scenario(
+        vehicle=vehicle, effects=effects, speed=float(experiment.metadata.get("speed_m_s", 10.0)),
+        parameters=dict(parameters or {}),
+    )  # fmt: skip
     car = scenario.model()
     p_car = scenario.parameter_vector(car)
     modes = quarter_car_modes(car, p_car)
-    cutoff = derivative_cutoff(modes, experiment.sample_rate)
+    if cutoff is None:
+        cutoff = derivative_cutoff(modes, experiment.sample_rate)
+    wrt = tuple(sensitivities)
+    unknown = [n for n in wrt if n not in car.parameter_names]
+    if unknown:
+        raise InputError(f"no parameter {unknown[0]!r} for sensitivities; the model has {car.parameter_names}",
+                         key=unknown[0])  # fmt: skip
     if experiment.kind == "vehicle":
         signals = experiment_signals(experiment, car, default_inputs)
-        channels, units, description = _predict_vehicle(experiment, replace(scenario, signals=signals), cutoff, method)
+        channels, units, description, sens, used = _predict_vehicle(
+            experiment, replace(scenario, signals=signals), cutoff, method, wrt
+        )
     else:
-        channels, units, description, signals = _predict_dyno(experiment, scenario, car, p_car, cutoff, default_inputs)
+        channels, units, description, sens, used, signals = _predict_dyno(
+            experiment, scenario, car, p_car, cutoff, default_inputs, wrt
+        )
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
     default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
     window = default_settle if settle is None else float(settle)
@@ -197,12 +227,17 @@ def predict(
             key="settle",
         )
     keep = (experiment.t - experiment.t[0]) >= window
-    return Prediction(channels, units, window, keep, modes, cutoff, description, tuple(signals))
+    return Prediction(channels, units, window, keep, modes, cutoff, description, tuple(signals), sens, wrt, used)
+
+
+#: What a model run of an experiment gives: channels, units, description, sensitivities by
+#: channel (time, parameter) and the parameter values [SI] used.
+_Run = tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float]]
 
 
 def _predict_vehicle(
-    experiment: Experiment, scenario: Scenario, cutoff: float, method: str
-) -> tuple[dict[str, FloatArray], dict[str, str], str]:
+    experiment: Experiment, scenario: Scenario, cutoff: float, method: str, wrt: tuple[str, ...]
+) -> _Run:
     n = experiment.t.size
     step = experiment.sample_step
     duration = step * (n - 1)
@@ -219,16 +254,20 @@ def _predict_vehicle(
         scenario, road=road, duration=duration, output_step=step, road_step=min(1e-3, step),
         method=method, fixed_step=step / substeps, max_steps=max(500_000, int(2000 * duration)),
     )  # fmt: skip
-    result = simulate(run_scenario)
+    result = simulate(run_scenario, sensitivities=wrt)
     if result.t.size < n:
         raise InputError(f"the simulation gave {result.t.size} samples for the record's {n}", source=experiment.source)
     channels = {name: np.asarray(v[:n], dtype=float) for name, v in result.channels.items()}
-    return channels, dict(result.units), f"quarter car {run_scenario.model()!r} driven by {road.describe()}"
+    sens = {name: np.asarray(v[:n], dtype=float) for name, v in result.sensitivities.items()}
+    description = f"quarter car {run_scenario.model()!r} driven by {road.describe()}"
+    return channels, dict(result.units), description, sens, dict(result.parameters)
 
 
 def _predict_dyno(
-    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float, default_inputs: bool
-) -> tuple[dict[str, FloatArray], dict[str, str], str, dict[str, CommandSignal]]:
+    experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float,
+    default_inputs: bool, wrt: tuple[str, ...],
+) -> tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float],
+           dict[str, CommandSignal]]:  # fmt: skip
     pset = scenario.parameter_set()
     names = list(pset.effects) + [e for e in scenario.effects if isinstance(e, str) and e not in pset.effects]
     try:
@@ -237,7 +276,7 @@ def _predict_dyno(
         raise InputError(str(err), key="effect") from None
     values = dict(zip(car.parameter_names, p_car.tolist()))
     dz = experiment.channels["dz"]
-    if "sigma_dz" in values and pset.sigma_dz == "iterate":
+    if "sigma_dz" in values and pset.sigma_dz == "iterate" and "sigma_dz" not in scenario.parameters:
         values["sigma_dz"] = max(float(np.std(dz)), 1e-9)
     p = np.array([values[n] for n in dyno.parameter_names], dtype=float)
     if "dv" in experiment.channels:
@@ -248,13 +287,24 @@ def _predict_dyno(
     t = experiment.t - experiment.t[0]
     signals = experiment_signals(experiment, dyno, default_inputs)
     commands = command_columns(dyno, signals, 0.0, experiment.sample_step, t.size, (0.0, float(t[-1])))
+    own = [n for n in wrt if n in dyno.parameter_names]  # a mass or a spring is not on a dyno
+    indices = [dyno.parameter_names.index(n) for n in own]
     request = CoreRequest(
         p=p, x0=dyno.initial_state(p), t_out=t, road_t0=0.0, road_dt=experiment.sample_step,
         road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv), road_inputs=commands,
-        max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size),
+        max_step=experiment.sample_step, max_steps=max(500_000, 4 * t.size), sens_params=indices,
+        sx0=dyno.initial_state_sensitivity(p)[:, indices] if indices else None,
     )  # fmt: skip
     out = run(load_core_model(dyno), [request])[0]
     y = np.asarray(out["y"], dtype=float)
     channels = {q.name: y[:, j].copy() for j, q in enumerate(dyno.outputs)}
     units = {q.name: q.unit for q in dyno.outputs}
-    return channels, units, f"{dyno!r} driven by the measured dz, {how}", signals
+    sens: dict[str, FloatArray] = {}
+    if wrt:
+        dy = np.asarray(out["sens"], dtype=float) if indices else np.zeros((t.size, len(dyno.outputs), 0))
+        for j, q in enumerate(dyno.outputs):
+            column = np.zeros((t.size, len(wrt)))
+            column[:, [wrt.index(n) for n in own]] = dy[:, j, :]
+            sens[q.name] = column
+    used = dict(zip(dyno.parameter_names, p.tolist()))
+    return channels, units, f"{dyno!r} driven by the measured dz, {how}", sens, used, signals
