@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "shockheat/errors.hpp"
 #include "shockheat/simulation.hpp"
@@ -58,9 +59,6 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
   auto call = [&](Fn f, double t, const double* x, const double* u, double* out) {
     if (model.eval(f, t, x, u, req.p.data(), d.data(), out, ws) != 0) throw failed(model.fn(f), t);
   };
-  // The inputs at a stage time: the road's zr, zr_dot and command columns, the model's default
-  // inputs where the table has no command column (as integrate_rk4 does).
-  std::vector<double> ua = model.default_inputs(), um = ua, ue = ua;
   // k = f(t, x) and dk = jac_x S + jac_p[:, sens_params] at one stage.
   auto stage = [&](double t, const double* u, const Eigen::VectorXd& x, const Matrix& S,
                    Eigen::VectorXd& k, Matrix& dk) {
@@ -72,6 +70,9 @@ Result integrate_rk4_sensitivities(const Model& model, const Request& req, Works
     dk.noalias() = jx * S;
     for (int s = 0; s < ns; ++s) dk.col(s) += jp.col(req.sens_params[s]);
   };
+  // Inputs at a stage time and at an output time; command inputs without a column keep the
+  // model's defaults (as integrate_rk4).
+  std::vector<double> ua = model.default_inputs(), um = ua, ue = ua;
   auto emit = [&](std::size_t k, double t, const Eigen::VectorXd& x, const Matrix& S) {
     std::copy(x.data(), x.data() + nx, res.x.begin() + k * nx);
     road.eval(t, ue.data());

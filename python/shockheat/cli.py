@@ -1,5 +1,5 @@
-"""Command line: ``shockheat simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``,
-``fit`` and listings.
+"""Command line: ``simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``, ``fit``, ``synth``,
+``diagnose``, lists.
 
 Every command that writes checks its output paths before any work starts
 (:mod:`shockheat.io.output`); a user's mistake ends in one line ``shockheat: error: ...`` and
@@ -20,6 +20,7 @@ from .cli_options import (
     SET_HELP,
     SIGNAL_HELP,
     DefaultsHelpFormatter,
+    add_integrator_options,
     nonnegative_int,
     parameter_setting,
     positive_float,
@@ -63,7 +64,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     scenario = Scenario(
         vehicle=args.vehicle, mileage_km=args.mileage, speed=args.speed, road=road,
         duration=args.duration, output_step=args.dt, effects=tuple(args.effect), method=args.method,
-        parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
+        multistep=args.multistep, parameters=dict(args.set), label=f"road {args.road} (seed {args.seed})",
         max_steps_per_second=args.max_steps_per_second, segment_duration=args.segment_duration,
         signals=dict(args.signal),
     )  # fmt: skip
@@ -268,7 +269,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--set", action="append", default=[], type=parameter_setting, metavar="NAME=VALUE", help=SET_HELP)
     sim.add_argument("--signal", action="append", default=[], type=signal_setting, metavar="NAME=FILE.csv",
                      help=SIGNAL_HELP)  # fmt: skip
-    sim.add_argument("--method", default="cvodes", choices=("cvodes", "rk4"), help="integrator")
+    add_integrator_options(sim)
     sim.add_argument(
         "--out", help="file to write, streamed as the run goes: .csv, .csv.gz or .parquet (with a JSON sidecar)"
     )
@@ -278,13 +279,6 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         metavar="N",
         help="write every N-th output sample (1: all)",
-    )
-    sim.add_argument(
-        "--max-steps-per-second",
-        type=float,
-        default=20_000.0,
-        metavar="STEPS",
-        help="CVODES step budget per simulated second [1/s]",
     )
     sim.add_argument(
         "--segment-duration",

@@ -69,7 +69,9 @@ def test_a_parameter_the_dyno_lacks_has_a_zero_column():
 def test_rk4_sensitivities_agree_with_cvodes_and_leave_the_run_unchanged():
     """The core's RK4 sensitivities (the discrete scheme's derivative) against CVODES at tight
     tolerance (the ODE's), on the default road; the states of the run bit-identical to a run
-    without sensitivities."""
+    without sensitivities. The two differ by RK4's own error: a few 1e-3 of the scale in the
+    positions, up to 1e-2 in the accelerations and the force, where a step straddles the damper's
+    switch of slope at dv = 0 (twice a period; within that step RK4 is first order)."""
     base = Scenario(duration=5.0, parameters={"sigma_dz": 0.005}, method="rk4", fixed_step=5e-4)
     names = ["m2", "c1", "k_rebound", "c3"]
     rk4 = simulate(base, sensitivities=names)
@@ -81,3 +83,22 @@ def test_rk4_sensitivities_agree_with_cvodes_and_leave_the_run_unchanged():
         a, b = rk4.sensitivities[channel], cvodes.sensitivities[channel]
         scale = np.max(np.abs(b), axis=0)
         assert np.all(np.max(np.abs(a - b), axis=0) < tolerance * scale), channel
+
+
+def test_the_jacobian_at_an_effects_off_value_is_the_one_sided_derivative():
+    """What a score test of a missing effect needs: the effect present at its off value (F_c = 0,
+    on its lower bound: the base model exactly) and the Jacobian column of its parameter, which is
+    not free. It equals the forward difference into the allowed side, and the residual at off is
+    the base model's."""
+    record = dyno_record({}, seed=6, duration=2.0)
+    base = FitProblem([record], free=["k_rebound"])
+    with_effect = FitProblem([record], free=["k_rebound"], effects=["coulomb_friction"])
+    at_off = with_effect.evaluate({"F_c": 0.0}, wrt=["k_rebound", "F_c"])
+    # the two problems weight by their own noise estimates (made at their start values): compare in N
+    newtons = at_off.residual * with_effect.files[0].noise["F_sh"].sigma
+    assert np.allclose(newtons, base.evaluate(wrt=()).residual * base.files[0].noise["F_sh"].sigma, atol=1e-9)
+    h = 1e-3  # N; the residual is linear in F_c (the friction force is F_c times a shape)
+    forward = (with_effect.evaluate({"F_c": h}, wrt=()).residual - at_off.residual) / h
+    assert at_off.jacobian is not None
+    column = at_off.jacobian[:, 1]
+    assert np.max(np.abs(column - forward)) < 1e-3 * np.max(np.abs(forward))

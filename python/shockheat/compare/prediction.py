@@ -80,8 +80,8 @@ class Prediction:
     samples; ``derivative_cutoff`` [Hz] the Savitzky–Golay cut-off of the input's derivative;
     ``model_description`` one line; ``command_inputs`` the file's channels the model read as
     command inputs. When asked for, ``sensitivities[channel]`` (time, parameter) are d channel /
-    d parameter [channel unit per parameter unit] for the names ``sensitivity_parameters`` (a
-    name the model of the kind does not have, e.g. a mass on a dyno, has a zero column);
+    d parameter [channel unit per parameter unit] for the names ``sensitivity_parameters`` (a name
+    the model of the kind does not have, e.g. a mass on a dyno, has a zero column);
     ``parameters`` the model's values [SI] of the run.
     """
 
@@ -208,7 +208,7 @@ def predict(
         )
     else:
         channels, units, description, sens, used, signals = _predict_dyno(
-            experiment, scenario, car, p_car, cutoff, wrt, default_inputs
+            experiment, scenario, car, p_car, cutoff, default_inputs, wrt
         )
     modes = replace(modes, equivalent_damping=equivalent_damping(channels["F_sh"], channels["dv"]))
     default_settle = SETTLING_TIME_CONSTANTS * modes.body_time_constant if experiment.kind == "vehicle" else 0.0
@@ -227,8 +227,7 @@ def predict(
             key="settle",
         )
     keep = (experiment.t - experiment.t[0]) >= window
-    return Prediction(channels, units, window, keep, modes, cutoff, description, command_inputs=tuple(signals),
-                      sensitivities=sens, sensitivity_parameters=wrt, parameters=used)  # fmt: skip
+    return Prediction(channels, units, window, keep, modes, cutoff, description, tuple(signals), sens, wrt, used)
 
 
 #: What a model run of an experiment gives: channels, units, description, sensitivities by
@@ -266,8 +265,9 @@ def _predict_vehicle(
 
 def _predict_dyno(
     experiment: Experiment, scenario: Scenario, car: QuarterCar, p_car: np.ndarray, cutoff: float,
-    wrt: tuple[str, ...], default_inputs: bool,
-) -> tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float], dict[str, CommandSignal]]:  # fmt: skip
+    default_inputs: bool, wrt: tuple[str, ...],
+) -> tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float],
+           dict[str, CommandSignal]]:  # fmt: skip
     pset = scenario.parameter_set()
     names = list(pset.effects) + [e for e in scenario.effects if isinstance(e, str) and e not in pset.effects]
     try:
@@ -285,10 +285,10 @@ def _predict_dyno(
         dv = MeasuredExcitation(experiment.t, dz, cutoff_frequency=cutoff, source=experiment.source).zr_dot
         how = f"dv by Savitzky-Golay derivative of dz (cut-off {cutoff:g} Hz)"
     t = experiment.t - experiment.t[0]
-    own = [n for n in wrt if n in dyno.parameter_names]  # a mass or a spring is not on a dyno
-    indices = [dyno.parameter_names.index(n) for n in own]
     signals = experiment_signals(experiment, dyno, default_inputs)
     commands = command_columns(dyno, signals, 0.0, experiment.sample_step, t.size, (0.0, float(t[-1])))
+    own = [n for n in wrt if n in dyno.parameter_names]  # a mass or a spring is not on a dyno
+    indices = [dyno.parameter_names.index(n) for n in own]
     request = CoreRequest(
         p=p, x0=dyno.initial_state(p), t_out=t, road_t0=0.0, road_dt=experiment.sample_step,
         road_zr=np.ascontiguousarray(dz), road_zr_dot=np.ascontiguousarray(dv), road_inputs=commands,

@@ -107,7 +107,7 @@ class QuarterCar(NamedModel):
         self.damper_shape = getattr(self.damper, "shape", damper_shape)
         self.effects: tuple[Effect, ...] = tuple(effects)
         names = [q.name for q in (*self.parameters, *self.states, *self.inputs)]
-        duplicates = sorted({n for n in names if names.count(n) > 1})
+        duplicates = sorted({n for n in names if names.count(n) > 1}) if len(set(names)) < len(names) else []
         if duplicates:
             raise ValueError(f"effects or elements declare names twice or clash with the base model: {duplicates}")
 
@@ -242,6 +242,25 @@ class QuarterCar(NamedModel):
 
     @cached_property
     def _rest_points(self) -> dict[tuple[bytes, float, int], np.ndarray]:
+        return {}
+
+    def fastest_rate(self, p: np.ndarray, x0: np.ndarray | None = None) -> float:
+        """The rate [1/s] of the fastest mode of the linearisation at the rest point ``x0`` of ``p``
+        (computed when not given): the largest magnitude of the eigenvalues of ``df/dx``. Cached
+        with the rest point, by ``p``."""
+        p = np.asarray(p, dtype=float)
+        key = p.tobytes()
+        rate = self._fastest_rates.get(key)
+        if rate is None:
+            x0 = self.rest_point(p) if x0 is None else np.asarray(x0, dtype=float)
+            rate = self._rest_point.fastest_rate(x0, p)
+            if len(self._fastest_rates) >= _REMEMBERED_REST_POINTS:
+                self._fastest_rates.pop(next(iter(self._fastest_rates)))
+            self._fastest_rates[key] = rate
+        return rate
+
+    @cached_property
+    def _fastest_rates(self) -> dict[bytes, float]:
         return {}
 
     def rest_point_sensitivity(self, p: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
