@@ -59,6 +59,13 @@ class RowView:
         """The slice of each kept channel of file ``file`` in the restricted vector."""
         return dict(self._slices[file])
 
+    def reweighted(self, evaluation: Evaluation) -> RowView:
+        """This view itself: a diagnosis holds every model's noise levels at those of the base
+        model's problem (:class:`~shockheat.diagnosis.fitting.Records`), so that the residuals of
+        the models it compares are weighted alike; the estimator's re-estimation at its optimum
+        is not taken."""
+        return self
+
     def values(self, theta: Sequence[float] | np.ndarray) -> dict[str, float]:
         return self.problem.values(theta)
 
