@@ -1,4 +1,5 @@
-"""Command line: ``shockheat simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``, ``fit``, lists.
+"""Command line: ``simulate``, ``reproduce-paper``, ``demo``, ``optimize``, ``compare``, ``fit``, ``synth``,
+``diagnose``, lists.
 
 Every command that writes checks its output paths before any work starts
 (:mod:`shockheat.io.output`); a user's mistake ends in one line ``shockheat: error: ...`` and
@@ -16,10 +17,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .cli_options import (
+    SET_HELP,
     SIGNAL_HELP,
     DefaultsHelpFormatter,
     add_integrator_options,
     nonnegative_int,
+    parameter_setting,
     positive_float,
     report_user_errors,
     signal_setting,
@@ -45,24 +48,6 @@ def _positive_int(option: str) -> Callable[[str], int]:
         return value
 
     return parse
-
-
-SET_HELP = (
-    "set the model parameter NAME to VALUE in its SI unit (repeatable): e.g. --set c1=45000 (N/m), "
-    "--set F_c=50 (N, with --effect coulomb_friction); 'shockheat list' shows every parameter with its unit "
-    "and bounds"
-)
-
-
-def parameter_setting(text: str) -> tuple[str, float]:
-    """``NAME=VALUE`` of ``--set`` as (name, value [SI]); argparse reports a malformed one."""
-    name, sep, value = text.partition("=")
-    try:
-        if not sep or not name.strip():
-            raise ValueError
-        return name.strip(), float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with a number VALUE, got {text!r}") from None
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
@@ -377,7 +362,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .fit.command import add_parser as add_fit_parser
 
-    add_fit_parser(sub, SET_HELP, parameter_setting).formatter_class = DefaultsHelpFormatter
+    fit = add_fit_parser(sub, SET_HELP, parameter_setting)
+    fit.formatter_class = DefaultsHelpFormatter
+
+    from .diagnosis.command import add_parsers as add_diagnosis_parsers
+
+    add_diagnosis_parsers(sub, fit, parameter_setting, SET_HELP)
 
     lst = add_command("list", "list the available parameter sets and the registered effects")
     lst.set_defaults(func=_cmd_list)

@@ -11,6 +11,7 @@ settling window (:mod:`shockheat.compare.prediction`).
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -92,6 +93,7 @@ def compare(
     nonuniform: str = "error",
     method: str = "rk4",
     default_inputs: bool = False,
+    parameters: Mapping[str, float] | None = None,
 ) -> Comparison:
     """Compare the model of ``vehicle`` (with ``effects``) with a measurement file.
 
@@ -103,10 +105,12 @@ def compare(
     ``method`` the vehicle's integrator (see :func:`~shockheat.compare.prediction.predict`);
     ``default_inputs`` accepts an effect's declared input default where the file has no channel
     of the input's name (else that is an error). A channel read as a command input is an input of
-    the comparison, not an auxiliary channel. Nothing passed in is modified.
+    the comparison, not an auxiliary channel. ``parameters``: overrides of model parameter values
+    by name [SI] (a fit's values). Nothing passed in is modified.
     """
     experiment = load_experiment(data, kind=kind, nonuniform=nonuniform)
-    prediction = predict(experiment, vehicle, tuple(effects), settle, method, default_inputs=default_inputs)
+    prediction = predict(experiment, vehicle, tuple(effects), settle, method, default_inputs=default_inputs,
+                         parameters=parameters)  # fmt: skip
     experiment = experiment.with_command_inputs(prediction.command_inputs)
     compared = tuple(n for n in experiment.candidates if n in prediction.channels)
     if not compared:
@@ -132,7 +136,7 @@ def compare(
         windows[name] = window_errors(t, residual, noise[name], prediction.modes, fs)
         bands[name] = residual_bands(residual, measured, noise[name], prediction.modes, fs)
         white[name] = whiteness(residual, model_input, max_lag)
-    states = _states(experiment, prediction)
+    states = state_coordinates(experiment, prediction)
     auxiliary = auxiliary_dependence(
         residuals, {n: experiment.channels[n][keep] for n in experiment.auxiliary}, states["dv"]
     )
@@ -160,7 +164,7 @@ def compare(
                       settings)  # fmt: skip
 
 
-def _states(experiment: Experiment, prediction: Prediction) -> dict[str, FloatArray]:
+def state_coordinates(experiment: Experiment, prediction: Prediction) -> dict[str, FloatArray]:
     """The state coordinates of the bin maps: measured where the file has them, else modelled."""
     keep = prediction.keep
     out: dict[str, FloatArray] = {}

@@ -44,6 +44,8 @@ CHANNELS: dict[str, str] = {
 #: random phases), effects (names), parameters (overrides by name, SI), method (integrator),
 #: shockheat_version. ``noise`` maps channel names to the standard deviation of their sensor
 #: noise in the channel's SI unit (a sensor's data sheet; ``shockheat fit`` weights by it).
+#: A synthetic file states the model that made it under ``truth`` (any JSON object; nothing that
+#: analyses a file reads it).
 SIDECAR_SCHEMA: dict[str, type] = {
     "speed_m_s": float,
     "mileage_km": float,
@@ -60,6 +62,7 @@ SIDECAR_SCHEMA: dict[str, type] = {
     "method": str,
     "shockheat_version": str,
     "noise": dict,
+    "truth": object,
 }
 _KINDS = ("vehicle", "damper_dyno")
 
@@ -131,6 +134,10 @@ def _finite_number(value: object) -> bool:
 
 def _sidecar_value(key: str, value: object, want: type, source: str) -> Any:
     """``value`` of sidecar key ``key`` checked against its JSON type ``want``."""
+    if want is object:
+        if not isinstance(value, Mapping):
+            raise MeasurementFileError(f"{key} must be a JSON object, got {value!r}", source=source, key=key)
+        return dict(value)
     if want is float:
         if not _finite_number(value):
             raise MeasurementFileError(f"{key} must be a finite number, got {value!r}", source=source, key=key)

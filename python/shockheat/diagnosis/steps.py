@@ -1,0 +1,337 @@
+"""The steps of a diagnosis after the baseline: screen, refit and acceptance, verdict.
+
+See :mod:`shockheat.diagnosis.diagnose` for what each step decides and on which statistic.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from ..compare.comparison import Comparison
+from ..compare.metrics import FALSE_ALARM
+from ..errors import ParameterError
+from ..simulation.batch import SigmaDzConvergenceError
+from .candidates import Switch, switches
+from .fitting import ModelFit, Records, fit_model, jacobian_series, residual_floor
+from .located import characterise
+from .score import ScoreTest, orthogonal_to, score_test
+from .selection import (
+    agreement,
+    effective_sample_size,
+    heldout_improvement,
+    information_criteria,
+    likelihood_ratio_test,
+)
+
+__all__ = ["ALPHA", "Candidate", "ordered", "polished", "refit", "screen", "still_needed", "verdict"]
+
+#: False-alarm probability of every acceptance test (that of the comparison's views).
+ALPHA = FALSE_ALARM
+#: Score p-value under which a screened effect is refitted (a loose filter: acceptance decides).
+SCREEN_ALPHA = 0.05
+#: Effects refitted per round, and effects added in all.
+MAX_REFITS = 3
+MAX_EFFECTS = 3
+#: Where a switch's Jacobian column vanishes at off, the fractions of the way from off to the
+#: default at which it is evaluated instead: the first at which the model runs (a tenth is small
+#: against the effect's realistic size; a stiff law, e.g. a series compliance, may need a larger
+#: step before a fixed-step integrator is stable).
+STEP_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
+SMALL_STEP = STEP_FRACTIONS[0]
+#: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
+VANISHING = 1e-9
+
+
+def run_failures() -> tuple[type[Exception], ...]:
+    """How a run fails where the model does not run: the integrator gives up (the core's
+    ``SolverError``, looked up when needed so that importing this module needs no compiled core),
+    the deflection's standard deviation does not settle, the output is not finite."""
+    from ..engine import SolverError
+
+    return (SolverError, SigmaDzConvergenceError, ParameterError)
+
+
+#: Effects that lag the force of the effects before them go last in a model's effect list.
+_LAST = ("damper_compliance",)
+
+
+@dataclass
+class Candidate:
+    """One effect tried: the screen's score test and, once refitted, its acceptance tests."""
+
+    effect: str
+    round: int
+    score: ScoreTest
+    screened_at: str
+    step_fraction: float = 0.0
+    refitted: bool = False
+    accepted: bool = False
+    fit: ModelFit | None = None
+    tests: dict[str, Any] = field(default_factory=dict)
+    failed: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "effect": self.effect, "accepted": self.accepted, "round": self.round, "refitted": self.refitted,
+            "score": {"statistic": self.score.statistic, "p_value": self.score.p_value, "at": self.screened_at},
+            "params": {}, "ci95": {}, "heldout_nrmse": None, "delta_bic": None, "tests": self.tests,
+            "failed": self.failed,
+        }  # fmt: skip
+        if self.fit is not None:
+            names = [s.name for s in switches(self.effect)]
+            out["params"] = {n: self.fit.values[n] for n in names}
+            out["ci95"] = {n: list(self.fit.ci95[n]) for n in names if n in self.fit.ci95}
+            out["heldout_nrmse"] = self.fit.combined_nrmse("held")
+            out["delta_bic"] = self.tests.get("delta_bic")
+        return out
+
+
+def ordered(effects: Sequence[str]) -> tuple[str, ...]:
+    """``effects`` with those that lag the others' force (:data:`_LAST`) at the end."""
+    return tuple(sorted(effects, key=lambda n: n in _LAST))
+
+
+def _stack(blocks: Sequence[np.ndarray]) -> np.ndarray:
+    return np.concatenate(list(blocks), axis=0)
+
+
+def _split(stacked: np.ndarray, like: Sequence[np.ndarray]) -> list[np.ndarray]:
+    edges = np.cumsum([b.shape[0] for b in like])[:-1]
+    return list(np.split(stacked, edges, axis=0))
+
+
+def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_number: int) -> list[Candidate]:
+    """The score test of every effect in ``remaining`` at its off values, at ``current``'s fit:
+    one evaluation with every candidate's switches, one more for those whose columns vanish."""
+    effects = ordered(tuple(current.effects) + tuple(remaining))
+    table = {e: switches(e) for e in remaining}
+    values = dict(current.values)
+    for e in remaining:
+        values.update({s.name: s.off for s in table[e]})
+    problem = records.problem(effects, current.free, values)
+    channels = records.channels
+    names = [s.name for e in remaining for s in table[e]]
+    wrt = list(current.free) + names
+    residuals, jacobians = jacobian_series(problem, values, wrt, channels)
+    nb = len(current.free)
+    stacked = _stack(jacobians)
+    base_scale = float(np.sqrt(np.mean(np.sum(stacked[:, :nb] ** 2, axis=0)))) if nb else 1.0
+    columns = {e: [wrt.index(s.name) for s in table[e]] for e in remaining}
+    vanished = [
+        e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)
+    ]
+    stepped: tuple[list[np.ndarray], np.ndarray, list[str], float] | None = None
+    if vanished:
+        # the vanishing effects alone, at their small step: a model without the other candidates
+        # and with only their columns costs less than the whole screen's
+        near_effects = ordered(tuple(current.effects) + tuple(vanished))
+        near_wrt = list(current.free) + [s.name for e in vanished for s in table[e]]
+        for fraction in STEP_FRACTIONS:
+            near = dict(current.values)
+            for e in vanished:
+                near.update({s.name: s.off + fraction * (s.default - s.off) for s in table[e]})
+            try:
+                near_problem = records.problem(near_effects, current.free, near)
+                r_near, j_near = jacobian_series(near_problem, near, near_wrt, channels)
+            except run_failures():  # a law too stiff for the integrator this close to off
+                continue
+            stepped = (r_near, _stack(j_near), near_wrt, fraction)
+            break
+    out = []
+    for e in remaining:
+        fraction = 0.0
+        if e in vanished and stepped is not None:
+            r, jac, fraction = stepped[0], stepped[1], stepped[3]
+            where = f"a step of {fraction:g} of the way from off to the default"
+            cols = [stepped[2].index(s.name) for s in table[e]]
+        else:
+            r, jac, where, cols = residuals, stacked, "off", columns[e]
+        perpendicular = orthogonal_to(jac[:, :nb], jac[:, cols])
+        test = score_test(r, _split(perpendicular, r), [s.direction for s in table[e]])
+        out.append(Candidate(e, round_number, test, where, fraction))
+    return out
+
+
+def _start_switch(s: Switch, step: float, fraction: float) -> float:
+    """A refit's start of switch ``s``: off plus the screen's Gauss–Newton step, inside the bounds
+    and at least ``fraction`` (at least :data:`SMALL_STEP`) of the way from off to the default
+    (where the Jacobian may vanish, or a stiff law need a larger step)."""
+    value = s.off + step if np.isfinite(step) else s.off
+    minimum = max(fraction, SMALL_STEP) * (s.default - s.off)
+    if abs(value - s.off) < abs(minimum) or (s.direction != 0 and np.sign(value - s.off) != s.direction):
+        value = s.off + minimum
+    return float(min(max(value, s.lower), s.upper))
+
+
+def refit(
+    candidate: Candidate, records: Records, current: ModelFit, refits: int, located: Sequence[np.ndarray]
+) -> None:
+    """Refit with ``candidate``'s effect added and run the acceptance tests (in place)."""
+    effects = ordered(tuple(current.effects) + (candidate.effect,))
+    table = switches(candidate.effect)
+    start = dict(current.values)
+    for k, s in enumerate(table):
+        start[s.name] = _start_switch(s, float(candidate.score.step[k]), candidate.step_fraction)
+    free = tuple(current.free) + tuple(s.name for s in table)
+    try:
+        fit = fit_model(records.problem(effects, free, start), records.channels)
+    except run_failures() as err:  # the refit went where the model does not run
+        candidate.refitted = True
+        candidate.failed = [f"refit: {err}"]
+        return
+    candidate.fit, candidate.refitted = fit, True
+    candidate.tests = acceptance_tests(current, fit, table, refits, located)
+    if all(candidate.tests["passed"].values()):
+        # Confirmation: the smaller model refitted from the candidate's solution with the effect
+        # at off. Where it fits better than before, the optimizer had stopped short, and the
+        # candidate must pass against the better smaller fit: a fall the base parameters can
+        # reach alone is not the effect's.
+        names = {s.name for s in table}
+        start = {k: v for k, v in fit.values.items() if k not in names and k in current.values}
+        try:
+            again = fit_model(records.problem(current.effects, current.free, start), records.channels)
+        except run_failures():
+            again = current
+        if again.train_rss < current.train_rss:
+            candidate.tests = acceptance_tests(again, fit, table, refits, located)
+            candidate.tests["confirmed_against"] = "the smaller model refitted from this candidate's solution"
+    candidate.failed = [name for name, passed in candidate.tests["passed"].items() if not passed]
+    candidate.accepted = not candidate.failed
+
+
+def polished(records: Records, fit: ModelFit) -> ModelFit:
+    """``fit`` refitted from its own solution; the better of the two (by training RSS)."""
+    try:
+        again = fit_model(records.problem(fit.effects, fit.free, fit.values), records.channels)
+    except run_failures():
+        return fit
+    return again if again.train_rss < fit.train_rss else fit
+
+
+def still_needed(
+    earlier: Candidate, records: Records, current: ModelFit, located: Sequence[np.ndarray], round_number: int
+) -> ModelFit | None:
+    """The backward check of greedy addition: is the effect of ``earlier`` (accepted in an
+    earlier round) still needed in ``current``? The model without it is refitted, and ``earlier``
+    must pass the acceptance tests against it again; when it does not, it is dropped (marked so
+    in place) and the reduced fit is returned, else None."""
+    table = switches(earlier.effect)
+    names = {s.name for s in table}
+    effects = tuple(e for e in current.effects if e != earlier.effect)
+    free = tuple(n for n in current.free if n not in names)
+    start = {k: v for k, v in current.values.items() if k not in names}
+    try:
+        reduced = fit_model(records.problem(effects, free, start), records.channels)
+    except run_failures():
+        return None
+    tests = acceptance_tests(reduced, current, table, 1, located)
+    if all(tests["passed"].values()):
+        return None
+    earlier.accepted = False
+    failed = [name for name, passed in tests["passed"].items() if not passed]
+    earlier.failed.append(f"dropped in round {round_number}: no longer needed ({', '.join(failed)})")
+    earlier.tests["backward"] = tests
+    return reduced
+
+
+def acceptance_tests(
+    smaller: ModelFit, larger: ModelFit, table: Sequence[Switch], refits: int, located: Sequence[np.ndarray]
+) -> dict[str, Any]:
+    """The statistics that decide whether ``larger`` (with the switches ``table``) is accepted."""
+    n = larger.train_size
+    n_eff = larger.train_n_eff()
+    k_small, k_large = len(smaller.free), len(larger.free)
+    small = information_criteria(smaller.train_rss, n, n_eff, k_small)
+    large = information_criteria(larger.train_rss, n, n_eff, k_large)
+    on_bound = all(s.direction != 0 for s in table)
+    lr = likelihood_ratio_test(smaller.train_rss, larger.train_rss, n_eff, k_large - k_small, on_bound=on_bound)
+    z, p_held = heldout_improvement(smaller.held_residuals(), larger.held_residuals())
+    excludes = {s.name: not (larger.ci95[s.name][0] <= s.off <= larger.ci95[s.name][1]) for s in table
+                if s.name in larger.ci95}  # fmt: skip
+    ratio, p_disagree = (
+        agreement(smaller.residuals, larger.residuals, located) if _aligned(larger, located) else (None, 1.0)
+    )
+    passed = {
+        "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
+        "delta_bic": large.bic - small.bic < 0.0,
+        "heldout_falls": p_held < ALPHA,
+        "ci_excludes_off": any(excludes.values()),
+        "agreement": p_disagree >= ALPHA,
+    }
+    return {
+        "n": n, "n_eff": n_eff, "delta_bic": large.bic - small.bic, "delta_aicc": large.aicc - small.aicc,
+        "likelihood_ratio": {"statistic": lr.statistic, "degrees": lr.degrees, "p_value": lr.p_value,
+                             "null": lr.null, "level": ALPHA / max(1, refits)},
+        "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
+                    "nrmse_after": larger.combined_nrmse("held")},
+        "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree, "passed": passed,
+    }  # fmt: skip
+
+
+def _aligned(fit: ModelFit, located: Sequence[np.ndarray]) -> bool:
+    return len(located) == len(fit.series) and all(m.size == s.measured.size for m, s in zip(located, fit.series))
+
+
+def excess_over_noise(fit: ModelFit) -> tuple[float, float]:
+    """One-sided test that the held-out residual exceeds the noise: each series divided by its
+    residual floor (:func:`~shockheat.diagnosis.fitting.residual_floor`, the noise above the
+    wheel hop), whose square has mean 1 and variance 2 under the noise alone;
+    ``z = (mean r² - 1) / sqrt(2 / n_eff)``. Returns ``(z, p)``."""
+    held = [r[s.held] * s.sigma / floor for r, s, floor in zip(fit.residuals, fit.series, residual_floor(fit))]
+    flat = np.concatenate(held)
+    n_eff = effective_sample_size(held)
+    z = float((np.mean(flat**2) - 1.0) / np.sqrt(2.0 / max(n_eff, 1.0)))
+    return z, float(stats.norm.sf(z))
+
+
+def _any_flag(comparisons: Sequence[Comparison]) -> bool:
+    for c in comparisons:
+        for name in c.compared:
+            if any(w["flagged"] for w in c.windows[name]) or any(b["flagged"] for b in c.bands[name].values()):
+                return True
+            if any(m["n_significant"] for m in c.state_bins[name].values()):
+                return True
+        if any(a.get("significant") for a in c.auxiliary.values()):
+            return True
+    return False
+
+
+def verdict(
+    baseline: ModelFit, final: ModelFit, candidates: Sequence[Candidate], comparisons: Sequence[Comparison],
+    floor: float,
+) -> dict[str, Any]:  # fmt: skip
+    """The verdict: effects found (parameters ± 95 % CI), no missing effect, or a located failure
+    no registered effect explains (with the residual characterised)."""
+    found = [c for c in candidates if c.accepted]
+    out: dict[str, Any] = {
+        "effects": [c.effect for c in found],
+        "error_before": baseline.combined_nrmse("held"),
+        "error_after": final.combined_nrmse("held"),
+        "noise_floor": floor,
+        "parameters": {},
+    }
+    for c in found:
+        assert c.fit is not None
+        for s in switches(c.effect):
+            out["parameters"][s.name] = {"value": final.values[s.name], "ci95": list(final.ci95.get(s.name, ())),
+                                         "unit": s.unit, "effect": c.effect}  # fmt: skip
+    z, p = excess_over_noise(final)
+    out["remaining_excess"] = {"z": z, "p_value": p}
+    if found:
+        out["finding"] = "missing effect(s) found: " + ", ".join(out["effects"])
+    elif p < ALPHA and _any_flag(comparisons):
+        out["finding"] = "a located failure no registered effect explains"
+        out["residual"] = [characterise(c) for c in comparisons]
+    else:
+        out["finding"] = "no missing effect"
+    return out
+
+
+def free_values(fit: ModelFit) -> Mapping[str, float]:
+    """The fitted values of ``fit``'s free parameters [SI]."""
+    return {n: fit.values[n] for n in fit.free}
