@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""A custom effect from start to finish: write it, register it, simulate it, check it.
+"""A custom effect from start to finish: write it, register it, simulate it, check it, then
+compare it with a measurement, fit it and watch the error fall.
 
     python studies/custom_effect/run.py            # writes results/ beside this script
 
@@ -8,11 +9,14 @@ warms). The script runs the consistent Zastava 1100 set on the paper's good-asph
 the damper's temperature and with and without the new friction, then checks what the effect
 must do: the friction level follows its law in the simulated temperature, the energy balance
 closes with it, its work heats the damper, and at its off value the run is the base run.
+Then :mod:`against_measurement` compares the base model with a damper-dyno record that hides
+the friction, fits the base model, adds the effect and fits again.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import math
 import sys
 from pathlib import Path
@@ -22,8 +26,10 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+import against_measurement  # noqa: E402
 from seal_friction import WarmingSealFriction  # noqa: E402  (registers the effect)
 from shockheat import Scenario, simulate  # noqa: E402
+from shockheat.io import write_measurement  # noqa: E402
 from shockheat.road import polyharmonic_good_asphalt  # noqa: E402
 
 #: A small heat capacity (100 J/K, the lowest the parameter's bounds accept, a fifteenth of a
@@ -76,12 +82,39 @@ def main() -> int:
     for name, value in checks.items():
         print(f"{name:60s} {value:.3g}")
     _plot(base, r, out / "seal_friction.png")
-    ok = (checks["friction level follows its law in T_sh (max error, N)"] < 1e-9
+    measured_ok = _against_measurement(out)
+    ok = measured_ok and (checks["friction level follows its law in T_sh (max error, N)"] < 1e-9
           and checks["energy balance W_road - (A + A_other + E - E0) (max, J)"] < 1e-5 * r["A"][-1]
           and checks["off value against the base run, max |dT_sh| (K)"] == 0.0
           and 0.0 < checks["seal friction work (J)"] < r["A"][-1] - r["A"][0])  # fmt: skip
     print("checks passed" if ok else "CHECKS FAILED")
     return 0 if ok else 1
+
+
+def _against_measurement(out: Path) -> bool:
+    """Compare, fit, add the effect, fit again (:mod:`against_measurement`); the record, a table,
+    the fits as JSON and the figure into ``out``. True when the error falls to within 10 % of the
+    sensor-noise floor and every 95 % interval holds the record's truth."""
+    steps = against_measurement.run()
+    r = steps.record
+    write_measurement(out / "dyno_record.csv", r.t, r.channels, r.units, r.metadata)
+    with open(out / "error_falls.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["model", "channel", "nrmse", "noise_floor"])
+        writer.writerows([(m, c, f"{v:.5g}", f"{fl:.5g}") for m, c, v, fl in steps.rows()])
+    (out / "fits.json").write_text(json.dumps(steps.as_dict(), indent=2) + "\n")
+    against_measurement.plot(steps, out / "error_falls.png")
+    for m, c, v, fl in steps.rows():
+        print(f"{m:34s} {c:5s} NRMSE {v:8.4f}   (noise floor {fl:.4f})")
+    truth, ci = steps.truth(), steps.with_effect.ci95
+    for name, value in truth.items():
+        lo, hi = ci[name] or (math.nan, math.nan)
+        print(
+            f"{name:14s} truth {value:10.4g}  fitted {steps.with_effect.values[name]:10.4g}  95 % CI [{lo:.4g}, {hi:.4g}]"
+        )
+    falls = all(steps.with_effect.nrmse_after[c] <= 1.1 * steps.noise_floor[c] for c in steps.noise_floor)
+    covered = all(ci[n] is not None and ci[n][0] <= v <= ci[n][1] for n, v in truth.items())
+    return falls and covered
 
 
 def _plot(base, r, path: Path) -> None:

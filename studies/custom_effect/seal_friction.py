@@ -23,6 +23,7 @@ class WarmingSealFriction(Effect):
     """Seal friction ``F_c_cold exp(-(T_sh - T_cold)/T_fric) tanh(dv/v_fric)`` [N] on F_sh."""
 
     name = "warming_seal_friction"
+    requires = ("damper_temperature",)
     parameters = (
         Quantity("F_c_cold", "N", "seal friction force at T_cold", 60.0, 0.0, 500.0, off=0.0),
         Quantity("T_cold", "K", "temperature at which the friction is F_c_cold", 293.15, 200.0, 400.0),

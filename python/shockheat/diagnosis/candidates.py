@@ -20,7 +20,7 @@ from ..model.damper_dyno import DamperDyno, DynoEffectError
 from ..model.effects import effect_class
 from ..model.quantities import Quantity
 
-__all__ = ["Switch", "applicable_effects", "switches"]
+__all__ = ["Switch", "applicable_effects", "requirements_met", "switches"]
 
 #: The test kinds a diagnosis knows (those of :mod:`shockheat.compare.experiment`).
 KINDS = ("vehicle", "damper_dyno")
@@ -63,10 +63,17 @@ def _switch(effect: str, q: Quantity) -> Switch:
     return Switch(effect, q.name, q.unit, float(q.off), float(q.default), float(q.lower), float(q.upper))
 
 
+def requirements_met(effect: str, present: Collection[str]) -> bool:
+    """Whether every effect ``effect`` requires (:attr:`~shockheat.model.Effect.requires`) is in
+    ``present``: an effect reading another's state is a candidate only beside it."""
+    return all(name in present for name in effect_class(effect).requires)
+
+
 @cache
 def _applies_to_dyno(effect: str) -> bool:
+    """Whether ``effect`` (with the effects it requires) acts on the damper force alone."""
     try:
-        DamperDyno(effects=[effect_by_name(effect)])
+        DamperDyno(effects=[effect_by_name(n) for n in (*effect_class(effect).requires, effect)])
     except DynoEffectError:
         return False
     return True

@@ -53,7 +53,7 @@ import numpy as np
 from ..compare.comparison import Comparison, compare
 from ..compare.prediction import DEFAULT_VEHICLE
 from ..io import Measurement
-from .candidates import applicable_effects
+from .candidates import applicable_effects, requirements_met
 from .fitting import ModelFit, base_fit, load_records, noise_floor_nrmse
 from .located import located_samples
 from .sequence import ModelSequence
@@ -174,7 +174,7 @@ def diagnose(
 
     current, sequence, tried = baseline, [baseline], []
     for round_number in range(1, MAX_EFFECTS + 1):
-        remaining = [e for e in pool if e not in current.effects]
+        remaining = [e for e in pool if e not in current.effects and requirements_met(e, current.effects)]
         if not remaining:
             break
         tic = time.perf_counter()

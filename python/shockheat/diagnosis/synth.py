@@ -134,7 +134,9 @@ def truth_model(
     parameters = {n: nominal[n] * (1.0 + u) for n, u in offsets.items()}
     for values in chosen.values():
         parameters.update(values)
-    known = set(_model_values(kind, vehicle, tuple(chosen))[0])
+    # every record carries the damper temperature, so its parameters may be set too
+    simulated = tuple(chosen) + (() if THERMAL in chosen else (THERMAL,))
+    known = set(_model_values(kind, vehicle, simulated)[0])
     unknown = sorted(set(settings) - known)
     if unknown:
         raise InputError(f"--set {unknown[0]}: not a parameter of the truth model (effects {list(chosen)})",

@@ -53,7 +53,10 @@ class ModelContext:
 class Effect:
     """Base class of an effect; subclasses set ``name``, ``parameters``, ``states`` and, when
     the effect reads a measured command signal, ``inputs`` (fed by a scenario's ``signals`` or
-    by the auxiliary channel of that name of a measurement file).
+    by the auxiliary channel of that name of a measurement file). An effect that reads a state or
+    an output of another effect (a friction that depends on the damper temperature ``T_sh``)
+    names that effect in ``requires``: a model lists it before this one, and a diagnosis tests
+    this effect only in a model that already has it.
 
     Register a subclass with :func:`~shockheat.model.effects.register_effect` (or the entry-point
     group ``shockheat.effects``) to make it available by name to scenarios and parameter files.
@@ -63,6 +66,7 @@ class Effect:
     parameters: tuple[Quantity, ...] = ()
     states: tuple[Quantity, ...] = ()
     inputs: tuple[Quantity, ...] = ()
+    requires: tuple[str, ...] = ()
 
     def modify_forces(self, ctx: ModelContext) -> None:
         """Change ``ctx.forces`` in place (default: no change)."""
