@@ -19,8 +19,11 @@ def _interrupt_while_writing(folder, duration: float) -> tuple[int, str]:
     appears beside the target; return the exit status and stderr."""
     argv = ["simulate", "--method", "rk4", "--duration", f"{duration:g}", "--dt", "0.001",
             "--out", str(folder / "long.csv")]  # fmt: skip
+    # SIGINT at its default in the child, as in a terminal: a test run started in the background
+    # of a non-interactive shell inherits SIGINT ignored, and Python keeps it ignored.
     process = subprocess.Popen([sys.executable, "-m", "shockheat.cli", *argv],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # fmt: skip
     deadline = time.monotonic() + 300
     try:
         while not list(folder.glob(".long.csv.*")) and process.poll() is None:
