@@ -259,7 +259,10 @@ def acceptance_tests(
     passed = {
         "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
         "delta_bic": large.bic - small.bic < 0.0,
-        "heldout_falls": p_held < ALPHA,
+        # significant on the weighted residual, and a fall of the error the verdict reports
+        # (the channels' combined held-out NRMSE, each channel over its own spread): the two
+        # weigh the channels differently and can disagree (a fall in the low-noise channel only)
+        "heldout_falls": p_held < ALPHA and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
         "ci_excludes_off": any(excludes.values()),
         "agreement": p_disagree >= ALPHA,
     }
