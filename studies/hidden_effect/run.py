@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Hidden-effect study: does ``shockheat diagnose`` name the effect a record hides?
 
-    python studies/hidden_effect/run.py            # the study (tens of minutes on 2 cores)
+    python studies/hidden_effect/run.py            # the study (about 8 minutes on 2 cores)
     python studies/hidden_effect/run.py --quick    # a smoke run: two seeds, the dyno only
 
 For each kind (damper dyno, vehicle), every registered effect that applies to it and "none" is
