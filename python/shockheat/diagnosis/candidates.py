@@ -5,12 +5,15 @@ An effect's *switch parameters* are those with an ``off`` value (at which the ef
 the base model is recovered exactly); its other parameters shape the effect (a regularisation
 width, a gap, an exponent) and are held at their defaults while the switches are tested and
 fitted. A switch whose ``off`` lies on one of its bounds can only move one way from it: the
-effect's score is one-sided (:attr:`Switch.direction`).
+effect's score is one-sided (:attr:`Switch.direction`). The exception are an effect's
+*thresholds* (:attr:`~shockheat.model.Effect.thresholds`, e.g. the free travel before an end
+stop): the level at which the effect begins, which a diagnosis screens over a range and fits
+with the switches (:func:`thresholds`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from functools import cache
 
@@ -20,7 +23,7 @@ from ..model.damper_dyno import DamperDyno, DynoEffectError
 from ..model.effects import effect_class
 from ..model.quantities import Quantity
 
-__all__ = ["Switch", "applicable_effects", "requirements_met", "switches"]
+__all__ = ["Switch", "Threshold", "applicable_effects", "requirements_met", "switches", "thresholds"]
 
 #: The test kinds a diagnosis knows (those of :mod:`shockheat.compare.experiment`).
 KINDS = ("vehicle", "damper_dyno")
@@ -61,6 +64,39 @@ def switches(effect: str) -> tuple[Switch, ...]:
 def _switch(effect: str, q: Quantity) -> Switch:
     assert q.off is not None
     return Switch(effect, q.name, q.unit, float(q.off), float(q.default), float(q.lower), float(q.upper))
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """A shape parameter of ``effect`` that sets where the effect begins: ``name``, its unit,
+    declared ``default`` and bounds [its unit]."""
+
+    effect: str
+    name: str
+    unit: str
+    default: float
+    lower: float
+    upper: float
+
+    def levels(self, fractions: Sequence[float]) -> tuple[float, ...]:
+        """The levels [its unit] ``fraction * default`` for each of ``fractions``, inside the
+        bounds, without repeats, in the order given."""
+        out = [min(max(f * self.default, self.lower), self.upper) for f in fractions]
+        return tuple(dict.fromkeys(float(v) for v in out))
+
+
+def thresholds(effect: str) -> tuple[Threshold, ...]:
+    """The thresholds of the registered effect ``effect`` (its declared
+    :attr:`~shockheat.model.Effect.thresholds`; none for most effects)."""
+    declared = {q.name: q for q in effect_by_name(effect).parameters}
+    out = []
+    for name in effect_class(effect).thresholds:
+        q = declared.get(name)
+        if q is None or q.off is not None:
+            raise InputError(f"effect {effect!r} declares threshold {name!r}, which is not one of its shape "
+                             "parameters (a parameter without an off value)", key=name)  # fmt: skip
+        out.append(Threshold(effect, q.name, q.unit, float(q.default), float(q.lower), float(q.upper)))
+    return tuple(out)
 
 
 def requirements_met(effect: str, present: Collection[str]) -> bool:

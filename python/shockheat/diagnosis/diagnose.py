@@ -57,6 +57,7 @@ from .candidates import applicable_effects, requirements_met
 from .fitting import ModelFit, base_fit, load_records, noise_floor_nrmse
 from .located import located_samples
 from .sequence import ModelSequence
+from .threshold_screen import THRESHOLD_FRACTIONS
 from .steps import (
     ALPHA,
     MAX_EFFECTS,
@@ -119,7 +120,8 @@ class Diagnosis:
             "noise_floor_nrmse": self.noise_floor,
             "timings_s": self.timings,
             "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
-                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP},
+                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP,
+                       "threshold_fractions": list(THRESHOLD_FRACTIONS)},
         }  # fmt: skip
 
 

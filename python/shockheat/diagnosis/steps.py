@@ -16,10 +16,11 @@ from ..compare.comparison import Comparison
 from ..compare.metrics import FALSE_ALARM
 from ..errors import ParameterError
 from ..simulation.batch import SigmaDzConvergenceError
-from .candidates import Switch, switches
+from .candidates import Switch, switches, thresholds
 from .fitting import ModelFit, Records, fit_model, jacobian_series, residual_floor
 from .located import characterise
 from .score import ScoreTest, orthogonal_to, score_test
+from .threshold_screen import profiled_scores
 from .selection import (
     agreement,
     effective_sample_size,
@@ -28,7 +29,7 @@ from .selection import (
     likelihood_ratio_test,
 )
 
-__all__ = ["ALPHA", "Candidate", "ordered", "polished", "refit", "screen", "still_needed", "verdict"]
+__all__ = ["ALPHA", "Candidate", "fitted_names", "ordered", "polished", "refit", "screen", "still_needed", "verdict"]
 
 #: False-alarm probability of every acceptance test (that of the comparison's views).
 ALPHA = FALSE_ALARM
@@ -69,6 +70,7 @@ class Candidate:
     score: ScoreTest
     screened_at: str
     step_fraction: float = 0.0
+    levels: dict[str, float] = field(default_factory=dict)
     refitted: bool = False
     accepted: bool = False
     fit: ModelFit | None = None
@@ -83,7 +85,7 @@ class Candidate:
             "failed": self.failed,
         }  # fmt: skip
         if self.fit is not None:
-            names = [s.name for s in switches(self.effect)]
+            names = fitted_names(self.effect)
             out["params"] = {n: self.fit.values[n] for n in names}
             out["ci95"] = {n: list(self.fit.ci95[n]) for n in names if n in self.fit.ci95}
             out["heldout_nrmse"] = self.fit.combined_nrmse("held")
@@ -94,6 +96,11 @@ class Candidate:
 def ordered(effects: Sequence[str]) -> tuple[str, ...]:
     """``effects`` with those that lag the others' force (:data:`_LAST`) at the end."""
     return tuple(sorted(effects, key=lambda n: n in _LAST))
+
+
+def fitted_names(effect: str) -> tuple[str, ...]:
+    """The parameters of ``effect`` a refit frees: its switches, then its thresholds."""
+    return tuple(s.name for s in switches(effect)) + tuple(t.name for t in thresholds(effect))
 
 
 def _stack(blocks: Sequence[np.ndarray]) -> np.ndarray:
@@ -125,6 +132,12 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
     vanished = [
         e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)
     ]
+    # effects that begin at a threshold: profiled over its level instead (a step of the switch
+    # does not make a stop that the motion never reaches show)
+    starting = [e for e in remaining if thresholds(e)]
+    profiled = profiled_scores(records, current, starting, ordered(tuple(current.effects) + tuple(starting)),
+                               run_failures())  # fmt: skip
+    vanished = [e for e in vanished if e not in profiled]
     stepped: tuple[list[np.ndarray], np.ndarray, list[str], float] | None = None
     if vanished:
         # the vanishing effects alone, at their small step: a model without the other candidates
@@ -145,6 +158,13 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
     out = []
     for e in remaining:
         fraction = 0.0
+        if e in profiled:
+            found = profiled[e]
+            where = "off, at the most significant of {} threshold levels ({}; p-value times {})".format(
+                found.tried, ", ".join(f"{n} = {v:g}" for n, v in found.levels.items()), found.tried
+            )
+            out.append(Candidate(e, round_number, found.test, where, 0.0, dict(found.levels)))
+            continue
         if e in vanished and stepped is not None:
             r, jac, fraction = stepped[0], stepped[1], stepped[3]
             where = f"a step of {fraction:g} of the way from off to the default"
@@ -177,7 +197,8 @@ def refit(
     start = dict(current.values)
     for k, s in enumerate(table):
         start[s.name] = _start_switch(s, float(candidate.score.step[k]), candidate.step_fraction)
-    free = tuple(current.free) + tuple(s.name for s in table)
+    start.update(candidate.levels)
+    free = tuple(current.free) + fitted_names(candidate.effect)
     try:
         fit = fit_model(records.problem(effects, free, start), records.channels)
     except run_failures() as err:  # the refit went where the model does not run
@@ -191,7 +212,7 @@ def refit(
         # at off. Where it fits better than before, the optimizer had stopped short, and the
         # candidate must pass against the better smaller fit: a fall the base parameters can
         # reach alone is not the effect's.
-        names = {s.name for s in table}
+        names = set(fitted_names(candidate.effect))
         start = {k: v for k, v in fit.values.items() if k not in names and k in current.values}
         try:
             again = fit_model(records.problem(current.effects, current.free, start), records.channels)
@@ -221,7 +242,7 @@ def still_needed(
     must pass the acceptance tests against it again; when it does not, it is dropped (marked so
     in place) and the reduced fit is returned, else None."""
     table = switches(earlier.effect)
-    names = {s.name for s in table}
+    names = set(fitted_names(earlier.effect))
     effects = tuple(e for e in current.effects if e != earlier.effect)
     free = tuple(n for n in current.free if n not in names)
     start = {k: v for k, v in current.values.items() if k not in names}
@@ -320,7 +341,7 @@ def verdict(
     }
     for c in found:
         assert c.fit is not None
-        for s in switches(c.effect):
+        for s in (*switches(c.effect), *thresholds(c.effect)):
             out["parameters"][s.name] = {"value": final.values[s.name], "ci95": list(final.ci95.get(s.name, ())),
                                          "unit": s.unit, "effect": c.effect}  # fmt: skip
     z, p = excess_over_noise(final)

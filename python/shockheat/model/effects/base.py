@@ -56,7 +56,11 @@ class Effect:
     by the auxiliary channel of that name of a measurement file). An effect that reads a state or
     an output of another effect (a friction that depends on the damper temperature ``T_sh``)
     names that effect in ``requires``: a model lists it before this one, and a diagnosis tests
-    this effect only in a model that already has it.
+    this effect only in a model that already has it. An effect that acts only once a state
+    crosses a level set by one of its shape parameters (the free travel before an end stop) names
+    those parameters in ``thresholds``: until the state reaches the level the effect has no
+    first-order trace, whatever its switch, so a diagnosis screens it over a range of levels and
+    fits the level with the switch.
 
     Register a subclass with :func:`~shockheat.model.effects.register_effect` (or the entry-point
     group ``shockheat.effects``) to make it available by name to scenarios and parameter files.
@@ -67,6 +71,7 @@ class Effect:
     states: tuple[Quantity, ...] = ()
     inputs: tuple[Quantity, ...] = ()
     requires: tuple[str, ...] = ()
+    thresholds: tuple[str, ...] = ()
 
     def modify_forces(self, ctx: ModelContext) -> None:
         """Change ``ctx.forces`` in place (default: no change)."""

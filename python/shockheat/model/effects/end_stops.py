@@ -53,6 +53,7 @@ class BumpStop(Effect):
     )
 
     name = "bump_stop"
+    thresholds = ("gap_bump",)
     parameters = (
         Quantity("k_bump", "N/m", "bump-stop secant stiffness at 10 mm penetration", 50000.0, 0.0, 1e6, off=0.0),
         Quantity("gap_bump", "m", "free compression travel before the bump stop", 0.05, 0.0, 0.3),
@@ -83,6 +84,7 @@ class ReboundStop(Effect):
     )
 
     name = "rebound_stop"
+    thresholds = ("gap_rebound_stop",)
     parameters = (
         Quantity(
             "k_rebound_stop", "N/m", "rebound-stop secant stiffness at 10 mm penetration", 100000.0, 0.0, 1e6, off=0.0
