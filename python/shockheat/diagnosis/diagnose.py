@@ -57,7 +57,6 @@ from .candidates import applicable_effects, requirements_met
 from .fitting import ModelFit, base_fit, load_records, noise_floor_nrmse
 from .located import located_samples
 from .sequence import ModelSequence
-from .threshold_screen import THRESHOLD_FRACTIONS
 from .steps import (
     ALPHA,
     MAX_EFFECTS,
@@ -72,6 +71,7 @@ from .steps import (
     still_needed,
     verdict,
 )
+from .threshold_screen import THRESHOLD_FRACTIONS
 
 __all__ = ["DEFAULT_FREE", "Diagnosis", "diagnose", "load_records"]
 

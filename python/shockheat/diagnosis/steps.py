@@ -20,7 +20,6 @@ from .candidates import Switch, switches, thresholds
 from .fitting import ModelFit, Records, fit_model, jacobian_series, residual_floor
 from .located import characterise
 from .score import ScoreTest, orthogonal_to, score_test
-from .threshold_screen import profiled_scores
 from .selection import (
     agreement,
     effective_sample_size,
@@ -28,6 +27,7 @@ from .selection import (
     information_criteria,
     likelihood_ratio_test,
 )
+from .threshold_screen import profiled_scores
 
 __all__ = ["ALPHA", "Candidate", "fitted_names", "ordered", "polished", "refit", "screen", "still_needed", "verdict"]
 
@@ -277,6 +277,7 @@ def acceptance_tests(
     ratio, p_disagree = (
         agreement(smaller.residuals, larger.residuals, located) if _aligned(larger, located) else (None, 1.0)
     )
+    whole = excess_over_noise(smaller)[1] < ALPHA <= excess_over_noise(larger)[1]
     passed = {
         "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
         "delta_bic": large.bic - small.bic < 0.0,
@@ -285,7 +286,11 @@ def acceptance_tests(
         # weigh the channels differently and can disagree (a fall in the low-noise channel only)
         "heldout_falls": p_held < ALPHA and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
         "ci_excludes_off": any(excludes.values()),
-        "agreement": p_disagree >= ALPHA,
+        # the fall is not significantly smaller where the failure was located; or the larger
+        # model leaves no failure anywhere (the smaller one's held-out residual exceeds the noise,
+        # the larger one's does not): a location found at a baseline that bent its parameters
+        # to stand in for a localized effect need not mark where that effect acts
+        "agreement": p_disagree >= ALPHA or whole,
     }
     return {
         "n": n, "n_eff": n_eff, "delta_bic": large.bic - small.bic, "delta_aicc": large.aicc - small.aicc,
@@ -293,7 +298,8 @@ def acceptance_tests(
                              "null": lr.null, "level": ALPHA / max(1, refits)},
         "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
                     "nrmse_after": larger.combined_nrmse("held")},
-        "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree, "passed": passed,
+        "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree,
+        "explains_the_whole_failure": whole, "passed": passed,
     }  # fmt: skip
 
 
@@ -341,9 +347,10 @@ def verdict(
     }
     for c in found:
         assert c.fit is not None
-        for s in (*switches(c.effect), *thresholds(c.effect)):
-            out["parameters"][s.name] = {"value": final.values[s.name], "ci95": list(final.ci95.get(s.name, ())),
-                                         "unit": s.unit, "effect": c.effect}  # fmt: skip
+        units = [(s.name, s.unit) for s in switches(c.effect)] + [(t.name, t.unit) for t in thresholds(c.effect)]
+        for name, unit in units:
+            out["parameters"][name] = {"value": final.values[name], "ci95": list(final.ci95.get(name, ())),
+                                       "unit": unit, "effect": c.effect}  # fmt: skip
     z, p = excess_over_noise(final)
     out["remaining_excess"] = {"z": z, "p_value": p}
     if found:
