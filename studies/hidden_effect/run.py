@@ -31,16 +31,18 @@ SETTINGS = {"damper_temperature": {"beta": 0.004}}
 RECORDS = {"damper_dyno": (8.0, 500.0), "vehicle": (20.0, 200.0)}
 #: Per kind and effect, the drive (synthesize's keyword options) of a record that shows the
 #: effect, where the default drive (vehicle: ISO 8608 class C at 15 m/s) does not; a clean
-#: record is made on each of these drives too. End stops: a class D (poor) road at 15 m/s, on
-#: which the suspension reaches 55-80 mm of compression from the design position, beyond the
-#: bump stop's 50 mm free travel, and 40-50 mm of extension; the rebound stop as a rebound
-#: spring engaged 30 mm above the design position (its default 80 mm is reached only with the
-#: wheel hanging, the tyre off the road).
+#: record is made on each of these drives too. End stops: 40 s on a class D (poor) road at
+#: 15 m/s, on which the suspension reaches 55-80 mm of compression from the design position,
+#: beyond the bump stop's 50 mm free travel, and 40-50 mm of extension, a few contacts a second
+#: (40 s hold enough of them in the held-out half); the rebound stop as a rebound spring engaged
+#: 30 mm above the design position (its default 80 mm is reached only with the wheel hanging, the
+#: tyre off the road by more than the tyre law holds for).
+STOP_DRIVE = {"road": "iso-D", "speed": 15.0, "duration": 40.0}
 DRIVES: dict[str, dict[str, dict[str, Any]]] = {
     "damper_dyno": {},
     "vehicle": {
-        "bump_stop": {"road": "iso-D", "speed": 15.0},
-        "rebound_stop": {"road": "iso-D", "speed": 15.0, "settings": {"gap_rebound_stop": 0.03}},
+        "bump_stop": STOP_DRIVE,
+        "rebound_stop": STOP_DRIVE | {"settings": {"gap_rebound_stop": 0.03}},
     },
 }
 #: Pairs of effects hidden together, per kind.
@@ -63,6 +65,7 @@ def drive_of(kind: str, effects: tuple[str, ...]) -> dict[str, Any]:
 def drive_label(drive: dict[str, Any]) -> str:
     """A drive of :data:`DRIVES` in words: the road and speed, and any settings."""
     words = [f"{drive['road']} at {drive['speed']:g} m/s"] if "road" in drive else []
+    words += [f"{drive['duration']:g} s"] if "duration" in drive else []
     words += [f"{k} = {v:g}" for k, v in drive.get("settings", {}).items()]
     return ", ".join(words)
 
@@ -74,6 +77,7 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int, drive: dict[str, An
 
     duration, rate = RECORDS[kind]
     options = dict(drive_of(kind, effects) if drive is None else drive)
+    duration = options.pop("duration", duration)
     settings = {k: v for e in effects for k, v in SETTINGS.get(e, {}).items()} | options.pop("settings", {})
     m = synthesize(effects, kind, seed, duration=duration, rate=rate, settings=settings, **options)
     tic = time.perf_counter()

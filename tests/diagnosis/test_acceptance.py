@@ -47,3 +47,35 @@ def test_a_fall_in_the_weighted_residual_with_the_reported_error_falling_passes(
 def test_a_fall_in_the_weighted_residual_with_the_reported_error_rising_fails():
     # wide 0.03 -> 0.01, narrow 1 -> 1.3: the combined NRMSE sqrt(mean of squares) rises 0.707 -> 0.919
     assert not _heldout_passes(after=(1.0, 1.3))
+
+
+def _agreement_passes(after_slow: float) -> bool:
+    """The located failure marks the first half of the record, but the smaller model's error (a
+    slow 0.5 Hz wave of 3 noise deviations, below the wheel hop, so not noise to the excess test)
+    lies in the second half, with a little of it (0.5 deviations, 0.3 after) in the first: the
+    candidate's fall is nearly all outside the located samples."""
+    rng = np.random.default_rng(1)
+    series = [_series("a1", 10.0, rng)]
+    t = series[0].t
+    located = [t < t[N // 2]]
+    white = rng.standard_normal(N)
+    wave = np.sin(2 * np.pi * 0.5 * t)
+    slow, inside = wave * ~located[0], wave * located[0]
+    smaller = ModelFit((), ("k",), {"k": 1.0}, {}, series, [white + 3.0 * slow + 0.5 * inside], {})
+    larger = ModelFit(
+        (), ("k", "x"), {"k": 1.0, "x": 1.0}, {"x": (0.5, 1.5)}, series, [white + after_slow * slow + 0.3 * inside], {}
+    )
+    switch = Switch("candidate", "x", "-", 0.0, 1.0, 0.0, 10.0)
+    tests = acceptance_tests(smaller, larger, [switch], refits=1, located=located)
+    assert tests["agreement_p_value"] < 1e-6  # the fall is significantly smaller where the failure was located
+    return bool(tests["passed"]["agreement"])
+
+
+def test_a_candidate_that_leaves_no_failure_anywhere_agrees_with_any_location():
+    # after: the noise alone (the one-sided excess test at the noise level passes)
+    assert _agreement_passes(after_slow=0.0)
+
+
+def test_a_candidate_that_leaves_a_failure_must_remove_it_where_it_was_located():
+    # after: half the slow wave is left, still far above the noise
+    assert not _agreement_passes(after_slow=1.5)

@@ -26,6 +26,16 @@ stroke that is a multi-sine of :data:`DYNO_FREQUENCIES` with equal velocity ampl
 :data:`DYNO_VELOCITY_AMPLITUDE` (strokes from about 40 mm at 0.5 Hz to about 1 mm at 16 Hz, peak
 speeds near 1 m/s) and seeded random phases.
 
+A drive shows an effect only where the motion reaches it. The default drive (class C at 15 m/s)
+keeps the stroke within about ±30 mm of the design position: the end stops (50 mm of compression,
+80 mm of extension before contact by default) are never reached. A poor road (``road="iso-D"``) at
+15 m/s reaches 55-80 mm of compression and 40-50 mm of extension; rougher roads or higher speeds
+lift the wheel off the road by more than the 10 mm of clearance up to which the free-radius tyre
+cubic holds (beyond it the cubic turns compressive again, :mod:`shockheat.model.effects.tyre_lift_off`),
+and such a record leaves the model's range. For the same reason a record of the default vehicle
+cannot show ``tyre_lift_off``: within that range the base tyre is tensile by at most
+``c3^2/(4 c4)`` (12.5 N), all the lift-off law removes.
+
 The sidecar states kind, vehicle, speed and, under ``truth``, the effects with their parameter
 values, the base parameters, the noise and the bias. A diagnosis never reads ``truth``.
 """
