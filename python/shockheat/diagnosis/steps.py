@@ -283,8 +283,12 @@ def acceptance_tests(
         "delta_bic": large.bic - small.bic < 0.0,
         # significant on the weighted residual, and a fall of the error the verdict reports
         # (the channels' combined held-out NRMSE, each channel over its own spread): the two
-        # weigh the channels differently and can disagree (a fall in the low-noise channel only)
-        "heldout_falls": p_held < ALPHA and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
+        # weigh the channels differently and can disagree (a fall in the low-noise channel only).
+        # Significant: by the Diebold-Mariano test, or from a held-out residual that exceeds the
+        # noise to one that does not (a fall concentrated in a few large events, as at an end
+        # stop's contacts, is heavy-tailed: the DM test has little power there, the excess test
+        # of the whole held-out residual against the noise level keeps it)
+        "heldout_falls": (p_held < ALPHA or whole) and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
         "ci_excludes_off": any(excludes.values()),
         # the fall is not significantly smaller where the failure was located; or the larger
         # model leaves no failure anywhere (the smaller one's held-out residual exceeds the noise,
