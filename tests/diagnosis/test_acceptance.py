@@ -12,7 +12,7 @@ N = 4000
 def _series(channel: str, spread: float, rng: np.random.Generator) -> Series:
     train = np.zeros(N, dtype=bool)
     train[: N // 2] = True
-    return Series("record", channel, np.arange(N) * 0.005, spread * rng.standard_normal(N), 1.0, train, ~train,
+    return Series("record", channel, np.arange(N, dtype=np.float64) * 0.005, spread * rng.standard_normal(N), 1.0, train, ~train,
                   slice(0, N))  # fmt: skip
 
 
@@ -39,12 +39,12 @@ def _heldout_passes(after: tuple[float, float]) -> bool:
     return bool(tests["passed"]["heldout_falls"])
 
 
-def test_a_fall_in_the_weighted_residual_with_the_reported_error_falling_passes():
+def test_a_fall_in_the_weighted_residual_with_the_reported_error_falling_passes() -> None:
     # NRMSE per channel = residual rms / spread: wide 0.03 -> 0.01, narrow 1 -> 1 (combined falls)
     assert _heldout_passes(after=(1.0, 1.0))
 
 
-def test_a_fall_in_the_weighted_residual_with_the_reported_error_rising_fails():
+def test_a_fall_in_the_weighted_residual_with_the_reported_error_rising_fails() -> None:
     # wide 0.03 -> 0.01, narrow 1 -> 1.3: the combined NRMSE sqrt(mean of squares) rises 0.707 -> 0.919
     assert not _heldout_passes(after=(1.0, 1.3))
 
@@ -71,11 +71,11 @@ def _agreement_passes(after_slow: float) -> bool:
     return bool(tests["passed"]["agreement"])
 
 
-def test_a_candidate_that_leaves_no_failure_anywhere_agrees_with_any_location():
+def test_a_candidate_that_leaves_no_failure_anywhere_agrees_with_any_location() -> None:
     # after: the noise alone (the one-sided excess test at the noise level passes)
     assert _agreement_passes(after_slow=0.0)
 
 
-def test_a_candidate_that_leaves_a_failure_must_remove_it_where_it_was_located():
+def test_a_candidate_that_leaves_a_failure_must_remove_it_where_it_was_located() -> None:
     # after: half the slow wave is left, still far above the noise
     assert not _agreement_passes(after_slow=1.5)

@@ -14,16 +14,23 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    applies to the kind, at its ``off`` values, from one simulation with sensitivities for every
    candidate's switch parameters at once. A switch whose Jacobian column vanishes at ``off`` (a
    law switched by an if-else, a gap not reached) is tested at a small step from off,
-   :data:`SMALL_STEP` of the way to its default, in one more simulation. The screen is a cheap
+   :data:`SMALL_STEP` of the way to its default, in one more simulation. An effect that begins
+   at a threshold (an end stop's free travel, :attr:`~shockheat.model.Effect.thresholds`) is
+   tested at several levels of it instead, the most significant counted with a Bonferroni factor
+   (:mod:`~shockheat.diagnosis.threshold_screen`), and refitted with the level free from there:
+   at the declared level alone the score vanishes where the fitted motion does not reach it,
+   whatever the switch. The screen is a cheap
    filter: candidates with a score p-value under :data:`SCREEN_ALPHA` are refitted, the
    :data:`MAX_REFITS` most significant first.
 3. **refits and acceptance**: each promising effect is added and refitted (its switches free,
    started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
-   falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
-   ``off``; and the fall agrees with the located failure (the fall per sample inside the located
-   samples is not significantly smaller than outside, p ≥ α, or there is no evidence).
+   falls beyond noise (Diebold–Mariano, p < α, or from a held-out residual significantly above
+   the noise to one that is not); the 95 % interval of at least one switch excludes ``off``; and
+   the fall agrees with the located failure (the fall per sample inside the located samples is
+   not significantly smaller than outside, p ≥ α, or there is no evidence, or no failure is
+   left anywhere).
    A candidate that passes is confirmed against the smaller model refitted from its solution
    with the effect at off (where that fits better, the optimizer had stopped short, and the fall
    the base parameters reach alone is not credited to the effect).

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import threading
 import weakref
-from collections import OrderedDict
+from collections import OrderedDict, deque
 
 from .base import Road, RoadTable
 
@@ -31,6 +31,10 @@ _Key = tuple[int, float, float, float, float]
 _tables: OrderedDict[_Key, tuple[weakref.ref[Road], RoadTable]] = OrderedDict()
 _bytes = 0
 _lock = threading.Lock()
+#: Ids of garbage-collected roads whose tables are still to be dropped (:func:`_purge`): the
+#: collector may run a road's finalizer inside any allocation, also one made while ``_lock`` is
+#: held, where waiting for the (non-reentrant) lock would hang the thread.
+_collected: deque[int] = deque()
 
 
 def _size(table: RoadTable) -> int:
@@ -38,8 +42,21 @@ def _size(table: RoadTable) -> int:
 
 
 def _forget_road(road_id: int) -> None:
+    """The finalizer of a cached road: its tables dropped now when the lock is free, else at the
+    next locked access (never waits for the lock)."""
+    _collected.append(road_id)
+    if _lock.acquire(blocking=False):
+        try:
+            _purge()
+        finally:
+            _lock.release()
+
+
+def _purge() -> None:
+    """Drop the tables of the roads collected since the last call; with ``_lock`` held."""
     global _bytes
-    with _lock:
+    while _collected:
+        road_id = _collected.popleft()
         for key in [k for k in _tables if k[0] == road_id]:
             _bytes -= _size(_tables.pop(key)[1])
 
@@ -57,6 +74,7 @@ def cached_time_table(road: Road, speed: float, t_end: float, dt: float = 1e-3, 
     except (TypeError, ValueError, ZeroDivisionError, OverflowError):
         return road.time_table(speed, t_end, dt=dt, t0=t0)  # not cacheable: the road says why if invalid
     with _lock:
+        _purge()
         hit = _tables.get(key)
         if hit is not None and hit[0]() is road:
             _tables.move_to_end(key)
@@ -74,6 +92,7 @@ def _store(key: _Key, reference: weakref.ref[Road], table: RoadTable) -> None:
     if road is None:
         return
     with _lock:
+        _purge()
         first_for_road = not any(k[0] == key[0] for k in _tables)
         old = _tables.pop(key, None)
         if old is not None:
@@ -90,5 +109,6 @@ def clear_table_cache() -> None:
     """Drop every cached road table."""
     global _bytes
     with _lock:
+        _collected.clear()
         _tables.clear()
         _bytes = 0
