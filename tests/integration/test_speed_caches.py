@@ -74,6 +74,27 @@ def test_the_table_cache_is_bounded_and_forgets_collected_roads(monkeypatch):
     assert not table_cache._tables  # the road's tables went with it
 
 
+def test_a_road_collected_while_the_cache_is_locked_does_not_hang_the_thread():
+    """The collector runs a road's finalizer inside whatever allocation triggers it, also one the
+    cache makes with its lock held: the finalizer must not wait for that lock."""
+    import threading
+
+    clear_table_cache()
+    road = polyharmonic_good_asphalt(seed=7, n_harmonics=8)
+    cached_time_table(road, 10.0, 1.0, dt=1e-3)
+
+    def collect_inside_the_lock() -> None:
+        with table_cache._lock:
+            table_cache._forget_road(id(road))  # as the collector would, mid-allocation
+
+    worker = threading.Thread(target=collect_inside_the_lock, daemon=True)
+    worker.start()
+    worker.join(timeout=10.0)
+    assert not worker.is_alive()
+    cached_time_table(polyharmonic_good_asphalt(seed=8, n_harmonics=8), 10.0, 1.0, dt=1e-3)  # next access
+    assert all(key[0] != id(road) for key in table_cache._tables)  # the noted road's tables dropped there
+
+
 def test_scenarios_of_one_structure_share_one_model():
     a = Scenario(vehicle="zastava1100-consistent", effects=("damper_temperature",)).model()
     b = Scenario(vehicle="zastava1100-consistent", effects=("damper_temperature",), speed=20.0).model()
@@ -114,24 +135,3 @@ def test_an_edited_parameter_file_is_read_again(tmp_path):
     assert load_parameter_set(path) is load_parameter_set(path)  # parsed once
     path.write_text(original.replace("\nm2 = 250.0\n", "\nm2 = 321.5\n"), encoding="utf-8")
     assert load_parameter_set(path).values["m2"] == 321.5
-
-
-def test_a_road_collected_while_the_cache_is_locked_does_not_hang_the_thread():
-    """The collector runs a road's finalizer inside whatever allocation triggers it, also one the
-    cache makes with its lock held: the finalizer must not wait for that lock."""
-    import threading
-
-    clear_table_cache()
-    road = polyharmonic_good_asphalt(seed=7, n_harmonics=8)
-    cached_time_table(road, 10.0, 1.0, dt=1e-3)
-
-    def collect_inside_the_lock() -> None:
-        with table_cache._lock:
-            table_cache._forget_road(id(road))  # as the collector would, mid-allocation
-
-    worker = threading.Thread(target=collect_inside_the_lock, daemon=True)
-    worker.start()
-    worker.join(timeout=10.0)
-    assert not worker.is_alive()
-    cached_time_table(polyharmonic_good_asphalt(seed=8, n_harmonics=8), 10.0, 1.0, dt=1e-3)  # next access
-    assert all(key[0] != id(road) for key in table_cache._tables)  # the noted road's tables dropped there
