@@ -39,7 +39,8 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    remaining effects (greedy forward addition), up to :data:`MAX_EFFECTS` rounds. After each
    addition every effect accepted before is checked backward: the model without it is refitted,
    and it must pass the acceptance tests against that model again, or it is dropped (an effect
-   that stood in for a later one, e.g. a friction absorbing a blow-off knee, is not kept).
+   that stood in for a later one, e.g. a friction absorbing a blow-off knee, is not kept); after
+   a drop the new effect is checked the same way (it was accepted beside the dropped one).
 4. **verdict**: the effects found with their parameters ± 95 % CI and the held-out error before
    and after; or no missing effect; or, when the baseline's held-out error exceeds the noise
    floor (a one-sided test of the weighted mean square against 1 with n_eff, p < α) and the
@@ -216,7 +217,11 @@ def diagnose(
         clock["refits"] += time.perf_counter() - tic
         current = best.fit
         sequence.append(current)
-        for earlier in [c for c in tried if c.accepted and c is not best]:
+        # every effect accepted before, then (when one of them was dropped) the new one itself:
+        # it was accepted against a model that held the dropped effect
+        checks = [c for c in tried if c.accepted and c is not best]
+        while checks:
+            earlier = checks.pop(0)
             tic = time.perf_counter()
             say(f"round {round_number}: checking that {earlier.effect} is still needed")
             reduced = still_needed(earlier, records, current, located, round_number)
@@ -225,6 +230,8 @@ def diagnose(
                 say(f"round {round_number}: dropped {earlier.effect}")
                 current = reduced
                 sequence.append(current)
+                if earlier is not best and best.accepted and all(c is not best for c in checks):
+                    checks.append(best)
 
     floor = noise_floor_nrmse(current)
     result = verdict(baseline, current, tried, comparisons, floor)
