@@ -21,7 +21,9 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    at the declared level alone the score vanishes where the fitted motion does not reach it,
    whatever the switch. The screen is a cheap
    filter: candidates with a score p-value under :data:`SCREEN_ALPHA` are refitted, the
-   :data:`MAX_REFITS` most significant first.
+   :data:`MAX_REFITS` most significant first, and the next as many when none of them passes (at
+   most :data:`REFIT_BATCHES` batches: a score is first-order, and a strongly nonlinear effect,
+   a stiff stop, may rank below effects the refits then refuse).
 3. **refits and acceptance**: each promising effect is added and refitted (its switches free,
    started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
@@ -91,6 +93,9 @@ DEFAULT_FREE: dict[str, tuple[str, ...]] = {
     "damper_dyno": ("k_rebound", "k_compression", "k1"),
 }
 
+#: Batches of :data:`MAX_REFITS` refits a round tries before it gives up.
+REFIT_BATCHES = 2
+
 Progress = Callable[[str], None]
 
 
@@ -128,7 +133,7 @@ class Diagnosis:
             "noise_floor_nrmse": self.noise_floor,
             "timings_s": self.timings,
             "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
-                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP,
+                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP, "refit_batches": REFIT_BATCHES,
                        "threshold_fractions": list(THRESHOLD_FRACTIONS)},
         }  # fmt: skip
 
@@ -194,15 +199,20 @@ def diagnose(
         tried.extend(screened)
         promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA),
                            key=lambda c: (c.score.p_value, -c.score.statistic / c.score.degrees))  # fmt: skip
-        promising = promising[:MAX_REFITS]
+        promising = promising[: MAX_REFITS * REFIT_BATCHES]
         if not promising:
             break
         tic = time.perf_counter()
-        for c in promising:
-            say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
-            refit(c, records, current, len(promising), located)
+        accepted = []
+        for first in range(0, len(promising), MAX_REFITS):  # the next batch only when none passed
+            batch = promising[first : first + MAX_REFITS]
+            for c in batch:
+                say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
+                refit(c, records, current, first + len(batch), located)  # Bonferroni over all refitted
+            accepted = [c for c in batch if c.accepted]
+            if accepted:
+                break
         clock["refits"] += time.perf_counter() - tic
-        accepted = [c for c in promising if c.accepted]
         if not accepted:
             break
         best = min(accepted, key=lambda c: float(c.tests["delta_bic"]))
