@@ -76,7 +76,8 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int, drive: dict[str, An
     from shockheat.diagnosis import diagnose, synthesize
 
     duration, rate = RECORDS[kind]
-    options = dict(drive_of(kind, effects) if drive is None else drive)
+    stated = dict(drive_of(kind, effects) if drive is None else drive)
+    options = dict(stated)
     duration = options.pop("duration", duration)
     settings = {k: v for e in effects for k, v in SETTINGS.get(e, {}).items()} | options.pop("settings", {})
     m = synthesize(effects, kind, seed, duration=duration, rate=rate, settings=settings, **options)
@@ -87,7 +88,7 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int, drive: dict[str, An
         "kind": kind, "hidden": list(effects), "seed": seed, "named": v["effects"], "finding": v["finding"],
         "error_before": v["error_before"], "error_after": v["error_after"], "noise_floor": v["noise_floor"],
         "parameters": v["parameters"], "truth": m.metadata["truth"]["effects"], "seconds": time.perf_counter() - tic,
-        "timings": d.timings, "drive": options,
+        "timings": d.timings, "drive": stated,
     }  # fmt: skip
 
 
