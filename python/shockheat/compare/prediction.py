@@ -42,7 +42,7 @@ from .experiment import Experiment, FloatArray
 from .metrics import inner
 
 __all__ = [
-    "Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "experiment_signals", "predict",
+    "Modes", "Prediction", "derivative_cutoff", "equivalent_damping", "experiment_signals", "fixed_step", "predict",
     "quarter_car_modes",
 ]  # fmt: skip
 
@@ -51,6 +51,17 @@ __all__ = [
 DEFAULT_VEHICLE = "zastava1100-consistent"
 #: Largest fixed step [s] of the vehicle's RK4 run (an output step is split into equal substeps).
 MAX_FIXED_STEP = 1e-3
+#: Largest product [-] of the RK4 step and the model's fastest rate at rest
+#: (:attr:`Modes.fastest_rate`): a state faster than the mechanics (a damper's series compliance,
+#: 1-2 ms) is followed with steps of at most a tenth of its time constant. Measured on a vehicle
+#: record with a 2 um/N compliance (time constant 1.4 ms) against CVODES: the channels' error was
+#: 0.04 of the sensors' noise at 1 ms steps (enough for a fit over thousands of samples to name
+#: a wrong effect), 0.005 at a tenth of the time constant.
+MAX_STEP_RATE = 0.1
+#: Shortest RK4 step [s]: a model whose fastest state needs shorter steps (a compliance near its
+#: off value, time constants of microseconds) runs CVODES instead (BDF, variable step), which
+#: then costs less than the fixed steps.
+MIN_FIXED_STEP = 5e-5
 #: Time constants of the slowest mode in the default settling window.
 SETTLING_TIME_CONSTANTS = 10.0
 
@@ -58,13 +69,15 @@ SETTLING_TIME_CONSTANTS = 10.0
 @dataclass(frozen=True)
 class Modes:
     """Undamped natural frequencies [Hz] of the body and wheel-hop modes, the damper's equivalent
-    linear coefficient ``equivalent_damping`` [N s/m] over the run, and the body mode's time
-    constant ``2 m2 / c_eq`` [s]."""
+    linear coefficient ``equivalent_damping`` [N s/m] over the run, the body mode's time
+    constant ``2 m2 / c_eq`` [s], and ``fastest_rate`` [1/s], the largest eigenvalue modulus of
+    the state Jacobian at the rest point (the fastest state the integrator must follow)."""
 
     body_frequency: float
     wheel_hop_frequency: float
     sprung_mass: float
     equivalent_damping: float = float("nan")
+    fastest_rate: float = 0.0
 
     @property
     def body_time_constant(self) -> float:
@@ -113,7 +126,9 @@ def quarter_car_modes(model: QuarterCar, p: np.ndarray) -> Modes:
         raise InputError(f"the quarter car at its rest point has no two stiff modes (omega^2 = {omega_squared} 1/s^2)")
     body, hop = np.sqrt(omega_squared)
     m2 = float(p[model.parameter_names.index("m2")])
-    return Modes(body_frequency=float(body / (2 * np.pi)), wheel_hop_frequency=float(hop / (2 * np.pi)), sprung_mass=m2)
+    fastest = float(np.max(np.abs(np.linalg.eigvals(J)))) if np.all(np.isfinite(J)) else 0.0
+    return Modes(body_frequency=float(body / (2 * np.pi)), wheel_hop_frequency=float(hop / (2 * np.pi)), sprung_mass=m2,
+                 fastest_rate=fastest)  # fmt: skip
 
 
 def equivalent_damping(force: FloatArray, dv: FloatArray) -> float:
@@ -173,8 +188,9 @@ def predict(
     :class:`~shockheat.errors.InputError`, see :func:`experiment_signals`).
 
     ``method``: the vehicle's integrator, ``"rk4"`` (default; fixed step at most
-    :data:`MAX_FIXED_STEP`, an integration error far below the sensor noise, checked in the tests
-    against CVODES) or ``"cvodes"``. The dyno always runs CVODES (no mechanical stiffness, cheap).
+    :data:`MAX_FIXED_STEP` and :func:`fixed_step`'s bound by the fastest state, an integration
+    error far below the sensor noise, checked in the tests against CVODES; CVODES where that
+    step would be under :data:`MIN_FIXED_STEP`) or ``"cvodes"``. The dyno always runs CVODES (no mechanical stiffness, cheap).
 
     ``vehicle``: a parameter-set name, TOML path or set; default the sidecar's ``vehicle``, else
     :data:`DEFAULT_VEHICLE`. ``parameters``: overrides of model parameter values by name [SI]
@@ -204,7 +220,12 @@ def predict(
     if experiment.kind == "vehicle":
         signals = experiment_signals(experiment, car, default_inputs)
         channels, units, description, sens, used = _predict_vehicle(
-            experiment, replace(scenario, signals=signals), cutoff, method, wrt
+            experiment,
+            replace(scenario, signals=signals),
+            cutoff,
+            method,
+            wrt,
+            fixed_step(experiment.sample_step, modes),
         )
     else:
         channels, units, description, sens, used, signals = _predict_dyno(
@@ -235,8 +256,15 @@ def predict(
 _Run = tuple[dict[str, FloatArray], dict[str, str], str, dict[str, FloatArray], dict[str, float]]
 
 
+def fixed_step(step: float, modes: Modes) -> float:
+    """The vehicle's RK4 step [s]: the output ``step`` [s] split into equal substeps of at most
+    :data:`MAX_FIXED_STEP` and at most :data:`MAX_STEP_RATE` over the model's fastest rate."""
+    longest = min(MAX_FIXED_STEP, MAX_STEP_RATE / modes.fastest_rate if modes.fastest_rate > 0 else MAX_FIXED_STEP)
+    return step / int(np.ceil(step / longest - 1e-9))
+
+
 def _predict_vehicle(
-    experiment: Experiment, scenario: Scenario, cutoff: float, method: str, wrt: tuple[str, ...]
+    experiment: Experiment, scenario: Scenario, cutoff: float, method: str, wrt: tuple[str, ...], fixed: float
 ) -> _Run:
     n = experiment.t.size
     step = experiment.sample_step
@@ -249,10 +277,11 @@ def _predict_vehicle(
     road = MeasuredExcitation(
         step * np.arange(n + 2), np.concatenate([zr, tail]), cutoff_frequency=cutoff, source=experiment.source
     )
-    substeps = int(np.ceil(step / MAX_FIXED_STEP - 1e-9))
+    if method == "rk4" and fixed < MIN_FIXED_STEP:
+        method, fixed = "cvodes", step / int(np.ceil(step / MAX_FIXED_STEP - 1e-9))
     run_scenario = replace(
         scenario, road=road, duration=duration, output_step=step, road_step=min(1e-3, step),
-        method=method, fixed_step=step / substeps, max_steps=max(500_000, int(2000 * duration)),
+        method=method, fixed_step=fixed, max_steps=max(500_000, int(2 * duration / fixed)),
     )  # fmt: skip
     result = simulate(run_scenario, sensitivities=wrt)
     if result.t.size < n:

@@ -23,7 +23,13 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
    falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
    ``off``; and the fall agrees with the located failure (the fall per sample inside the located
-   samples is not significantly smaller than outside, p ≥ α, or there is no evidence).
+   samples is not significantly smaller than outside, p ≥ α, or there is no evidence, or the
+   candidate leaves no excess over the noise in the located held-out samples: it removed the
+   failure there, wherever else it helped too).
+   When no screened candidate is accepted and the model still fails materially (its held-out
+   residual significantly above the noise and its NRMSE more than 10 % above the floor), every
+   candidate not yet refitted is refitted from its declared default magnitude (the score test
+   is local: base parameters that absorbed part of an effect can turn its slope at off away).
    A candidate that passes is confirmed against the smaller model refitted from its solution
    with the effect at off (where that fits better, the optimizer had stopped short, and the fall
    the base parameters reach alone is not credited to the effect).
@@ -67,6 +73,7 @@ from .steps import (
     free_values,
     polished,
     refit,
+    restarts,
     screen,
     still_needed,
     verdict,
@@ -185,14 +192,18 @@ def diagnose(
         promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA),
                            key=lambda c: (c.score.p_value, -c.score.statistic / c.score.degrees))  # fmt: skip
         promising = promising[:MAX_REFITS]
-        if not promising:
-            break
         tic = time.perf_counter()
         for c in promising:
             say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
             refit(c, records, current, len(promising), located)
-        clock["refits"] += time.perf_counter() - tic
         accepted = [c for c in promising if c.accepted]
+        if not accepted:
+            second = restarts(screened, current)
+            for c in second:
+                say(f"round {round_number}: the model still fails; refitting with {c.effect} from its default")
+                refit(c, records, current, len(second), located)
+            accepted = [c for c in second if c.accepted]
+        clock["refits"] += time.perf_counter() - tic
         if not accepted:
             break
         best = min(accepted, key=lambda c: float(c.tests["delta_bic"]))

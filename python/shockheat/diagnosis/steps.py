@@ -17,7 +17,7 @@ from ..compare.metrics import FALSE_ALARM
 from ..errors import ParameterError
 from ..simulation.batch import SigmaDzConvergenceError
 from .candidates import Switch, switches
-from .fitting import ModelFit, Records, fit_model, jacobian_series, residual_floor
+from .fitting import ModelFit, Records, fit_model, jacobian_series, noise_floor_nrmse, residual_floor
 from .located import characterise
 from .score import ScoreTest, orthogonal_to, score_test
 from .selection import (
@@ -28,7 +28,7 @@ from .selection import (
     likelihood_ratio_test,
 )
 
-__all__ = ["ALPHA", "Candidate", "ordered", "polished", "refit", "screen", "still_needed", "verdict"]
+__all__ = ["ALPHA", "Candidate", "ordered", "polished", "refit", "restarts", "screen", "still_needed", "verdict"]
 
 #: False-alarm probability of every acceptance test (that of the comparison's views).
 ALPHA = FALSE_ALARM
@@ -45,6 +45,9 @@ STEP_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
 SMALL_STEP = STEP_FRACTIONS[0]
 #: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
 VANISHING = 1e-9
+#: A model whose combined held-out NRMSE is within this factor of its noise floor explains the
+#: record as closely as a diagnosis is asked to (within 10 %): no restart from the defaults.
+MATERIAL_EXCESS = 1.1
 
 
 def run_failures() -> tuple[type[Exception], ...]:
@@ -69,6 +72,9 @@ class Candidate:
     score: ScoreTest
     screened_at: str
     step_fraction: float = 0.0
+    #: Refitted from the effect's declared (realistic) magnitude, the screen having found nothing
+    #: acceptable while the model still fails (:func:`restarts`), rather than from the screen's step.
+    from_default: bool = False
     refitted: bool = False
     accepted: bool = False
     fit: ModelFit | None = None
@@ -79,6 +85,7 @@ class Candidate:
         out: dict[str, Any] = {
             "effect": self.effect, "accepted": self.accepted, "round": self.round, "refitted": self.refitted,
             "score": {"statistic": self.score.statistic, "p_value": self.score.p_value, "at": self.screened_at},
+            "refit_start": "the default" if self.from_default else "the screen's step",
             "params": {}, "ci95": {}, "heldout_nrmse": None, "delta_bic": None, "tests": self.tests,
             "failed": self.failed,
         }  # fmt: skip
@@ -154,6 +161,24 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
         perpendicular = orthogonal_to(jac[:, :nb], jac[:, cols])
         test = score_test(r, _split(perpendicular, r), [s.direction for s in table[e]])
         out.append(Candidate(e, round_number, test, where, fraction))
+    return out
+
+
+def restarts(screened: Sequence[Candidate], current: ModelFit) -> list[Candidate]:
+    """The second chance of a round in which no screened candidate was accepted: while
+    ``current`` still fails materially (its held-out residual exceeds the noise,
+    :func:`excess_over_noise` at p < :data:`ALPHA`, and its combined held-out NRMSE is more than
+    :data:`MATERIAL_EXCESS` times the noise floor), every candidate not yet refitted, marked to be
+    refitted from its declared default magnitude. The score test is local: where the base
+    parameters have absorbed part of an effect (a series compliance taken up by a stiffer tyre),
+    the slope at ``off`` can point away from the effect that a refit from its realistic size
+    finds at once. Records at the noise get none, so the restarts add no false alarm there."""
+    material = current.combined_nrmse("held") > MATERIAL_EXCESS * noise_floor_nrmse(current)
+    if not material or excess_over_noise(current)[1] >= ALPHA:
+        return []
+    out = [c for c in screened if not c.refitted]
+    for c in out:
+        c.from_default, c.step_fraction = True, 1.0
     return out
 
 
@@ -253,9 +278,16 @@ def acceptance_tests(
     z, p_held = heldout_improvement(smaller.held_residuals(), larger.held_residuals())
     excludes = {s.name: not (larger.ci95[s.name][0] <= s.off <= larger.ci95[s.name][1]) for s in table
                 if s.name in larger.ci95}  # fmt: skip
-    ratio, p_disagree = (
-        agreement(smaller.residuals, larger.residuals, located) if _aligned(larger, located) else (None, 1.0)
-    )
+    aligned = _aligned(larger, located)
+    ratio, p_disagree = agreement(smaller.residuals, larger.residuals, located) if aligned else (None, 1.0)
+    # a fall smaller where the failure is than elsewhere is a disagreement only while the located
+    # failure remains (its held-out samples there exceed the noise): a candidate that leaves noise
+    # alone there has explained it, wherever else it also helped (a blow-off knee lowers the
+    # error in every window, more outside the flagged ones than inside)
+    p_left = 0.0
+    if aligned and p_disagree < ALPHA:
+        where = [m & s.held for m, s in zip(located, larger.series)]
+        p_left = excess_over_noise(larger, where)[1] if any(w.any() for w in where) else 0.0
     passed = {
         "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
         "delta_bic": large.bic - small.bic < 0.0,
@@ -264,7 +296,7 @@ def acceptance_tests(
         # weigh the channels differently and can disagree (a fall in the low-noise channel only)
         "heldout_falls": p_held < ALPHA and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
         "ci_excludes_off": any(excludes.values()),
-        "agreement": p_disagree >= ALPHA,
+        "agreement": p_disagree >= ALPHA or p_left >= ALPHA,
     }
     return {
         "n": n, "n_eff": n_eff, "delta_bic": large.bic - small.bic, "delta_aicc": large.aicc - small.aicc,
@@ -272,7 +304,8 @@ def acceptance_tests(
                              "null": lr.null, "level": ALPHA / max(1, refits)},
         "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
                     "nrmse_after": larger.combined_nrmse("held")},
-        "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree, "passed": passed,
+        "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree,
+        "located_excess_p_value": p_left, "passed": passed,
     }  # fmt: skip
 
 
@@ -280,12 +313,15 @@ def _aligned(fit: ModelFit, located: Sequence[np.ndarray]) -> bool:
     return len(located) == len(fit.series) and all(m.size == s.measured.size for m, s in zip(located, fit.series))
 
 
-def excess_over_noise(fit: ModelFit) -> tuple[float, float]:
+def excess_over_noise(fit: ModelFit, where: Sequence[np.ndarray] | None = None) -> tuple[float, float]:
     """One-sided test that the held-out residual exceeds the noise: each series divided by its
     residual floor (:func:`~shockheat.diagnosis.fitting.residual_floor`, the noise above the
     wheel hop), whose square has mean 1 and variance 2 under the noise alone;
-    ``z = (mean r² - 1) / sqrt(2 / n_eff)``. Returns ``(z, p)``."""
-    held = [r[s.held] * s.sigma / floor for r, s, floor in zip(fit.residuals, fit.series, residual_floor(fit))]
+    ``z = (mean r² - 1) / sqrt(2 / n_eff)``. Returns ``(z, p)``. ``where``: per series, a mask of
+    the held-out samples tested (those of the located failure), at least one in all."""
+    masks = [s.held for s in fit.series] if where is None else list(where)
+    floors = residual_floor(fit)
+    held = [r[m] * s.sigma / floor for r, s, floor, m in zip(fit.residuals, fit.series, floors, masks) if m.any()]
     flat = np.concatenate(held)
     n_eff = effective_sample_size(held)
     z = float((np.mean(flat**2) - 1.0) / np.sqrt(2.0 / max(n_eff, 1.0)))

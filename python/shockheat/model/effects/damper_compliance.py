@@ -9,6 +9,10 @@ from .base import Effect, ModelContext
 from .registry import register_effect
 from .smoothing import smooth_max
 
+#: Half width [m/s] of the velocity interval over which the law's tangent damping is taken as a
+#: secant: small against the stroke speeds (0.1-1 m/s), large against the rounding of a kink.
+SECANT_HALF_WIDTH = 0.005
+
 
 @register_effect
 class DamperCompliance(Effect):
@@ -27,7 +31,11 @@ class DamperCompliance(Effect):
     ``dz - e`` and ``dv - de/dt``; with ``F_d(dz, dv)`` the damper force the elements and the
     effects listed before this one give, the series law ``F_mount = F_d(dz - e, dv - de/dt)`` is
     solved for the rate by one Newton step from ``dv`` with the tangent damping
-    ``c_d = dF_d/d(dv)``::
+    ``c_d = dF_d/d(dv)``, taken as the central secant over ``dv ± SECANT_HALF_WIDTH`` (5 mm/s):
+    where the law's slope jumps (the rebound and compression slopes meet at ``dv = 0``) the
+    secant passes from one to the other continuously, so the lag's rate has no jump (a jump
+    makes any fixed-step integrator first-order accurate: at 1 ms RK4 steps the truth's channels
+    were missed by a fifth of the sensors' noise)::
 
         C_mount c_eff dF_mount/dt = F_d(dz - C_mount F_mount, dv) - F_mount,
         c_eff = smax(c_d, c_mount_min),
@@ -69,7 +77,10 @@ class DamperCompliance(Effect):
         rigid = ctx.forces["F_sh"]
         deflection, velocity = _stroke_symbols(ctx)
         at_piston = ca.substitute(rigid, deflection, deflection - compliance * transmitted)
-        tangent = ca.jacobian(rigid, velocity)  # dF_d/d(dv)
+        # dF_d/d(dv) as the central secant over ±SECANT_HALF_WIDTH: continuous where the law's slope
+        # jumps (the rebound/compression switch at dv = 0), so that the lag's rate has no jump
+        shifted = [ca.substitute(rigid, velocity, velocity + h) for h in (SECANT_HALF_WIDTH, -SECANT_HALF_WIDTH)]
+        tangent = (shifted[0] - shifted[1]) / (2 * SECANT_HALF_WIDTH)
         c_eff = smooth_max(tangent, p["c_mount_min"], p["c_mount_min"])
         rate = (at_piston - transmitted) / (compliance * c_eff)
         stiff = compliance > 0
