@@ -34,6 +34,7 @@ def add_parsers(
 def add_synth_parser(subparsers: Any, setting: Callable[[str], tuple[str, float]], set_help: str) -> None:
     """Add ``synth`` to ``subparsers``; ``setting`` parses ``--set NAME=VALUE``."""
     from ..compare.prediction import DEFAULT_VEHICLE
+    from .synth import DYNO_PROTOCOLS
 
     syn: argparse.ArgumentParser = subparsers.add_parser(
         "synth", help=SYNTH_HELP, description=SYNTH_HELP, formatter_class=DefaultsHelpFormatter
@@ -49,6 +50,8 @@ def add_synth_parser(subparsers: Any, setting: Callable[[str], tuple[str, float]
     syn.add_argument("--vehicle", default=DEFAULT_VEHICLE, help="nominal parameter set")
     syn.add_argument("--speed", type=positive_float, default=15.0, help="vehicle speed [m/s]")
     syn.add_argument("--road", default="iso-C", help="road name of the vehicle drive")
+    syn.add_argument("--protocol", choices=tuple(DYNO_PROTOCOLS), default="multi_sine",
+                     help="the dyno's stroke (warm_up: 2-16 Hz at 0.25 m/s per sine, heats the oil by tens of K a minute)")  # fmt: skip
     syn.set_defaults(func=run_synth)
 
 
@@ -121,6 +124,7 @@ def run_synth(args: argparse.Namespace) -> int:
     path = write_synthetic(
         args.out, tuple(args.effect), args.kind, args.seed, duration=args.duration, rate=args.rate, bias=args.bias,
         settings=dict(args.set), vehicle=args.vehicle, speed=args.speed, road=args.road,
+        protocol=args.protocol,
     )  # fmt: skip
     print(f"wrote {path} (hidden: {', '.join(args.effect) or 'no effect'})")
     return 0

@@ -21,7 +21,7 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
-   falls beyond noise (Diebold–Mariano, p < α); the 95 % interval of at least one switch excludes
+   falls beyond noise (forecast encompassing, p < α); the 95 % interval of at least one switch excludes
    ``off``; and the fall agrees with the located failure (the fall per sample inside the located
    samples is not significantly smaller than outside, p ≥ α, or there is no evidence, or the
    candidate leaves no excess over the noise in the located held-out samples: it removed the

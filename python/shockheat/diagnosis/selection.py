@@ -15,8 +15,8 @@ sample of a mean, summed to the first lag where ρ falls below zero,
 - :func:`likelihood_ratio_test`: the LR test of nested models, ``n_eff ln(RSS_0 / RSS_1)``
   against χ² (the Chernoff mixture ½χ²₀ + ½χ²₁ for one parameter on a bound; χ²_k, which bounds
   the chi-bar-squared mixture from above, for more);
-- :func:`heldout_improvement`: whether the held-out error falls beyond noise, a one-sided
-  Diebold–Mariano test on the per-sample loss difference with its effective sample size;
+- :func:`heldout_improvement`: whether the larger model predicts the held-out samples better
+  beyond noise, a one-sided forecast encompassing test with a Newey–West variance;
 - :func:`agreement`: whether a candidate removes the error where the failure was located.
 """
 
@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 from scipy import stats
 
 from ..compare.metrics import effective_sizes
+from .score import newey_west
 
 __all__ = [
     "Criteria", "LikelihoodRatio", "agreement", "blocked_split", "effective_sample_size", "heldout_improvement",
@@ -124,17 +125,28 @@ def likelihood_ratio_test(
 
 def heldout_improvement(before: Sequence[FloatArray], after: Sequence[FloatArray]) -> tuple[float, float]:
     """One-sided test that the held-out squared error falls from ``before`` to ``after`` (the
-    weighted held-out residual series of the two models, in the same order): the Diebold–Mariano
-    statistic ``z = mean(d) / se(d)`` of ``d = r_before² - r_after²`` with the standard error over
-    its effective sample size (:func:`effective_sample_size` of ``d``). Returns ``(z, p)``."""
-    d = [np.asarray(b, dtype=float) ** 2 - np.asarray(a, dtype=float) ** 2 for b, a in zip(before, after, strict=True)]
-    flat = np.concatenate(d)
-    spread = float(np.std(flat, ddof=1))
-    if flat.size < 2 or spread == 0.0:
+    weighted held-out residual series of the smaller and the larger model, in the same order),
+    in the regression form of the forecast encompassing test (Harvey, Leybourne & Newbold,
+    J. Business & Economic Statistics 16, 1998). With ``δ = before - after`` (how the larger
+    model moves the prediction) the smaller model's error is regressed on it,
+    ``before = λ δ + e``; the squared error falls by ``Σ δ² (2λ - 1)``, so the null "no fall" is
+    ``λ <= 1/2``: ``z = (λ̂ - 1/2) Σ δ² / sqrt(S)``, ``S`` the long-run variance of the score
+    ``δ·e`` (Newey–West, per series, summed). Under the null this is the Diebold–Mariano
+    statistic of the squared-error difference; under the alternative its variance is that of
+    the noise the fall is measured against, without the fall's own structure (heavy-tailed and
+    as correlated as the model error: a Diebold–Mariano test on it missed falls of the held-out
+    NRMSE by a factor of five). Returns ``(z, p)``; ``(0, 1)`` when the predictions agree."""
+    deltas = [np.asarray(b, dtype=float) - np.asarray(a, dtype=float) for b, a in zip(before, after, strict=True)]
+    olds = [np.asarray(b, dtype=float) for b in before]
+    moved = float(sum(float(d @ d) for d in deltas))
+    if not moved > 0.0:
         return 0.0, 1.0
-    n_eff = effective_sample_size([x - x.mean() for x in d])
-    z = float(np.mean(flat) / (spread / np.sqrt(max(n_eff, 1.0))))
-    return z, float(stats.norm.sf(z))
+    slope = float(sum(float(d @ b) for d, b in zip(deltas, olds))) / moved
+    variance = sum(float(newey_west((d * (b - slope * d))[:, None])[0, 0]) for d, b in zip(deltas, olds))
+    if not variance > 0.0:
+        return 0.0, 1.0
+    z = (slope - 0.5) * moved / float(np.sqrt(variance))
+    return float(z), float(stats.norm.sf(z))
 
 
 def agreement(

@@ -22,9 +22,12 @@ Every record carries a damper thermocouple ``T_sh``: the truth model always hold
 forces exactly) unless it is one of the chosen effects.
 
 The drive: a vehicle on an ISO 8608 road (``road``, seeded by ``seed``) at ``speed``; a dyno
-stroke that is a multi-sine of :data:`DYNO_FREQUENCIES` with equal velocity amplitudes
-:data:`DYNO_VELOCITY_AMPLITUDE` (strokes from about 40 mm at 0.5 Hz to about 1 mm at 16 Hz, peak
-speeds near 1 m/s) and seeded random phases.
+stroke by one of the :data:`DYNO_PROTOCOLS`, a multi-sine of equal velocity amplitudes with
+seeded random phases: ``"multi_sine"`` (0.5-16 Hz at 0.12 m/s each: strokes from about 40 mm at
+0.5 Hz to about 1 mm at 16 Hz, peak speeds near 1 m/s, some 80 W of damper heat) or
+``"warm_up"`` (2-16 Hz at 0.25 m/s each: strokes of at most 20 mm, an rms stroke speed of
+0.5 m/s and some 330 W of heat on the consistent set, which warms the oil by about 0.2 K/s —
+a minute-long record runs through tens of kelvin, as a dyno's warm-up cycle does).
 
 The sidecar states kind, vehicle, speed and, under ``truth``, the effects with their parameter
 values, the base parameters, the noise and the bias. A diagnosis never reads ``truth``.
@@ -52,7 +55,7 @@ from ..simulation import Scenario
 from .candidates import KINDS, applicable_effects, switches
 
 __all__ = [
-    "DYNO_FREQUENCIES", "OFFSET_PARAMETERS", "OFFSET_RANGE", "Truth", "modelled_channels", "synthesize",
+    "DYNO_FREQUENCIES", "DYNO_PROTOCOLS", "OFFSET_PARAMETERS", "OFFSET_RANGE", "Truth", "modelled_channels", "synthesize",
     "synthetic_name", "truth_model", "write_synthetic",
 ]  # fmt: skip
 
@@ -69,6 +72,12 @@ MEASURED: dict[str, tuple[str, ...]] = {"vehicle": ("a1", "a2", "dz", "F_sh"), "
 DYNO_FREQUENCIES = tuple(float(f) for f in np.geomspace(0.5, 16.0, 8))
 #: Velocity amplitude [m/s] of each sine of the dyno stroke.
 DYNO_VELOCITY_AMPLITUDE = 0.12
+#: Dyno strokes by name: the frequencies [Hz] of the multi-sine and each sine's velocity
+#: amplitude [m/s] (see the module's description).
+DYNO_PROTOCOLS: dict[str, tuple[tuple[float, ...], float]] = {
+    "multi_sine": (DYNO_FREQUENCIES, DYNO_VELOCITY_AMPLITUDE),
+    "warm_up": (tuple(float(f) for f in np.geomspace(2.0, 16.0, 8)), 0.25),
+}
 #: Default record length [s] and sampling rate [Hz] per kind.
 DEFAULT_DURATION = {"vehicle": 60.0, "damper_dyno": 20.0}
 DEFAULT_RATE = {"vehicle": 200.0, "damper_dyno": 500.0}
@@ -151,7 +160,9 @@ def _model_values(kind: str, vehicle: str, effects: tuple[str, ...]) -> tuple[li
     return list(model.parameter_names), scenario.parameter_vector(model).tolist()
 
 
-def _input_channels(kind: str, seed: int, duration: float, rate: float, speed: float, road: str) -> dict[str, Any]:
+def _input_channels(
+    kind: str, seed: int, duration: float, rate: float, speed: float, road: str, protocol: str
+) -> dict[str, Any]:
     t = np.arange(int(round(duration * rate)) + 1) / rate
     if kind == "vehicle":
         table = road_from_name(road, speed=speed, duration=duration + 1.0, seed=seed).time_table(
@@ -159,12 +170,13 @@ def _input_channels(kind: str, seed: int, duration: float, rate: float, speed: f
         )
         return {"t": t, "zr": np.asarray(table.zr[: t.size], dtype=float)}
     rng = np.random.default_rng(10_000 + seed)
-    freqs = np.array(DYNO_FREQUENCIES)
+    frequencies, speed_amplitude = DYNO_PROTOCOLS[protocol]
+    freqs = np.array(frequencies)
     phases = rng.uniform(0.0, 2.0 * np.pi, freqs.size)
     arg = 2.0 * np.pi * freqs[:, None] * t[None, :] + phases[:, None]
-    amplitude = DYNO_VELOCITY_AMPLITUDE / (2.0 * np.pi * freqs)
+    amplitude = speed_amplitude / (2.0 * np.pi * freqs)
     dz = (amplitude[:, None] * np.sin(arg)).sum(axis=0)
-    dv = (DYNO_VELOCITY_AMPLITUDE * np.cos(arg)).sum(axis=0)
+    dv = (speed_amplitude * np.cos(arg)).sum(axis=0)
     return {"t": t, "dz": dz, "dv": dv}
 
 
@@ -224,25 +236,31 @@ def synthesize(
     vehicle: str = DEFAULT_VEHICLE,
     speed: float = 15.0,
     road: str = "iso-C",
+    protocol: str = "multi_sine",
 ) -> Measurement:
     """A synthetic measurement with the ``effects`` hidden in it (see the module's description).
 
     ``duration`` [s] and ``rate`` [Hz] default per kind (:data:`DEFAULT_DURATION`,
     :data:`DEFAULT_RATE`); ``speed`` [m/s] and ``road`` (a road name, e.g. ``"iso-C"``) are the
-    vehicle's drive. The sidecar metadata carries ``truth`` (:meth:`Truth.as_dict`).
+    vehicle's drive, ``protocol`` (a name of :data:`DYNO_PROTOCOLS`) the dyno's. The sidecar
+    metadata carries ``truth`` (:meth:`Truth.as_dict`).
     """
+    if protocol not in DYNO_PROTOCOLS:
+        raise InputError(f"dyno protocol must be one of {', '.join(DYNO_PROTOCOLS)}, got {protocol!r}", key="protocol")
     truth = truth_model(kind, effects, seed, settings, vehicle)
     duration = float(DEFAULT_DURATION[kind] if duration is None else duration)
     rate = float(DEFAULT_RATE[kind] if rate is None else rate)
     if not (np.isfinite(duration) and duration > 0 and np.isfinite(rate) and rate > 0):
         raise InputError(f"duration {duration:g} s and rate {rate:g} Hz must be > 0", key="duration")
-    drive = _input_channels(kind, seed, duration, rate, speed, road)
+    drive = _input_channels(kind, seed, duration, rate, speed, road, protocol)
     t = drive.pop("t")
     commands = _command_channels(truth.effects, t, seed)
     drive |= commands
     metadata: dict[str, Any] = {"kind": kind, "vehicle": vehicle}
     if kind == "vehicle":
         metadata |= {"speed_m_s": float(speed), "road_name": road, "road_seed": int(seed)}
+    else:
+        metadata["protocol"] = protocol
     measured = MEASURED[kind] + ("T_sh",)
     hidden = tuple(truth.effects) + (() if THERMAL in truth.effects else (THERMAL,))
     values = dict(truth.parameters)
