@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """Hidden-effect study: does ``shockheat diagnose`` name the effect a record hides?
 
-    python studies/hidden_effect/run.py            # the study (about 8 minutes on 2 cores)
+    python studies/hidden_effect/run.py            # the study (both cores: a process per core)
     python studies/hidden_effect/run.py --quick    # a smoke run: two seeds, the dyno only
 
 For each kind (damper dyno, vehicle), every registered effect that applies to it and "none" is
 hidden in synthetic records (:mod:`shockheat.diagnosis.synth`: the effect at its default
 parameters, base parameters offset by 5-10 %, the sensors' noise) of several seeds, plus pairs of
-effects; each record is diagnosed and the named effects are compared with the truth. Writes
+effects; each record is diagnosed and the named effects are compared with the truth. A record
+is made by the drive of :data:`DRIVES` for its kind and effect (the kind's default otherwise): an
+effect that shows only under a particular drive (the fade of a warming damper) gets that drive
+and, where its default is off, the parameters that switch it on. Writes
 ``results.json``, ``tables/confusion_<kind>.csv``, ``figures/confusion_<kind>.png``,
 ``figures/error_falls_<kind>.png`` and ``REPORT.md`` beside this script, every number in the
 report computed here.
@@ -17,18 +20,32 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-#: Parameters of effects whose default is off (nothing would be hidden): a fade of the damping
-#: force by 0.4 % per kelvin, inside the declared bound of 1 %/K.
-SETTINGS = {"damper_temperature": {"beta": 0.004}}
-#: Record length [s] and sampling rate [Hz] per kind.
-RECORDS = {"damper_dyno": (8.0, 500.0), "vehicle": (20.0, 200.0)}
+#: The drive of a record per kind and hidden effect ("" the kind's default, used for every effect
+#: not listed and for the clean records): record length [s], sampling rate [Hz], and keyword
+#: arguments of ``synthesize`` (``protocol``, ``road``, ``speed``, ``vehicle``, ``settings``).
+DRIVES: dict[str, dict[str, dict[str, Any]]] = {
+    "damper_dyno": {
+        "": {"duration": 8.0, "rate": 500.0},
+        # a minute's warm-up (2-16 Hz at 0.25 m/s per sine): the oil warms by some 12 K; a fade
+        # of 0.4 %/K, inside the declared bound of 1 %/K (the effect's default is off)
+        "damper_temperature": {"duration": 60.0, "rate": 200.0, "protocol": "warm_up",
+                               "settings": {"beta": 0.004}},
+    },
+    "vehicle": {
+        "": {"duration": 20.0, "rate": 200.0},
+        "damper_temperature": {"duration": 90.0, "rate": 200.0, "road": "iso-D", "speed": 25.0,
+                               "settings": {"beta": 0.004}},
+    },
+}  # fmt: skip
 #: Pairs of effects hidden together, per kind.
 PAIRS = {
     "damper_dyno": [("coulomb_friction", "digressive_valve"), ("coulomb_friction", "damper_compliance")],
@@ -36,13 +53,24 @@ PAIRS = {
 }
 
 
+def drive(kind: str, effects: tuple[str, ...]) -> dict[str, Any]:
+    """The keyword arguments of ``synthesize`` for a record of ``kind`` hiding ``effects``: the
+    kind's default drive updated by each effect's entry of :data:`DRIVES` (settings merged)."""
+    out = {k: v for k, v in DRIVES[kind][""].items() if k != "settings"}
+    settings: dict[str, float] = dict(DRIVES[kind][""].get("settings", {}))
+    for e in effects:
+        entry = DRIVES[kind].get(e, {})
+        out.update({k: v for k, v in entry.items() if k != "settings"})
+        settings.update(entry.get("settings", {}))
+    return out | {"settings": settings}
+
+
 def run_case(kind: str, effects: tuple[str, ...], seed: int) -> dict[str, Any]:
     """Synthesize one record, diagnose it, and return what was hidden and what was named."""
     from shockheat.diagnosis import diagnose, synthesize
 
-    duration, rate = RECORDS[kind]
-    settings = {k: v for e in effects for k, v in SETTINGS.get(e, {}).items()}
-    m = synthesize(effects, kind, seed, duration=duration, rate=rate, settings=settings)
+    options = drive(kind, effects)
+    m = synthesize(effects, kind, seed, **options)
     tic = time.perf_counter()
     d = diagnose([m])
     v = d.verdict
@@ -50,7 +78,7 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int) -> dict[str, Any]:
         "kind": kind, "hidden": list(effects), "seed": seed, "named": v["effects"], "finding": v["finding"],
         "error_before": v["error_before"], "error_after": v["error_after"], "noise_floor": v["noise_floor"],
         "parameters": v["parameters"], "truth": m.metadata["truth"]["effects"], "seconds": time.perf_counter() - tic,
-        "timings": d.timings,
+        "timings": d.timings, "drive": {k: v for k, v in options.items() if k != "settings"},
     }  # fmt: skip
 
 
@@ -81,7 +109,9 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
              "Synthetic records hide one registered effect (at its default parameters), none, or a pair; each is "
              "diagnosed by `shockheat.diagnosis.diagnose` and the named effects are compared with the hidden ones. "
              "Records: base parameters offset by 5-10 % (seeded), the sensors' noise (`model/observables.py`); "
-             + ", ".join(f"{k}: {RECORDS[k][0]:g} s at {RECORDS[k][1]:g} Hz" for k in kinds) + ". "
+             + ", ".join(f"{k}: {DRIVES[k][''].get('duration')} s at {DRIVES[k][''].get('rate')} Hz" for k in kinds)
+             + "; the effects with a drive of their own: "
+             + "; ".join(f"{k} {e}: {_describe(DRIVES[k][e])}" for k in kinds for e in DRIVES[k] if e) + ". "
              "Generated by `run.py`; every number below is computed there.", ""]  # fmt: skip
     for kind in kinds:
         mine = [r for r in rows if r["kind"] == kind]
@@ -162,13 +192,22 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
     return write_text_atomic(out / "REPORT.md", "\n".join(lines) + "\n")
 
 
+def _describe(entry: dict[str, Any]) -> str:
+    return ", ".join(f"{k} {v}" for k, v in entry.items())
+
+
+def _run(case: tuple[str, tuple[str, ...], int]) -> dict[str, Any]:
+    return run_case(*case)
+
+
 def main(argv: list[str] | None = None) -> int:
     from shockheat.diagnosis.candidates import applicable_effects
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="two seeds, the dyno only")
-    parser.add_argument("--seeds", type=int, default=4, help="seeds per dyno case")
-    parser.add_argument("--vehicle-seeds", type=int, default=3, help="seeds per vehicle case")
+    parser.add_argument("--seeds", type=int, default=10, help="seeds per single-effect and clean case")
+    parser.add_argument("--pair-seeds", type=int, default=3, help="seeds per pair of effects")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: one per core)")
     parser.add_argument("--out", default=str(HERE), help="output folder (default: beside this script)")
     parser.add_argument("--report-only", action="store_true", help="rewrite the report from results.json")
     args = parser.parse_args(argv)
@@ -177,16 +216,19 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {write_outputs(rows, Path(args.out), sorted({r['kind'] for r in rows}))}")
         return 0
     kinds = ["damper_dyno"] if args.quick else ["damper_dyno", "vehicle"]
-    rows = []
+    singles, pair_seeds = (2, 1) if args.quick else (args.seeds, args.pair_seeds)
+    cases = []
     for kind in kinds:
-        seeds = range(2 if args.quick else args.seeds if kind == "damper_dyno" else args.vehicle_seeds)
-        cases = [()] + [(e,) for e in applicable_effects(kind)] + [tuple(p) for p in PAIRS[kind]]
-        for effects in cases:
-            for seed in seeds:
-                row = run_case(kind, effects, 1000 + seed)
-                rows.append(row)
-                print(f"{kind} {'+'.join(effects) or 'none'} seed {seed}: named {row['named']} "
-                      f"({row['seconds']:.1f} s)", flush=True)  # fmt: skip
+        for effects in [()] + [(e,) for e in applicable_effects(kind)]:
+            cases += [(kind, effects, 1000 + seed) for seed in range(singles)]
+        for pair in PAIRS[kind]:
+            cases += [(kind, tuple(pair), 1000 + seed) for seed in range(pair_seeds)]
+    rows = []
+    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
+        for row in pool.map(_run, cases):
+            rows.append(row)
+            print(f"{row['kind']} {'+'.join(row['hidden']) or 'none'} seed {row['seed']}: named {row['named']} "
+                  f"({row['seconds']:.1f} s)", flush=True)  # fmt: skip
     print(f"wrote {write_outputs(rows, Path(args.out), kinds)}")
     return 0
 

@@ -124,6 +124,25 @@ def test_heldout_improvement_is_uniform_under_the_null_and_sees_a_real_fall() ->
     assert p < 1e-6 and z > 0
 
 
+def test_heldout_improvement_holds_its_size_at_no_fall_and_sees_a_heavy_tailed_fall() -> None:
+    """At the null's boundary (the larger model moves the prediction by δ, half of which
+    predicts the smaller model's error: the squared error neither falls nor rises on average)
+    the test rejects at its level; a fall in rare large bursts (a model error only at the peaks
+    of the stroke) is seen although its squared-error difference is heavy-tailed."""
+    rng = np.random.default_rng(5)
+    t = np.linspace(0.0, 1.0, 2000)
+    rejections = 0
+    for _ in range(200):
+        delta = 0.3 * np.sin(2 * np.pi * (rng.uniform(2.0, 20.0) * t + rng.uniform()))
+        noise = rng.standard_normal(t.size)
+        rejections += heldout_improvement([noise + 0.5 * delta], [noise - 0.5 * delta])[1] < 0.05
+    assert 2 <= rejections <= 22  # binomial(200, 0.05): mean 10
+    noise = rng.standard_normal(t.size)
+    bursts = 4.0 * np.maximum(np.sin(2 * np.pi * 3 * t), 0.0) ** 40  # 6 % of the samples above 1
+    z, p = heldout_improvement([noise + bursts], [noise])
+    assert p < 1e-6 and z > 0
+
+
 def test_agreement_ratio_and_its_test() -> None:
     n = 4000
     located = np.zeros(n, dtype=bool)

@@ -58,6 +58,8 @@ def summary(diagnosis: Diagnosis) -> str:
     for name, p in v["parameters"].items():
         lo, hi = p["ci95"] if len(p["ci95"]) == 2 else (float("nan"), float("nan"))
         lines.append(f"  {p['effect']}: {name} = {p['value']:.4g} {p['unit']} (95 % CI {lo:.4g} .. {hi:.4g})")
+    for effect, base in v.get("indistinguishable", {}).items():
+        lines.append(f"  {effect}: not testable on these records, its effect is that of a change of {base}")
     for suggestion in {s for r in v.get("residual", []) for s in r["suggested_terms"]}:
         lines.append(f"  suggested missing term: {suggestion}")
     lines.append(f"{'round':>5}  {'effect':<20} {'score p':>9}  {'refit':>5}  {'dBIC':>10}  {'held-out':>9}  outcome")

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import linalg, optimize, stats
 
-__all__ = ["ScoreTest", "newey_west", "newey_west_lag", "orthogonal_to", "score_test"]
+__all__ = ["ScoreTest", "collinearity", "newey_west", "newey_west_lag", "orthogonal_to", "score_test"]
 
 FloatArray = NDArray[np.float64]
 
@@ -66,6 +66,23 @@ def orthogonal_to(base: FloatArray, columns: FloatArray) -> FloatArray:
         return np.array(columns, dtype=float)
     q, _ = np.linalg.qr(base, mode="reduced")
     return np.asarray(columns - q @ (q.T @ columns), dtype=float)
+
+
+def collinearity(
+    base: np.ndarray, columns: np.ndarray, perpendicular: np.ndarray, names: Sequence[str]
+) -> tuple[float, str]:
+    """How far the effect's ``columns`` stand out of the ``base`` columns (named ``names``): the
+    smallest share [-] of a column's norm in ``perpendicular`` (:func:`orthogonal_to`), and the
+    base parameter whose column is most parallel to that one (``(1, "")`` without base columns
+    or where the columns are not finite)."""
+    full = np.linalg.norm(columns, axis=0)
+    if not (base.shape[1] and np.all(np.isfinite(columns)) and np.all(np.isfinite(base)) and np.all(full > 0)):
+        return 1.0, ""
+    share = np.linalg.norm(perpendicular, axis=0) / full
+    worst = int(np.argmin(share))
+    norms = np.maximum(np.linalg.norm(base, axis=0), 1e-300)
+    cosines = np.abs(base.T @ columns[:, worst]) / (norms * full[worst])
+    return float(share[worst]), str(names[int(np.argmax(cosines))])
 
 
 def score_test(

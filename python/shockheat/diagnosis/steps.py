@@ -19,7 +19,7 @@ from ..simulation.batch import SigmaDzConvergenceError
 from .candidates import Switch, switches
 from .fitting import ModelFit, Records, fit_model, jacobian_series, noise_floor_nrmse, residual_floor
 from .located import characterise
-from .score import ScoreTest, orthogonal_to, score_test
+from .score import ScoreTest, collinearity, orthogonal_to, score_test
 from .selection import (
     agreement,
     effective_sample_size,
@@ -45,6 +45,10 @@ STEP_FRACTIONS = (0.1, 0.2, 0.4, 0.8, 1.0)
 SMALL_STEP = STEP_FRACTIONS[0]
 #: A Jacobian column is taken as vanishing below this fraction of the base columns' rms norm.
 VANISHING = 1e-9
+#: A switch whose Jacobian column keeps less than this share of its norm perpendicular to the
+#: base parameters' columns (a correlation with their span above 0.999) acts, on these records,
+#: as a change of the base parameters: the verdict lists it as indistinguishable from them.
+CONFOUNDED = 0.05
 #: A model whose combined held-out NRMSE is within this factor of its noise floor explains the
 #: record as closely as a diagnosis is asked to (within 10 %): no restart from the defaults.
 MATERIAL_EXCESS = 1.1
@@ -75,6 +79,10 @@ class Candidate:
     #: Refitted from the effect's declared (realistic) magnitude, the screen having found nothing
     #: acceptable while the model still fails (:func:`restarts`), rather than from the screen's step.
     from_default: bool = False
+    #: The smallest share [-] of a switch column's norm left perpendicular to the base
+    #: parameters' columns at the screen, and the base parameter its column is most parallel to.
+    distinct: float = 1.0
+    collinear_with: str = ""
     refitted: bool = False
     accepted: bool = False
     fit: ModelFit | None = None
@@ -86,6 +94,7 @@ class Candidate:
             "effect": self.effect, "accepted": self.accepted, "round": self.round, "refitted": self.refitted,
             "score": {"statistic": self.score.statistic, "p_value": self.score.p_value, "at": self.screened_at},
             "refit_start": "the default" if self.from_default else "the screen's step",
+            "distinct_from_base": self.distinct, "collinear_with": self.collinear_with,
             "params": {}, "ci95": {}, "heldout_nrmse": None, "delta_bic": None, "tests": self.tests,
             "failed": self.failed,
         }  # fmt: skip
@@ -160,7 +169,8 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
             r, jac, where, cols = residuals, stacked, "off", columns[e]
         perpendicular = orthogonal_to(jac[:, :nb], jac[:, cols])
         test = score_test(r, _split(perpendicular, r), [s.direction for s in table[e]])
-        out.append(Candidate(e, round_number, test, where, fraction))
+        distinct, collinear = collinearity(jac[:, :nb], jac[:, cols], perpendicular, current.free)
+        out.append(Candidate(e, round_number, test, where, fraction, distinct=distinct, collinear_with=collinear))
     return out
 
 
@@ -345,7 +355,9 @@ def verdict(
     floor: float,
 ) -> dict[str, Any]:  # fmt: skip
     """The verdict: effects found (parameters ± 95 % CI), no missing effect, or a located failure
-    no registered effect explains (with the residual characterised)."""
+    no registered effect explains (with the residual characterised); ``indistinguishable``: the
+    effects not found that these records cannot tell from a change of a base parameter (named),
+    :data:`CONFOUNDED`."""
     found = [c for c in candidates if c.accepted]
     out: dict[str, Any] = {
         "effects": [c.effect for c in found],
@@ -361,6 +373,9 @@ def verdict(
                                          "unit": s.unit, "effect": c.effect}  # fmt: skip
     z, p = excess_over_noise(final)
     out["remaining_excess"] = {"z": z, "p_value": p}
+    accepted = {c.effect for c in found}
+    out["indistinguishable"] = {c.effect: c.collinear_with for c in candidates
+                                if c.distinct < CONFOUNDED and c.effect not in accepted}  # fmt: skip
     if found:
         out["finding"] = "missing effect(s) found: " + ", ".join(out["effects"])
     elif p < ALPHA and _any_flag(comparisons):

@@ -23,6 +23,17 @@ class DamperAsymmetry(Effect):
     The tanh of width ``v_asym`` [m/s] joins the branches smoothly, so a law with a force at rest
     has no jump; for ``|dv| >> v_asym`` the factor is 1 in rebound and ``a`` in compression.
     ``a = 1`` is the base law exactly; the factor is positive, so the work stays damper heat.
+    The default ``a = 0.5`` (a rebound/compression ratio of 2 on a symmetric law) is inside
+    that realistic range.
+
+    Identifiability: on a law whose velocity factor is one linear slope per branch (the
+    consistent sets: ``k1 = k4 = 0``), ``a`` times the compression force is the law with the
+    compression slope ``a k_compression``, up to the tanh's blend within a few ``v_asym`` of
+    rest: with ``k_compression`` fitted, no record of any size can tell the effect from a
+    different slope, and "no missing effect" is the right answer. It shows where the law's
+    force is not one slope per branch, and the effect scales all of it in compression: a
+    quadratic term ``k4`` (a progressive orifice law), a force at rest ``k1``, or the effects
+    listed before it (a friction, a blow-off knee).
 
     Signature in the residual views: a residual of one sign-pattern in compression only
     (dv < 0 bins), proportional to the force there; force-velocity loops whose compression half

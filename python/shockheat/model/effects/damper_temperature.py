@@ -32,6 +32,15 @@ class DamperTemperature(Effect):
     for the viscosity-driven loss of damping; ``beta = 0`` turns the fading off). The thermal
     state starts at ``T_sh(0) = T_amb``, whatever value ``T_amb`` is given.
 
+    Time constant: ``C_th / (h S_cool)`` = 1500 / (50 * 0.05) = 600 s at the defaults. The
+    heat capacity is realistic (1.5-2.5 kg of steel at 0.46 kJ/(kg K) with 0.2-0.3 kg of oil
+    at 1.9 kJ/(kg K): 1-1.7 kJ/K); the surface is a 50 mm tube 0.3 m long; ``h_conv = 50`` is a
+    damper in moving air (natural convection and radiation in still air give 10-20
+    W/(m^2 K)), so in still air the time constant is 25-50 minutes. A record heats the oil only
+    as fast as ``P / C_th``: a multi-sine of 0.12 m/s per sine (some 80 W) warms it by 3 K a
+    minute, a warm-up stroke of 0.25 m/s per sine (330 W) by some 12 K, a rough road (ISO
+    class D at 25 m/s) by 6 K: a fade shows in a record of a minute or more at high stroke speed.
+
     Signature in the residual views: a slowly growing residual of the damper force over a long
     run (windowed error rising with time, not with the road), the dv × T bins moving with T;
     a temperature residual that scales with the vehicle speed when the cooling is wrong.
