@@ -39,11 +39,14 @@ DRIVES: dict[str, dict[str, dict[str, Any]]] = {
         # of 0.4 %/K, inside the declared bound of 1 %/K (the effect's default is off)
         "damper_temperature": {"duration": 60.0, "rate": 200.0, "protocol": "warm_up",
                                "settings": {"beta": 0.004}},
+        # on the consistent set's law (one slope per branch) an asymmetry is a compression slope
+        "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
     },
     "vehicle": {
         "": {"duration": 20.0, "rate": 200.0},
         "damper_temperature": {"duration": 90.0, "rate": 200.0, "road": "iso-D", "speed": 25.0,
                                "settings": {"beta": 0.004}},
+        "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
     },
 }  # fmt: skip
 #: Pairs of effects hidden together, per kind.
@@ -79,6 +82,7 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int) -> dict[str, Any]:
         "error_before": v["error_before"], "error_after": v["error_after"], "noise_floor": v["noise_floor"],
         "parameters": v["parameters"], "truth": m.metadata["truth"]["effects"], "seconds": time.perf_counter() - tic,
         "timings": d.timings, "drive": {k: v for k, v in options.items() if k != "settings"},
+        "indistinguishable": v["indistinguishable"],
     }  # fmt: skip
 
 
@@ -175,6 +179,11 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
         missed = [r for r in mine if r["hidden"] and set(r["named"]) != set(r["hidden"])]
         invisible = sorted({" + ".join(r["hidden"]) for r in missed if r["error_before"] <= 1.1 * r["noise_floor"]})
         visible = [r for r in missed if r["error_before"] > 1.1 * r["noise_floor"]]
+        confounded = sorted({f"{e} (a change of {b})" for r in mine for e, b in r.get("indistinguishable", {}).items()
+                             if e in r["hidden"]})  # fmt: skip
+        if confounded:
+            lines += [f"Reported by the diagnosis as indistinguishable from a base parameter on its records: "
+                      f"{', '.join(confounded)}.", ""]  # fmt: skip
         if invisible:
             lines += [f"Not named where the base model already reaches the noise floor (held-out NRMSE within 10 % "
                       f"of it: the record does not show the effect, and 'no missing effect' is the right answer): "
@@ -193,7 +202,7 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
 
 
 def _describe(entry: dict[str, Any]) -> str:
-    return ", ".join(f"{k} {v}" for k, v in entry.items())
+    return ", ".join(f"{k} {Path(v).name if k == 'vehicle' else v}" for k, v in entry.items())
 
 
 def _run(case: tuple[str, tuple[str, ...], int]) -> dict[str, Any]:
