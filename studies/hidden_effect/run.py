@@ -44,7 +44,7 @@ DRIVES: dict[str, dict[str, dict[str, Any]]] = {
     },
     "vehicle": {
         "": {"duration": 20.0, "rate": 200.0},
-        "damper_temperature": {"duration": 90.0, "rate": 200.0, "road": "iso-D", "speed": 25.0,
+        "damper_temperature": {"duration": 60.0, "rate": 200.0, "road": "iso-D", "speed": 25.0,
                                "settings": {"beta": 0.004}},
         "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
     },

@@ -86,3 +86,18 @@ def test_an_effect_with_a_command_input_gets_its_command_recorded() -> None:
     # the input's default 0.5 A times 1 +- 0.6 at the peaks, inside its bounds [0, 3] A
     assert 0.5 * 0.4 - 1e-9 <= current.min() < 0.5 < current.max() <= 0.5 * 1.6 + 1e-9
     assert synthesize(["coulomb_friction"], "damper_dyno", seed=2, duration=1.0).channels.keys().isdisjoint({"I_valve"})
+
+
+def test_the_warm_up_protocol_heats_the_oil_as_its_power_says_and_an_unknown_one_is_refused() -> None:
+    """Heating over 20 s at the start, with the cooling (time constant 600 s) negligible: the
+    mean damper power over the heat capacity 1500 J/K. On the consistent set (mean slope
+    1326 N s/m) eight sines of 0.25 m/s give c v_rms^2 = 1326 * 8 * 0.25^2 / 2 = 330 W (4.4 K in
+    20 s), eight of 0.12 m/s give 76 W (1.0 K)."""
+    rises = {}
+    for protocol in ("warm_up", "multi_sine"):
+        m = synthesize([], "damper_dyno", 4, duration=20.0, rate=100.0, protocol=protocol)
+        rises[protocol] = m.channels["T_sh"][-1] - m.channels["T_sh"][0]
+    assert 3.0 < rises["warm_up"] < 6.0
+    assert 0.6 < rises["multi_sine"] < 1.5
+    with pytest.raises(InputError, match="protocol"):
+        synthesize([], "damper_dyno", 4, duration=2.0, protocol="sprint")
