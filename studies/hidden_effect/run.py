@@ -81,7 +81,7 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int) -> dict[str, Any]:
         "kind": kind, "hidden": list(effects), "seed": seed, "named": v["effects"], "finding": v["finding"],
         "error_before": v["error_before"], "error_after": v["error_after"], "noise_floor": v["noise_floor"],
         "parameters": v["parameters"], "truth": m.metadata["truth"]["effects"], "seconds": time.perf_counter() - tic,
-        "timings": d.timings, "drive": {k: v for k, v in options.items() if k != "settings"},
+        "timings": d.timings, "drive": {k: Path(v).name if k == "vehicle" else v for k, v in options.items() if k != "settings"},
         "indistinguishable": v["indistinguishable"],
     }  # fmt: skip
 
