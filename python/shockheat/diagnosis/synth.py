@@ -260,7 +260,9 @@ def synthesize(
     if kind == "vehicle":
         metadata |= {"speed_m_s": float(speed), "road_name": road, "road_seed": int(seed)}
     else:
-        metadata["protocol"] = protocol
+        frequencies, amplitude = DYNO_PROTOCOLS[protocol]
+        metadata["description"] = (f"synthetic dyno record, stroke protocol {protocol!r}: a multi-sine of "
+                                   f"{frequencies[0]:g}-{frequencies[-1]:g} Hz at {amplitude:g} m/s per sine")  # fmt: skip
     measured = MEASURED[kind] + ("T_sh",)
     hidden = tuple(truth.effects) + (() if THERMAL in truth.effects else (THERMAL,))
     values = dict(truth.parameters)
