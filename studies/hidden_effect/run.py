@@ -35,9 +35,10 @@ HERE = Path(__file__).resolve().parent
 DRIVES: dict[str, dict[str, dict[str, Any]]] = {
     "damper_dyno": {
         "": {"duration": 8.0, "rate": 500.0},
-        # a minute's warm-up (2-16 Hz at 0.25 m/s per sine): the oil warms by some 12 K; a fade
+        # a minute's warm-up (2-16 Hz at 0.25 m/s per sine, 100 Hz: six samples a period of the
+        # fastest sine): the oil warms by some 12 K; a fade
         # of 0.4 %/K, inside the declared bound of 1 %/K (the effect's default is off)
-        "damper_temperature": {"duration": 60.0, "rate": 200.0, "protocol": "warm_up",
+        "damper_temperature": {"duration": 60.0, "rate": 100.0, "protocol": "warm_up",
                                "settings": {"beta": 0.004}},
         # on the consistent set's law (one slope per branch) an asymmetry is a compression slope
         "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
