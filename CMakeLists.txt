@@ -39,6 +39,7 @@ python_add_library(_core MODULE WITH_SOABI
   cpp/src/cvodes_callbacks.cpp
   cpp/src/cvodes_integrator.cpp
   cpp/src/generated_function.cpp
+  cpp/src/harmonic_road.cpp
   cpp/src/json_lite.cpp
   cpp/src/model.cpp
   cpp/src/rk4_integrator.cpp

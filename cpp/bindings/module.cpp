@@ -9,8 +9,10 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <thread>
 
 #include "shockheat/errors.hpp"
+#include "shockheat/harmonic_road.hpp"
 #include "shockheat/model.hpp"
 #include "shockheat/road_table.hpp"
 #include "shockheat/simulation.hpp"
@@ -354,6 +356,27 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("model"), py::arg("requests"), py::arg("n_threads") = 0,
       "Simulate many requests across n_threads threads (0 = all cores); results in order.");
+
+  m.def(
+      "sample_harmonics",
+      [](std::vector<double> omega, std::vector<double> amplitude, std::vector<double> phase,
+         const std::vector<double>& anchors, std::size_t block, double dx, std::size_t n,
+         unsigned threads) {
+        shockheat::Harmonics h{std::move(omega), std::move(amplitude), std::move(phase)};
+        std::vector<double> z(n), dzdx(n);
+        if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+        {
+          py::gil_scoped_release release;
+          shockheat::sample_harmonics(h, anchors, block, dx, n, z.data(), dzdx.data(), threads);
+        }
+        const auto size = static_cast<py::ssize_t>(n);
+        return py::make_tuple(array(std::move(z), {size}), array(std::move(dzdx), {size}));
+      },
+      py::arg("omega"), py::arg("amplitude"), py::arg("phase"), py::arg("anchors"),
+      py::arg("block"), py::arg("dx"), py::arg("n"), py::arg("threads") = 0,
+      "z = sum_k a_k sin(omega_k x + phi_k) [m] and dz/dx [-] at x_j = x0 + j dx, j < n: omega\n"
+      "[rad/m], amplitude [m], phase [rad]; anchors[a] [m] the position of point a * block.\n"
+      "The GIL is released; threads = 0: all cores.");
 
   py::class_<shockheat::RoadTable>(m, "RoadTable",
                                    "Uniform road table with cubic Hermite interpolation.")

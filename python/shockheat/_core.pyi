@@ -124,3 +124,15 @@ def builtin_model_names() -> list[str]: ...
 def load_model(library_path: str, identifier: str) -> Model: ...
 def simulate(model: Model, request: Mapping[str, object] | None = None, **kwargs: object) -> Result: ...
 def simulate_batch(model: Model, requests: Sequence[Mapping[str, object]], n_threads: int = 0) -> list[Result]: ...
+def sample_harmonics(
+    omega: Sequence[float] | FloatArray,
+    amplitude: Sequence[float] | FloatArray,
+    phase: Sequence[float] | FloatArray,
+    anchors: Sequence[float] | FloatArray,
+    block: int,
+    dx: float,
+    n: int,
+    threads: int = 0,
+) -> tuple[FloatArray, FloatArray]:
+    """z = sum_k a_k sin(omega_k x + phi_k) [m] and dz/dx [-] at x_j = x0 + j dx, j < n;
+    anchors[a] [m] the position of point a * block. ValueError on inconsistent sizes."""

@@ -14,12 +14,12 @@ from .iso8608 import ISO8608_N_MAX, ISO8608_N_MIN, iso8608_gd0, iso8608_psd
 
 __all__ = ["HarmonicRoad", "polyharmonic_good_asphalt"]
 
-#: Points x harmonics evaluated at once by :class:`HarmonicRoad` (bounds temporary memory to
-#: about 8 MB per work array).
+#: Points x harmonics evaluated at once by :meth:`HarmonicRoad.elevation` and its kin (bounds
+#: temporary memory to about 8 MB per work array).
 _CHUNK_ELEMENTS = 1 << 20
-#: Up to this many points x harmonics, :meth:`HarmonicRoad.sample` rotates phases block by block
-#: (a 10.24 s table of 400 harmonics at 1 ms is 4.1e6); beyond, one BLAS product is faster.
-_DIRECT_ELEMENTS = 1 << 24
+#: Most points between two anchors of :meth:`HarmonicRoad.sample` (where every phase is evaluated
+#: directly).
+_ANCHOR_SPACING = 1024
 
 
 def _checked_psd(psd_function: Callable[[FloatArray], ArrayLike], n: FloatArray) -> FloatArray:
@@ -211,63 +211,29 @@ class HarmonicRoad(Road):
         return out.reshape(x_arr.shape)
 
     def sample(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
-        """Elevation [m] and slope [-] on x_j = x0 + j*dx, by exact phase rotation in blocks.
+        """Elevation [m] and slope [-] on x_j = x0 + j*dx, by the core's phase rotation.
 
-        In blocks of B points starting at X_a = x0 + a*B*dx, with omega_k = 2 pi n_k,
-        theta_ak = omega_k X_a + phi_k and beta_bk = omega_k b dx, z[a, b] = sum_k a_k
-        sin(theta_ak + beta_bk) and dz/dx[a, b] = sum_k omega_k a_k cos(theta_ak + beta_bk).
-        Every sine and cosine is evaluated directly (no recurrence), so no round-off accumulates
-        along the road. Up to :data:`_DIRECT_ELEMENTS` points x harmonics, one complex
-        matrix-vector product per block (the values of earlier versions, bit for bit); beyond,
-        the angle sum turns the whole table into one real product of an (A x 2K) and a (2K x B)
-        matrix, which BLAS runs at full speed (an hour's table at 1 ms, 3.6e6 points x 400
-        harmonics, in 1-2 s on a 2-core machine, 30 times faster than the rotation).
+        The points are split into blocks of B = min(n, 1024, max(64, isqrt(n))) starting at the
+        anchors X_a = x0 + (dx B) a. At each anchor every phase theta_ak = omega_k X_a + phi_k
+        (omega_k = 2 pi n_k) is evaluated directly, so no round-off accumulates along the road;
+        inside a block the phasors a_k e^{i theta_ak} are rotated by exactly evaluated steps
+        e^{i omega_k dx b} (``shockheat._core.sample_harmonics``, vectorised, the GIL released,
+        on every core), which keeps the sum within a few 1e-16 of sum_k |a_k| of the direct sum
+        with the same anchors (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about
+        0.3 s on one core). Without the compiled core, the direct NumPy sum of
+        :meth:`elevation` and :meth:`slope`.
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
             raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")
         n_points = int(n_points)
-        if n_points * self.spatial_frequencies.size <= _DIRECT_ELEMENTS:
-            return self._sample_by_rotation(x0, dx, n_points)
-        return self._sample_by_product(x0, dx, n_points)
-
-    def _sample_by_rotation(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
-        # E[b, k] = exp(i beta_bk) once, c_k = a_k exp(i theta_ak) per block: z = Im(E c),
-        # dz/dx = Re(E (omega c)).
+        try:
+            from .. import _core
+        except ImportError:  # pragma: no cover - only without a built extension
+            return super().sample(x0, dx, n_points)
+        block = min(n_points, _ANCHOR_SPACING, max(64, math.isqrt(n_points)))
+        anchors = x0 + dx * block * np.arange(-(-n_points // block))
         omega = 2.0 * np.pi * self.spatial_frequencies
-        block = max(1, min(n_points, (_CHUNK_ELEMENTS // 2) // max(1, omega.size)))
-        rot = np.exp(1j * np.multiply.outer(dx * np.arange(block), omega))  # (block, K)
-        z = np.empty(n_points)
-        dz = np.empty(n_points)
-        for start in range(0, n_points, block):
-            m = min(block, n_points - start)
-            xb = x0 + dx * start
-            c = self.amplitudes * np.exp(1j * (omega * xb + self.phases))
-            prod = rot[:m] @ np.stack([c, omega * c], axis=1)  # (m, 2)
-            z[start : start + m] = prod[:, 0].imag
-            dz[start : start + m] = prod[:, 1].real
-        return z, dz
-
-    def _sample_by_product(self, x0: float, dx: float, n_points: int) -> tuple[FloatArray, FloatArray]:
-        # z = [a sin(theta), a cos(theta)] @ [cos(beta); sin(beta)],
-        # dz/dx = [omega a cos(theta), -omega a sin(theta)] @ [cos(beta); sin(beta)].
-        omega = 2.0 * np.pi * self.spatial_frequencies
-        block = min(n_points, 1024, max(64, math.isqrt(n_points)))  # A ~ B: fewest sines and cosines
-        beta = np.multiply.outer(dx * np.arange(block), omega).T  # (K, B)
-        basis = np.concatenate([np.cos(beta), np.sin(beta)])  # (2K, B)
-        n_blocks = -(-n_points // block)
-        rows = max(1, _CHUNK_ELEMENTS // (4 * omega.size))  # blocks per product (bounded memory)
-        z = np.empty(n_blocks * block)
-        dz = np.empty(n_blocks * block)
-        for first in range(0, n_blocks, rows):
-            starts = x0 + dx * block * np.arange(first, min(first + rows, n_blocks))
-            theta = np.multiply.outer(starts, omega) + self.phases  # (A, K)
-            a_sin, a_cos = self.amplitudes * np.sin(theta), self.amplitudes * np.cos(theta)
-            coefficients = np.block([[a_sin, a_cos], [omega * a_cos, -omega * a_sin]])  # (2A, 2K)
-            product = coefficients @ basis  # (2A, B)
-            span = slice(first * block, (first + starts.size) * block)
-            z[span] = product[: starts.size].ravel()
-            dz[span] = product[starts.size :].ravel()
-        return z[:n_points], dz[:n_points]
+        return _core.sample_harmonics(omega, self.amplitudes, self.phases, anchors, block, dx, n_points)
 
     def elevation(self, x: ArrayLike) -> FloatArray:
         """z(x) = sum_k a_k sin(2 pi n_k x + phi_k) [m]."""
