@@ -46,6 +46,7 @@ python_add_library(_core MODULE WITH_SOABI
   cpp/src/rk4_sensitivities.cpp
   cpp/src/road_table.cpp
   cpp/src/simulation.cpp
+  cpp/src/small_vector.cpp
   "${_gen_dir}/builtin_models.cpp" ${SHOCKHEAT_BUILTIN_SOURCES})
 target_include_directories(_core PRIVATE cpp/include "${_gen_dir}")
 # Generated C: keep its symbols out of the module's dynamic symbol table (no clash with a

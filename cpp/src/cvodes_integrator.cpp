@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cvodes_callbacks.hpp"
+#include "small_vector.hpp"
 #include "shockheat/errors.hpp"
 #include "shockheat/simulation.hpp"
 #include "shockheat/sundials_compat.hpp"
@@ -133,7 +134,7 @@ void CvodesRun::setup() {
   SUNContext ctx = nullptr;
   check(sun::context_create(&ctx), "SUNContext_Create");
   ctx_.reset(check(ctx, "SUNContext_Create"));
-  y_.reset(check(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
+  y_.reset(check(new_small_vector(nx_, ctx), "N_VNew_Serial"));
   std::copy(req_.x0.begin(), req_.x0.end(), N_VGetArrayPointer(y_.get()));
 
   const bool adams = req_.multistep == Multistep::adams;
@@ -145,7 +146,7 @@ void CvodesRun::setup() {
   if (req_.atol.size() == 1) {
     check(CVodeSStolerances(mem, req_.rtol, req_.atol[0]), "CVodeSStolerances");
   } else {
-    atol_.reset(check(N_VNew_Serial(nx_, ctx), "N_VNew_Serial"));
+    atol_.reset(check(N_VClone(y_.get()), "N_VClone"));
     std::copy(req_.atol.begin(), req_.atol.end(), N_VGetArrayPointer(atol_.get()));
     check(CVodeSVtolerances(mem, req_.rtol, atol_.get()), "CVodeSVtolerances");
   }

@@ -81,10 +81,13 @@ def test_per_state_absolute_tolerances_reach_the_core():
     loose = dataclasses.replace(request, atol=np.full(len(model.states), 1e-9))
     # one value for all states and the same value per state are the same run
     np.testing.assert_array_equal(run(handle, [loose])[0]["y"], run(handle, [request])[0]["y"])
+    # Looser velocities, the states whose error sets the step on this road (the positions follow
+    # them; loosening only one position can as well add steps as save them): far fewer steps.
     per_state = np.full(len(model.states), 1e-9)
-    per_state[model.state_names.index("z1")] = 1e-6  # a looser wheel: fewer steps
+    for name in ("v1", "v2"):
+        per_state[model.state_names.index(name)] = 1e-6
     steps = run(handle, [dataclasses.replace(request, atol=per_state)])[0]["stats"]["steps"]
-    assert steps < run(handle, [request])[0]["stats"]["steps"]
+    assert steps < 0.9 * run(handle, [request])[0]["stats"]["steps"]
     with pytest.raises(ValueError, match=r"atol has 3 values; give one \(every state\) or nx = 8"):
         run(handle, [dataclasses.replace(request, atol=np.ones(3))])
     bad = np.full(len(model.states), 1e-9)
