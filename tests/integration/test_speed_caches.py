@@ -114,3 +114,28 @@ def test_an_edited_parameter_file_is_read_again(tmp_path):
     assert load_parameter_set(path) is load_parameter_set(path)  # parsed once
     path.write_text(original.replace("\nm2 = 250.0\n", "\nm2 = 321.5\n"), encoding="utf-8")
     assert load_parameter_set(path).values["m2"] == 321.5
+
+
+def test_a_resolved_parameter_vector_is_a_fresh_copy_that_follows_overrides_speed_and_file(tmp_path):
+    """Scenario.resolved() remembers models and vectors; what it returns must be what
+    model_parameter_values gives for the scenario (an independent path), whatever ran before."""
+    from shockheat.parameters import model_parameter_values
+
+    drive = dict(vehicle="zastava1100-consistent", effects=("damper_temperature",))
+    _, model, p = Scenario(**drive, parameters={"c1": 52000.0}).resolved()
+    p[:] = 0.0  # the caller's array: the next resolution must not see this
+    pset, again, q = Scenario(**drive, parameters={"c1": 52000.0}).resolved()
+    assert again is model
+    expected = model_parameter_values(model.parameters, pset, {"c1": 52000.0}, {"vehicle_speed": 10.0})
+    assert np.array_equal(q, list(expected.values()))
+    names = model.parameter_names
+    assert Scenario(**drive, parameters={"c1": 53000.0}).resolved()[2][names.index("c1")] == 53000.0
+    assert Scenario(**drive, speed=20.0).resolved()[2][names.index("vehicle_speed")] == 20.0
+    # a parameter file changed on disk is read again, and its new value used
+    shipped = resources.files("shockheat.parameters") / "sets" / "zastava1100-consistent.toml"
+    path = tmp_path / "car.toml"
+    path.write_text(shipped.read_text())
+    before = Scenario(vehicle=str(path)).resolved()[2][names.index("c1")]
+    # (another length too: two writes within one tick of the file system's clock share an mtime)
+    path.write_text(shipped.read_text().replace("c1 = 50000.0", "c1 = 51234.25"))
+    assert (before, Scenario(vehicle=str(path)).resolved()[2][names.index("c1")]) == (50000.0, 51234.25)

@@ -231,7 +231,7 @@ class HarmonicRoad(Road):
         except ImportError:  # pragma: no cover - only without a built extension
             return super().sample(x0, dx, n_points)
         block = min(n_points, _ANCHOR_SPACING, max(64, math.isqrt(n_points)))
-        anchors = x0 + dx * block * np.arange(-(-n_points // block))
+        anchors = np.asarray(x0 + dx * block * np.arange(-(-n_points // block)), dtype=np.float64)
         omega = 2.0 * np.pi * self.spatial_frequencies
         return _core.sample_harmonics(omega, self.amplitudes, self.phases, anchors, block, dx, n_points)
 

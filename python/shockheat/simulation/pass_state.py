@@ -149,14 +149,12 @@ class RunState:
     @classmethod
     def prepare(cls, index: int, scenario: Scenario, sensitivities: Sequence[str], sink: Sink | None) -> RunState:
         """Resolve ``scenario`` (model, parameters, segments); input errors raise here."""
-        model = scenario.model()
-        check_signals(model, scenario.command_signals(), (0.0, scenario.output_times()[-1]))
-        p = scenario.parameter_vector(model)
+        pset, model, p = scenario.resolved()
+        check_signals(model, scenario.command_signals(), (0.0, (scenario.output_count() - 1) * scenario.output_step))
         names = model.parameter_names
         unknown = [s for s in sensitivities if s not in names]
         if unknown:
             raise ParameterError(f"no parameters {unknown} for sensitivities; this model has {names}", key=unknown[0])
-        pset = scenario.parameter_set()
         iterate = (
             pset.sigma_dz == "iterate" and "sigma_dz" not in scenario.parameters
             and "sigma_dz" in names  # a damper without the position factor of eq. 3 has none

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Mapping
+import threading
+from collections import OrderedDict
+from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 
@@ -24,6 +27,8 @@ from ..road import (
     polyharmonic_good_asphalt,
 )  # fmt: skip
 from ..road.names import ROAD_NAMES_HELP, road_from_name
+
+_T = TypeVar("_T")
 
 #: Most fixed steps, road-table points and output samples one scenario may ask for (a guard
 #: against a mistyped step that would run for hours or exhaust memory).
@@ -148,23 +153,43 @@ class Scenario:
 
     def model(self) -> QuarterCar:
         """The quarter car for this vehicle's structural choices and effects, and the scenario's."""
-        pset = self.parameter_set()
-        effects = [effect_by_name(name) for name in pset.effects]
-        for e in self.effects:
-            effect = effect_by_name(e) if isinstance(e, str) else e
-            if effect.name not in pset.effects:  # a set's effect named again is the same effect
-                effects.append(effect)
-        return shared_model(QuarterCar(pset.tyre_reference, pset.damper_shape, effects, damper=pset.damper_element()))
+        return _model_of(self.parameter_set(), self.effects)
 
     def parameter_vector(self, model: QuarterCar | None = None) -> np.ndarray:
         """Model parameter values [SI]: the effects' defaults, the set's values (base and
         ``[effects.NAME]``), then the scenario's overrides; each checked against its declared
         bounds (:func:`~shockheat.parameters.model_parameter_values`)."""
-        model = model or self.model()
+        pset = self.parameter_set()
+        return self._parameter_vector(pset, model or _model_of(pset, self.effects))
+
+    def resolved(self) -> tuple[ParameterSet, QuarterCar, np.ndarray]:
+        """The parameter set, the model and a fresh parameter vector [SI] (as
+        :meth:`parameter_set`, :meth:`model`, :meth:`parameter_vector`), the set read once.
+
+        The model and the vector are remembered for the same parameter-set object, effects,
+        overrides and speed (a set is immutable; a changed file is a new set), so a scenario
+        simulated again, or another one of the same drive, resolves without rebuilding either."""
+        pset = self.parameter_set()
+        model = _model_of(pset, self.effects)
+        return pset, model, self._parameter_vector(pset, model)
+
+    def _parameter_vector(self, pset: ParameterSet, model: QuarterCar) -> np.ndarray:
+        try:
+            key: Hashable = (id(pset), id(model), float(self.speed), tuple(sorted(self.parameters.items())))
+            hash(key)
+        except TypeError:  # an unhashable override value: refused by model_parameter_values below
+            key = None
+        hit = _vectors.get(key) if key is not None else None
+        if hit is not None and hit[0] is pset and hit[1] is model:
+            _vectors.move_to_end(key)
+            return hit[2].copy()
         # an effect that reads the speed (the damper's cooling) gets the scenario's
         own = {"vehicle_speed": float(self.speed)}
-        values = model_parameter_values(model.parameters, self.parameter_set(), self.parameters, own)
-        return np.array(list(values.values()), dtype=float)
+        values = model_parameter_values(model.parameters, pset, self.parameters, own)
+        p = np.array(list(values.values()), dtype=float)
+        if key is not None:
+            _remember(_vectors, key, (pset, model, p.copy()))
+        return p
 
     def road_table(self, t0: float = 0.0, t_end: float | None = None, cache_segment: bool = False) -> RoadTable:
         """The road under the tyre as the core's table over [t0, t_end] [s] (default: the run),
@@ -205,6 +230,40 @@ class Scenario:
         per = max(1, int(round(self.segment_duration / self.output_step)))
         bounds = list(range(0, last, per)) + [last]
         return [(a, b) for a, b in zip(bounds[:-1], bounds[1:])] or [(0, 0)]
+
+
+#: How many resolved models and parameter vectors a process remembers (least recently used
+#: dropped first).
+RESOLUTION_CACHE = 64
+_models: OrderedDict[Hashable, tuple[ParameterSet, QuarterCar]] = OrderedDict()
+_vectors: OrderedDict[Hashable, tuple[ParameterSet, QuarterCar, np.ndarray]] = OrderedDict()
+_cache_lock = threading.Lock()
+
+
+def _remember(cache: OrderedDict[Hashable, _T], key: Hashable, value: _T) -> None:
+    with _cache_lock:
+        cache[key] = value
+        cache.move_to_end(key)
+        while len(cache) > RESOLUTION_CACHE:
+            cache.popitem(last=False)
+
+
+def _model_of(pset: ParameterSet, scenario_effects: tuple[Effect | str, ...]) -> QuarterCar:
+    """The quarter car of ``pset``'s structural choices and effects and the scenario's; remembered
+    per parameter-set object and effect names (effects given as instances are resolved anew)."""
+    key = (id(pset), scenario_effects) if all(isinstance(e, str) for e in scenario_effects) else None
+    hit = _models.get(key) if key is not None else None
+    if hit is not None and hit[0] is pset:
+        return hit[1]
+    effects = [effect_by_name(name) for name in pset.effects]
+    for e in scenario_effects:
+        effect = effect_by_name(e) if isinstance(e, str) else e
+        if effect.name not in pset.effects:  # a set's effect named again is the same effect
+            effects.append(effect)
+    model = shared_model(QuarterCar(pset.tyre_reference, pset.damper_shape, effects, damper=pset.damper_element()))
+    if key is not None:
+        _remember(_models, key, (pset, model))
+    return model
 
 
 @functools.cache
