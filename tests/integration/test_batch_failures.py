@@ -82,3 +82,26 @@ def test_sigma_dz_not_converging_is_that_scenarios_failure(monkeypatch: pytest.M
 def test_input_errors_still_raise_before_anything_runs() -> None:
     with pytest.raises(ValueError, match=r"unknown parameters \['no_such'\]"):
         simulate_many([Scenario(duration=1.0), Scenario(duration=1.0, parameters={"no_such": 1.0})])
+
+
+def test_a_road_failing_in_a_later_segment_fails_that_run_alone() -> None:
+    """The next segment's road table is built while the core integrates the current one: an error
+    of that table must still be the failure of its run, raised where the run reaches it, and the
+    other runs of the batch are those of running them alone."""
+    from shockheat.errors import RoadProfileError
+    from shockheat.road import FlatRoad
+
+    class EndsAt30m(FlatRoad):  # at 10 m/s the road ends 3 s into the drive
+        def sample(self, x0: float, dx: float, n_points: int) -> tuple[np.ndarray, np.ndarray]:
+            if x0 + dx * (n_points - 1) > 30.0:
+                raise RoadProfileError("the test road ends at 30 m", key="road")
+            return super().sample(x0, dx, n_points)
+
+    broken = Scenario(duration=4.0, segment_duration=1.0, road=EndsAt30m(), method="rk4", label="short road")
+    fine = Scenario(duration=4.0, segment_duration=1.0, method="rk4", label="default road")
+    batch = simulate_many([broken, fine], threads=1)
+    failure, result = batch[0], batch[1]
+    assert isinstance(failure, SimulationFailure) and "the test road ends at 30 m" in str(failure.error)
+    assert isinstance(result, SimulationResult)
+    alone = simulate(fine)
+    assert np.array_equal(result["z2"], alone["z2"]) and np.array_equal(result["A"], alone["A"])
