@@ -9,6 +9,7 @@ deviation of dz (the sigma_dz iteration) and into the :class:`~.physical.RangeMo
 from __future__ import annotations
 
 import math
+import os
 import threading
 from collections.abc import Mapping, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -75,6 +76,15 @@ def _builder() -> ThreadPoolExecutor:
         if _road_builder is None:
             _road_builder = ThreadPoolExecutor(max_workers=1, thread_name_prefix="shockheat-road")
         return _road_builder
+
+
+def _forget_builder_after_fork() -> None:
+    """A forked child has none of its parent's threads: it starts its own builder when it needs one."""
+    global _road_builder, _road_builder_lock
+    _road_builder, _road_builder_lock = None, threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forget_builder_after_fork)
 
 
 class Sink(Protocol):
