@@ -10,7 +10,8 @@
 3. A 1-hour drive with ``damper_temperature`` (consistent set, 10 m/s), end to end: RK4 (target
    <= 1 s) and CVODES (target <= 5 s; the default ``multistep="auto"`` takes Adams here, and BDF,
    the family of earlier versions, is run beside it as the baseline); "cold" builds the road
-   tables (a new road object), "warm" reuses them; the core's own time beside it.
+   tables (a new road object), "warm" reuses them; the core's own time beside it. The synthesis
+   of the hour's segment tables alone (the core's ``sample_harmonics``) is printed first.
 
     python benchmarks/bench_user.py [--quick]
 
@@ -96,6 +97,16 @@ def long_drive(method: str, duration: float, multistep: str = "auto") -> dict[st
     return figures
 
 
+def road_synthesis(duration: float) -> float:
+    """Seconds to build the road tables of a ``duration`` [s] drive's 100 s segments at 10 m/s
+    and 1 ms, through Road.time_table (no cache)."""
+    road = polyharmonic_good_asphalt(seed=12)
+    start = time.perf_counter()
+    for t0 in np.arange(0.0, duration, 100.0):
+        road.time_table(10.0, min(t0 + 100.0, duration), dt=1e-3, t0=float(t0))
+    return time.perf_counter() - start
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a tenth of the rows and of the drive")
@@ -122,6 +133,9 @@ def main(argv: list[str] | None = None) -> int:
 
     duration = 3600.0 * scale
     print(f"\n3. {duration:g} s drive with damper_temperature, consistent set, 10 m/s, end to end")
+    print(
+        f"   road tables of the drive (400 harmonics at {duration * 1e3:,.0f} nodes): {road_synthesis(duration):.2f} s"
+    )
     drives = {}
     for method, multistep, target in (("rk4", "auto", 1.0), ("cvodes", "auto", 5.0), ("cvodes", "bdf", 5.0)):
         f = drives[method, multistep] = long_drive(method, duration, multistep)
