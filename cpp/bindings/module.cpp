@@ -9,7 +9,6 @@
 #include <cmath>
 #include <memory>
 #include <set>
-#include <thread>
 
 #include "shockheat/errors.hpp"
 #include "shockheat/harmonic_road.hpp"
@@ -364,7 +363,6 @@ PYBIND11_MODULE(_core, m) {
          unsigned threads) {
         shockheat::Harmonics h{std::move(omega), std::move(amplitude), std::move(phase)};
         std::vector<double> z(n), dzdx(n);
-        if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
         {
           py::gil_scoped_release release;
           shockheat::sample_harmonics(h, anchors, block, dx, n, z.data(), dzdx.data(), threads);
@@ -374,9 +372,8 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("omega"), py::arg("amplitude"), py::arg("phase"), py::arg("anchors"),
       py::arg("block"), py::arg("dx"), py::arg("n"), py::arg("threads") = 0,
-      "z = sum_k a_k sin(omega_k x + phi_k) [m] and dz/dx [-] at x_j = x0 + j dx, j < n: omega\n"
-      "[rad/m], amplitude [m], phase [rad]; anchors[a] [m] the position of point a * block.\n"
-      "The GIL is released; threads = 0: all cores.");
+      "z = sum_k a_k sin(omega_k x + phi_k) [m] and dz/dx [-] at x_j = x0 + j dx, j < n (omega [rad/m],\n"
+      "a [m], phi [rad]); anchors[a] [m]: point a * block. GIL released; threads = 0: every core.");
 
   py::class_<shockheat::RoadTable>(m, "RoadTable",
                                    "Uniform road table with cubic Hermite interpolation.")

@@ -160,6 +160,7 @@ void sample_harmonics(const Harmonics& h, const std::vector<double>& anchors, st
   require_finite(h.phase, "phase");
   require_finite(anchors, "anchors");
   const Rotations r = rotations(h, dx);
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, blocks)));
   if (threads == 1) {
     sample_blocks(h, r, anchors, block, n, 0, blocks, z, dzdx);

@@ -158,3 +158,13 @@ def test_a_forked_child_builds_its_own_road_tables():
     if child.is_alive():
         child.kill()
     assert child.exitcode == 0
+
+
+def test_a_remembered_vector_never_hides_a_refused_override():
+    """True == 1 in Python, but an override True is refused where 1 is taken: the remembered
+    vector of one must not answer for the other."""
+    from shockheat.errors import ParameterError
+
+    Scenario(parameters={"c1": 50000}).resolved()
+    with pytest.raises(ParameterError, match="parameter c1 must be a finite number, got True"):
+        Scenario(parameters={"c1": True}).resolved()

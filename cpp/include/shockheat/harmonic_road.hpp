@@ -20,7 +20,8 @@ struct Harmonics {
 // anchor's sines and cosines are evaluated directly; inside a block the phasors are rotated by
 // exactly evaluated steps (at most block / 8 + 8 rotations), so the round-off stays at a few
 // 1e-16 of sum_k |a_k| and does not accumulate along the road. Throws RequestError on
-// inconsistent sizes or non-finite inputs. `threads` > 1 splits the blocks between threads.
+// inconsistent sizes or non-finite inputs. `threads` > 1 splits the blocks between threads (0:
+// one per core); the result does not depend on it.
 void sample_harmonics(const Harmonics& h, const std::vector<double>& anchors, std::size_t block,
                       double dx, std::size_t n, double* z, double* dzdx, unsigned threads = 1);
 

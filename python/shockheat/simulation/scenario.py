@@ -175,14 +175,18 @@ class Scenario:
 
     def _parameter_vector(self, pset: ParameterSet, model: QuarterCar) -> np.ndarray:
         try:
-            key: Hashable = (id(pset), id(model), float(self.speed), tuple(sorted(self.parameters.items())))
+            # each override with its type: True == 1, but True is refused where 1 is not
+            overrides = tuple(sorted((name, type(value).__name__, value) for name, value in self.parameters.items()))
+            key: Hashable = (id(pset), id(model), float(self.speed), overrides)
             hash(key)
         except TypeError:  # an unhashable override value: refused by model_parameter_values below
             key = None
-        hit = _vectors.get(key) if key is not None else None
-        if hit is not None and hit[0] is pset and hit[1] is model:
-            _vectors.move_to_end(key)
-            return hit[2].copy()
+        if key is not None:
+            with _cache_lock:
+                hit = _vectors.get(key)
+                if hit is not None and hit[0] is pset and hit[1] is model:
+                    _vectors.move_to_end(key)
+                    return hit[2].copy()
         # an effect that reads the speed (the damper's cooling) gets the scenario's
         own = {"vehicle_speed": float(self.speed)}
         values = model_parameter_values(model.parameters, pset, self.parameters, own)
