@@ -217,11 +217,12 @@ class HarmonicRoad(Road):
         anchors X_a = x0 + (dx B) a. At each anchor every phase theta_ak = omega_k X_a + phi_k
         (omega_k = 2 pi n_k) is evaluated directly, so no round-off accumulates along the road;
         inside a block the phasors a_k e^{i theta_ak} are rotated by exactly evaluated steps
-        e^{i omega_k dx b} (``shockheat._core.sample_harmonics``, vectorised, the GIL released,
-        on every core), which keeps the sum within a few 1e-16 of sum_k |a_k| of the direct sum
-        with the same anchors (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about
-        0.3 s on one core). Without the compiled core, the direct NumPy sum of
-        :meth:`elevation` and :meth:`slope`.
+        e^{i omega_k dx b} (``shockheat._core.sample_harmonics``, vectorised, the GIL released),
+        which keeps the sum within a few 1e-16 of sum_k |a_k| of the direct sum with the same
+        anchors (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about 0.3 s). One
+        thread: on a busy 2-core machine a second one slowed the integration it ran beside (a
+        run builds its next segment's table while the core integrates the current one). Without
+        the compiled core, the direct NumPy sum of :meth:`elevation` and :meth:`slope`.
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
             raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")
@@ -233,7 +234,7 @@ class HarmonicRoad(Road):
         block = min(n_points, _ANCHOR_SPACING, max(64, math.isqrt(n_points)))
         anchors = np.asarray(x0 + dx * block * np.arange(-(-n_points // block)), dtype=np.float64)
         omega = 2.0 * np.pi * self.spatial_frequencies
-        return _core.sample_harmonics(omega, self.amplitudes, self.phases, anchors, block, dx, n_points)
+        return _core.sample_harmonics(omega, self.amplitudes, self.phases, anchors, block, dx, n_points, threads=1)
 
     def elevation(self, x: ArrayLike) -> FloatArray:
         """z(x) = sum_k a_k sin(2 pi n_k x + phi_k) [m]."""
