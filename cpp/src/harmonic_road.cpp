@@ -51,12 +51,6 @@ Rotations rotations(const Harmonics& h, double dx) {
 // SSE2 ones, whichever the clone of `tile` is compiled for).
 typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
 
-inline __attribute__((always_inline)) Lanes load(const double* p) {
-  Lanes v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
 // One tile of 32 points starting at the phasors c_k = a_k e^{i theta_k} (theta_k the phase of
 // harmonic k at the tile's first point): z = sum_k Im(c_k e^{i beta}), dz/dx = sum_k omega_k
 // Re(c_k e^{i beta}). On return c_k has advanced by one tile. Compiled for the widest vector
@@ -74,7 +68,9 @@ void tile(std::size_t K, const double* omega, const Rotations& r, double* c_re, 
     Lanes vr[kGroup], vi[kGroup];
     for (std::size_t g = 0; g < kGroup; ++g) {
       const double cr = c_re[k + g], ci = c_im[k + g];
-      const Lanes er = load(lre + (k + g) * kLanes), ei = load(lim + (k + g) * kLanes);
+      Lanes er, ei;  // the lane rotations of harmonic k + g (unaligned loads)
+      std::memcpy(&er, lre + (k + g) * kLanes, sizeof er);
+      std::memcpy(&ei, lim + (k + g) * kLanes, sizeof ei);
       vr[g] = cr * er - ci * ei;
       vi[g] = cr * ei + ci * er;
     }
@@ -92,7 +88,9 @@ void tile(std::size_t K, const double* omega, const Rotations& r, double* c_re, 
   for (; k < K; ++k) {
     const double cr = c_re[k], ci = c_im[k], w = omega[k];
     const double rr = r.row_re[k], ri = r.row_im[k];
-    const Lanes er = load(lre + k * kLanes), ei = load(lim + k * kLanes);
+    Lanes er, ei;
+    std::memcpy(&er, lre + k * kLanes, sizeof er);
+    std::memcpy(&ei, lim + k * kLanes, sizeof ei);
     Lanes vr = cr * er - ci * ei, vi = cr * ei + ci * er;
     for (int row = 0; row < kRows; ++row) {
       zs[row] += vi;

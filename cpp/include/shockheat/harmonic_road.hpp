@@ -18,7 +18,7 @@ struct Harmonics {
 // are given: anchors[a] [m] is the position of point a * block (the caller's rounding of it is
 // kept, so the phases at the anchors are omega_k * anchors[a] + phi_k to the last bit). Each
 // anchor's sines and cosines are evaluated directly; inside a block the phasors are rotated by
-// exactly evaluated steps (at most block / 8 + 8 rotations), so the round-off stays at a few
+// exactly evaluated steps (at most block / 32 + 4 rotations), so the round-off stays at a few
 // 1e-16 of sum_k |a_k| and does not accumulate along the road. Throws RequestError on
 // inconsistent sizes or non-finite inputs. `threads` > 1 splits the blocks between threads (0:
 // one per core); the result does not depend on it.
