@@ -85,9 +85,9 @@ def test_input_errors_still_raise_before_anything_runs() -> None:
 
 
 def test_a_road_failing_in_a_later_segment_fails_that_run_alone() -> None:
-    """The next segment's road table is built while the core integrates the current one: an error
-    of that table must still be the failure of its run, raised where the run reaches it, and the
-    other runs of the batch are those of running them alone."""
+    """Each segment's road table is built when the run reaches it: an error of a later segment's
+    table is the failure of its run alone, and the other runs of the batch are those of running
+    them alone."""
     from shockheat.errors import RoadProfileError
     from shockheat.road import FlatRoad
 

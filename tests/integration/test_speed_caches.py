@@ -141,25 +141,6 @@ def test_a_resolved_parameter_vector_is_a_fresh_copy_that_follows_overrides_spee
     assert (before, Scenario(vehicle=str(path)).resolved()[2][names.index("c1")]) == (50000.0, 51234.25)
 
 
-def _segmented_run_in_child() -> None:
-    result = simulate(Scenario(duration=3.0, segment_duration=1.0, method="rk4"))
-    raise SystemExit(0 if result["z2"].size == 301 else 1)
-
-
-def test_a_forked_child_builds_its_own_road_tables():
-    """The next segment's table is built by a background thread; a child forked after the parent
-    ran (multiprocessing's default on Linux) has no such thread and must not wait for it."""
-    import multiprocessing
-
-    simulate(Scenario(duration=3.0, segment_duration=1.0, method="rk4"))  # the parent's builder thread exists
-    child = multiprocessing.get_context("fork").Process(target=_segmented_run_in_child)
-    child.start()
-    child.join(timeout=120)
-    if child.is_alive():
-        child.kill()
-    assert child.exitcode == 0
-
-
 def test_a_remembered_vector_never_hides_a_refused_override():
     """True == 1 in Python, but an override True is refused where 1 is taken: the remembered
     vector of one must not answer for the other."""

@@ -220,9 +220,8 @@ class HarmonicRoad(Road):
         e^{i omega_k dx b} (``shockheat._core.sample_harmonics``, vectorised, the GIL released),
         which keeps the sum within a few 1e-16 of sum_k |a_k| of the direct sum with the same
         anchors (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about 0.3 s). One
-        thread: on a busy 2-core machine a second one slowed the integration it ran beside (a
-        run builds its next segment's table while the core integrates the current one). Without
-        the compiled core, the direct NumPy sum of :meth:`elevation` and :meth:`slope`.
+        thread: on a busy 2-core machine a second one gained nothing. Without the compiled core,
+        the direct NumPy sum of :meth:`elevation` and :meth:`slope`.
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
             raise InputError(f"sample: need dx > 0 m and n_points >= 1, got {dx!r}, {n_points!r}")

@@ -9,10 +9,7 @@ deviation of dz (the sigma_dz iteration) and into the :class:`~.physical.RangeMo
 from __future__ import annotations
 
 import math
-import os
-import threading
 from collections.abc import Mapping, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -61,30 +58,6 @@ SIGMA_DZ_START = 0.01
 #: damper mounts at 2e-6 m/N (704 1/s) 0.71, 1e-6 m/N (1436 1/s) 0.90, 5e-7 m/N (2899 1/s) 1.36,
 #: 2e-7 m/N (7289 1/s) 2.4.
 ADAMS_RATE_LIMIT = 2000.0
-
-
-_road_builder: ThreadPoolExecutor | None = None
-_road_builder_lock = threading.Lock()
-
-
-def _builder() -> ThreadPoolExecutor:
-    """The one thread that builds the road table of a run's next segment while the core
-    integrates the current one (the synthesis and the integration both release the GIL, so they
-    overlap on two cores)."""
-    global _road_builder
-    with _road_builder_lock:
-        if _road_builder is None:
-            _road_builder = ThreadPoolExecutor(max_workers=1, thread_name_prefix="shockheat-road")
-        return _road_builder
-
-
-def _forget_builder_after_fork() -> None:
-    """A forked child has none of its parent's threads: it starts its own builder when it needs one."""
-    global _road_builder, _road_builder_lock
-    _road_builder, _road_builder_lock = None, threading.Lock()
-
-
-os.register_at_fork(after_in_child=_forget_builder_after_fork)
 
 
 class Sink(Protocol):
@@ -172,7 +145,6 @@ class RunState:
     _dz: _RunningMoments = field(default_factory=_RunningMoments)
     _monitor: RangeMonitor | None = None
     _roads: dict[int, RoadTable] = field(default_factory=dict)
-    _ahead: tuple[int, Future[RoadTable]] | None = None  # the next segment's table, being built
 
     @classmethod
     def prepare(cls, index: int, scenario: Scenario, sensitivities: Sequence[str], sink: Sink | None) -> RunState:
@@ -223,8 +195,11 @@ class RunState:
         s = self.scenario
         first, last = self.segments[self._segment]
         t_out = np.arange(first, last + 1) * s.output_step
-        road = self._road(self._segment)
-        self._build_ahead(self._segment + 1)
+        road = self._roads.get(self._segment)
+        if road is None:
+            road = s.road_table(float(t_out[0]), float(t_out[-1]), cache_segment=self.sink is None)
+            if (self.iterate_sigma or len(self.segments) == 1) and s.duration / s.road_step <= ROAD_CACHE_NODES:
+                self._roads[self._segment] = road
         sx0 = None
         if self._x is None:
             x0 = self.model.rest_point(self.p)
@@ -249,28 +224,6 @@ class RunState:
             atol=s.atol, fixed_step=s.fixed_step, max_steps=max_steps, max_steps_per_second=s.max_steps_per_second,
             sens_params=self.sens_indices, sx0=sx0,
         )  # fmt: skip
-
-    def _road(self, segment: int) -> RoadTable:
-        """The road table of ``segment``: kept from an earlier pass, built ahead, or built now."""
-        road = self._roads.get(segment)
-        if road is not None:
-            return road
-        ahead, self._ahead = self._ahead, None
-        road = ahead[1].result() if ahead is not None and ahead[0] == segment else self._build_road(segment)
-        s = self.scenario
-        if (self.iterate_sigma or len(self.segments) == 1) and s.duration / s.road_step <= ROAD_CACHE_NODES:
-            self._roads[segment] = road
-        return road
-
-    def _build_road(self, segment: int) -> RoadTable:
-        first, last = self.segments[segment]
-        s = self.scenario
-        return s.road_table(first * s.output_step, last * s.output_step, cache_segment=self.sink is None)
-
-    def _build_ahead(self, segment: int) -> None:
-        """Start building the table of ``segment`` (if the run has it and has not kept it)."""
-        if segment < len(self.segments) and segment not in self._roads:
-            self._ahead = (segment, _builder().submit(self._build_road, segment))
 
     def absorb(self, out: Mapping[str, Any]) -> float:
         """Take the core's outputs of the segment just run; returns its simulated time [s]."""
