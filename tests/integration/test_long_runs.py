@@ -181,3 +181,19 @@ def test_interrupted_stream_leaves_the_old_file_and_no_partial_one(tmp_path: Pat
         simulate_to_file(Scenario(duration=3.0, segment_duration=1.0, method="rk4"), target, progress=interrupt)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
     assert target.read_text() == "t [s]\n0\n1\n"
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".csv.gz"])
+def test_writer_interrupted_while_opening_leaves_no_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, suffix: str
+) -> None:
+    """A Ctrl-C inside the constructor (its temporary file made, the caller's ``with`` not yet
+    entered, so no ``__exit__`` will run) removes the temporary file itself."""
+
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("shockheat.io.stream.io.TextIOWrapper", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        MeasurementWriter(tmp_path / f"run{suffix}", ["z2"], {"z2": "m"}, {"kind": "vehicle"})
+    assert list(tmp_path.iterdir()) == []

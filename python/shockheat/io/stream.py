@@ -95,19 +95,25 @@ class MeasurementWriter:
                 ) from None
             self._pa = pa
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._tmp = temporary_beside(self.path, self._temporaries)
         self._raw: BinaryIO | None = None
         self._text: io.TextIOWrapper | None = None
-        if self.format == "parquet":
-            schema = pa.schema([(cell, pa.float64()) for cell in self.header])
-            self._parquet = pq.ParquetWriter(str(self._tmp), schema)
-        else:
-            self._raw = self._tmp.open("wb")
-            stream: BinaryIO = self._raw
-            if self.format == "csv.gz":
-                stream = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, compresslevel=6, mtime=0)  # type: ignore[assignment]
-            self._text = io.TextIOWrapper(stream, encoding="utf-8", newline="\n")
-            self._text.write(",".join(self.header) + "\n")
+        # Not yet inside the caller's ``with``: an error or Ctrl-C from here on removes the
+        # temporary file itself.
+        try:
+            self._tmp = temporary_beside(self.path, self._temporaries)
+            if self.format == "parquet":
+                schema = pa.schema([(cell, pa.float64()) for cell in self.header])
+                self._parquet = pq.ParquetWriter(str(self._tmp), schema)
+            else:
+                self._raw = self._tmp.open("wb")
+                stream: BinaryIO = self._raw
+                if self.format == "csv.gz":
+                    stream = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, compresslevel=6, mtime=0)  # type: ignore[assignment]
+                self._text = io.TextIOWrapper(stream, encoding="utf-8", newline="\n")
+                self._text.write(",".join(self.header) + "\n")
+        except BaseException:
+            self.discard()
+            raise
 
     def set_metadata(self, metadata: Mapping[str, Any] | None) -> None:
         """Replace the sidecar's content (before :meth:`commit`), e.g. by numbers of the run."""
@@ -169,6 +175,8 @@ class MeasurementWriter:
         with contextlib.suppress(Exception):
             if self._text is not None:
                 self._close_text()
+            elif self._raw is not None:  # interrupted before the text layer existed
+                self._raw.close()
             elif self._parquet is not None:
                 self._parquet.close()
         for tmp in self._temporaries:
