@@ -1,18 +1,30 @@
-"""Speed of damper design by IPOPT against SciPy's SLSQP over simulations, in this one script.
+"""Speed of damper design by IPOPT against SciPy's SLSQP over simulations, in this one run.
 
 The standard problem: the consistent Zastava set on an ISO 8608 class B road (seed 1) at 10 m/s,
 10.24 s, rebound and compression slopes as decisions: least mean heat flux at no loss of comfort
 (Wk-weighted RMS body acceleration no more than the vehicle's own damper gives on that record) and
-the RMS dynamic tyre load <= 0.1 of the static load.
+the RMS dynamic tyre load <= 0.1 of the static load; and the piecewise-linear characteristic
+(4 rebound + 4 compression slopes) under the same limits.
 
-- IPOPT (exact Hessian by CasADi's AD through the RK4 rollout): solve time and iterations, and
-  how they grow with the record length;
-- baseline: ``scipy.optimize.minimize(method="SLSQP")`` over the C++ core's simulations
-  (CVODES, the real switch, sigma_dz fixed at the warm start's value) with finite-difference
-  gradients, from the same start; the time it takes to reach IPOPT's objective (both measured on
-  the core), as a ratio;
-- the IPOPT optimum re-simulated on a record four times longer: heat, comfort, drift of the
-  mean suspension deflection (packing down), energy balance.
+- IPOPT (exact Hessian by CasADi's AD through the RK4 rollout for 2 decisions, limited-memory for
+  8): solve time and iterations, and how they grow with the record length. ``cold``: the first
+  solve of a problem shape, which compiles the NLP's functions to C (an empty cache, made for this
+  run); ``warm``: a new design of the same shape, the compiled library found in the cache.
+- Baseline 1, what an engineer does without shockheat: ``scipy.optimize.minimize(method="SLSQP")``
+  with finite-difference gradients over their own model in NumPy (``tests/oracle_numpy.py``, the
+  independent transcription of the paper's equations that ``bench_fit.py`` uses; the piecewise
+  damper's force as a NumPy function here) integrated by ``scipy.integrate.solve_ivp`` (RK45, rtol
+  1e-6, atol 1e-9) on the harmonic road itself, the Wk weighting of
+  :func:`shockheat.analysis.comfort.weighted_rms` applied to the body acceleration sampled at
+  1 ms.
+- Baseline 2: the same SLSQP over the C++ core's simulations (CVODES, the real switch, sigma_dz
+  fixed at the warm start's value), the fastest simulator we have.
+
+Each baseline starts where IPOPT does and runs until its best feasible heat comes within
+:data:`SAME_OBJECTIVE` of IPOPT's optimum evaluated by the baseline's own simulator, or until
+its budget (:data:`BUDGET_FACTOR` times IPOPT's cold time, at least :data:`MIN_BUDGET`) is spent;
+the time ratio baseline / IPOPT is printed, as a lower bound ("more than") when the budget ran
+out. The IPOPT optimum is re-simulated on a record four times longer at the end.
 
     python benchmarks/bench_optimize.py
 """
@@ -20,35 +32,121 @@ the RMS dynamic tyre load <= 0.1 of the static load.
 from __future__ import annotations
 
 import dataclasses
+import math
+import os
+import sys
+import tempfile
 import time
+from collections.abc import Callable
+from importlib import resources
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from scipy.integrate import solve_ivp
 from scipy.optimize import minimize
 from shockheat import Scenario, simulate
-from shockheat.analysis.comfort import ride_metrics
+from shockheat.analysis.comfort import ride_metrics, weighted_rms
 from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, verify_design
 from shockheat.road import HarmonicRoad
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from oracle_numpy import PaperQuarterCar, harmonic_road, oracle_parameters  # noqa: E402
+
 TYRE_LOAD_LIMIT = 0.1
-SCALE = 1000.0  # N*s/m per unit of the SLSQP variables
-#: Relative distance to IPOPT's objective (on the core) at which SLSQP counts as arrived.
+SPEED = 10.0  # m/s
+#: Relative distance to IPOPT's objective at which SLSQP counts as arrived.
 SAME_OBJECTIVE = 1e-3
-FD_STEP = 1e-3  # finite-difference step of SLSQP, in units of SCALE
+FD_STEP = 1e-3  # finite-difference step of SLSQP, in units of the variables' scale (1 N*s/m)
 #: The targets this benchmark reports against: the standard problem within 60 s on this machine,
 #: and at least 20 times faster than SLSQP with finite differences to the same objective.
 TARGET_SECONDS = 60.0
 TARGET_RATIO = 20.0
+#: A baseline's wall-time budget as a multiple of IPOPT's cold time (so that a baseline stopped by
+#: it shows a ratio of more than this), and the least budget [s].
+BUDGET_FACTOR = 30.0
+MIN_BUDGET = 60.0
+
+Metrics = Callable[[dict[str, float]], dict[str, float]]
 
 
 def scenario(duration: float) -> Scenario:
     road = HarmonicRoad.iso8608("B", seed=1)
-    return Scenario(vehicle="zastava1100-consistent", speed=10.0, road=road, duration=duration)
+    return Scenario(vehicle="zastava1100-consistent", speed=SPEED, road=road, duration=duration)
 
 
-def on_core(drive: Scenario, values: dict[str, float]) -> dict[str, float]:
-    """Heat [W] and ride metrics of the real model (C++ core, CVODES) with these parameter values [SI]."""
-    result = simulate(dataclasses.replace(drive, output_step=1e-3, parameters=values))
-    return {"heat": result.mean_heat_flux, **dataclasses.asdict(ride_metrics(result))}
+def on_core(drive: Scenario) -> Metrics:
+    """Heat [W] and ride metrics of the real model (C++ core, CVODES) for parameter values [SI]."""
+
+    def metrics(values: dict[str, float]) -> dict[str, float]:
+        result = simulate(dataclasses.replace(drive, output_step=1e-3, parameters=values))
+        return {"heat": result.mean_heat_flux, **dataclasses.asdict(ride_metrics(result))}
+
+    return metrics
+
+
+class PiecewiseQuarterCar(PaperQuarterCar):
+    """The NumPy quarter car with a piecewise-linear damper: ``F_sh = B(dv; rebound) -
+    B(-dv; compression)``, ``B(s; c) = Σ c_i (ramp(s - e_i) - ramp(s - e_{i+1}))`` over the edges
+    ``0, knots..`` (the last segment open), slopes in N*s/m by name in ``p``."""
+
+    def __init__(self, p: dict[str, float], road: Callable[[float], tuple[float, float]], tyre: str,
+                 knots: tuple[float, ...], rebound: list[str], compression: list[str]) -> None:  # fmt: skip
+        self.edges, self.rebound, self.compression = (0.0, *knots), rebound, compression
+        super().__init__(p, road, tyre)
+
+    def _branch(self, speed: Any, names: list[str]) -> Any:
+        widths = [b - a for a, b in zip(self.edges, self.edges[1:])] + [math.inf]
+        if np.ndim(speed) == 0:  # the integrator's calls: plain floats are several times faster
+            s = float(speed)
+            return sum(self.p[n] * min(max(s - e, 0.0), w) for n, e, w in zip(names, self.edges, widths))
+        return sum(self.p[n] * np.clip(speed - e, 0.0, w) for n, e, w in zip(names, self.edges, widths))
+
+    def _forces(self, z1: float, z2: float, v1: float, v2: float, zr: float) -> tuple[float, float, float, float]:
+        F_s, _, F_t, dv = super()._forces(z1, z2, v1, v2, zr)
+        return F_s, self._branch(dv, self.rebound) - self._branch(-dv, self.compression), F_t, dv
+
+
+def on_numpy(problem: DamperDesign) -> Metrics:
+    """Heat [W] and ride metrics of the engineer's own NumPy model (solve_ivp, RK45) for the
+    design variables' values [SI], sigma_dz fixed at the warm start's value."""
+    drive = problem.scenario
+    toml = resources.files("shockheat.parameters") / "sets" / "zastava1100-consistent.toml"
+    sigma_dz = simulate(drive).sigma_dz  # None for the piecewise damper: it has no position factor
+    base, tyre = oracle_parameters(str(toml), 0.0, sigma_dz if sigma_dz is not None else 1.0)
+    road = drive.road
+    assert isinstance(road, HarmonicRoad)
+    zr = harmonic_road(road.amplitudes, 2 * np.pi * road.spatial_frequencies * drive.speed, road.phases)
+    t = np.arange(round(drive.duration / 1e-3) + 1) * 1e-3
+    damper = drive.parameter_set().piecewise_damper
+
+    def metrics(values: dict[str, float]) -> dict[str, float]:
+        p = {**base, **{k: v / base["v_scale"] for k, v in values.items()}}
+        if damper is None:
+            car = PaperQuarterCar(p, zr, tyre)
+        else:
+            rebound = [n for n in values if n.startswith("c_rebound")]
+            compression = [n for n in values if n.startswith("c_compression")]
+            car = PiecewiseQuarterCar(p, zr, tyre, damper.knots_m_s, rebound, compression)
+        sol = solve_ivp(car, (0.0, drive.duration), car.rest_point(zr(0.0)[0]), method="RK45", t_eval=t,
+                        rtol=1e-6, atol=1e-9)  # fmt: skip
+        x = sol.y
+        road_samples: Any = np.array([zr(s)[0] for s in t])  # the oracle's forces take arrays too
+        F_s, F_sh, F_t, _ = car._forces(x[0], x[1], x[2], x[3], road_samples)
+        dz = x[1] - x[0]
+
+        def rms(y: Any) -> float:
+            return math.sqrt(float(np.trapezoid(y**2, t)) / drive.duration)
+
+        return {
+            "heat": float(x[4, -1] - x[4, 0]) / drive.duration,
+            "weighted_acceleration_rms": weighted_rms(t, np.asarray((-F_s - F_sh) / p["m2"], dtype=float)),
+            "tyre_load_ratio": rms(F_t) / ((p["m1"] + p["m2"]) * p["g"]),
+            "travel_rms": rms(dz),
+            "travel_peak": float(np.max(np.abs(dz))),
+        }
+
+    return metrics
 
 
 def limits_for(base: Scenario) -> DesignLimits:
@@ -57,110 +155,119 @@ def limits_for(base: Scenario) -> DesignLimits:
     return DesignLimits(weighted_acceleration_rms=today.weighted_acceleration_rms, tyre_load_ratio=TYRE_LOAD_LIMIT)
 
 
+def timed_solve(problem: DamperDesign) -> tuple[DesignResult, float]:
+    start = time.perf_counter()
+    result = problem.solve()
+    return result, time.perf_counter() - start
+
+
 def ipopt_growth() -> None:
-    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s")
-    print(
-        f"{'record [s]':>10} {'steps':>6} {'a_w limit':>9} {'iterations':>10} {'last solve [s]':>14} {'total [s]':>9} {'heat [W]':>17}"
-    )
+    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s; cold: compiles (empty cache), "
+          "warm: the compiled library from the cache")  # fmt: skip
+    print(f"{'record [s]':>10} {'steps':>6} {'iterations':>10} {'IPOPT [s]':>9} {'cold [s]':>8} {'warm [s]':>8} "
+          f"{'heat [W]':>17}")  # fmt: skip
     for duration in (2.56, 5.12, 10.24):
         limits = limits_for(scenario(duration))
-        start = time.perf_counter()
-        result = DamperDesign(scenario(duration), limits=limits).solve()
-        total = time.perf_counter() - start
-        steps = round(duration / 0.002)
-        print(
-            f"{duration:10.2f} {steps:6d} {limits.weighted_acceleration_rms:9.4f} {result.iterations:10d} "
-            f"{result.solve_time:14.2f} {total:9.2f} {result.initial_objective:7.4f} -> {result.objective:7.4f}"
-        )
+        cold, cold_time = timed_solve(DamperDesign(scenario(duration), limits=limits))
+        warm, warm_time = timed_solve(DamperDesign(scenario(duration), limits=limits))
+        print(f"{duration:10.2f} {round(duration / 0.002):6d} {warm.iterations:10d} {warm.solve_time:9.2f} "
+              f"{cold_time:8.2f} {warm_time:8.2f} {warm.initial_objective:7.4f} -> {warm.objective:7.4f}")  # fmt: skip
 
 
-def slsqp_baseline(
-    design: DesignResult, problem: DamperDesign, fixed: dict[str, float], limits: DesignLimits, ipopt_time: float
-) -> None:
-    """SLSQP over core simulations (finite differences) from IPOPT's start, against IPOPT's optimum
-    re-simulated on the core: the time to reach its heat (within :data:`SAME_OBJECTIVE`), or
-    SLSQP's best feasible heat and its time."""
-    drive, variables = problem.scenario, problem.design_variables
-    target = on_core(drive, {**fixed, **design.values})
-    print(
-        f"  IPOPT's optimum on the core: heat {target['heat']:.5g} W, a_w {target['weighted_acceleration_rms']:.5g} m/s^2"
-    )
+class _Stop(Exception):
+    pass
+
+
+def slsqp_baseline(label: str, design: DesignResult, problem: DamperDesign, metrics: Metrics,
+                   limits: DesignLimits, ipopt_times: dict[str, float]) -> None:  # fmt: skip
+    """SLSQP with finite differences over ``metrics`` from IPOPT's start, against IPOPT's optimum
+    evaluated by ``metrics``: the time to reach its heat (within :data:`SAME_OBJECTIVE`), or the
+    best feasible heat when the budget ran out or SLSQP stopped."""
+    variables = problem.design_variables
+    target = metrics(dict(design.values))
+    budget = max(BUDGET_FACTOR * ipopt_times["cold"], MIN_BUDGET)
     cache: dict[tuple[float, ...], dict[str, float]] = {}
-    log: list[tuple[float, float, bool]] = []
+    best, reached = math.inf, None
     began = time.perf_counter()
 
-    def metrics(x: np.ndarray) -> dict[str, float]:
+    def evaluate(x: np.ndarray) -> dict[str, float]:
+        nonlocal best, reached
         key = tuple(float(v) for v in x)
         if key not in cache:
-            values = {var.name: key[i] * var.scale for i, var in enumerate(variables)}
-            cache[key] = m = on_core(drive, {**fixed, **values})
-            feasible = all(m[k] <= limit * (1 + 1e-6) for k, limit in limits.active().items())
-            log.append((time.perf_counter() - began, m["heat"], feasible))
+            if time.perf_counter() - began > budget:
+                raise _Stop
+            cache[key] = m = metrics({var.name: key[i] * var.scale for i, var in enumerate(variables)})
+            if all(m[k] <= limit * (1 + 1e-6) for k, limit in limits.active().items()):
+                best = min(best, m["heat"])
+                if best <= target["heat"] * (1 + SAME_OBJECTIVE):
+                    reached = time.perf_counter() - began
+                    raise _Stop
         return cache[key]
 
     constraints = [
-        {"type": "ineq", "fun": lambda x, k=k, limit=limit: 1.0 - metrics(x)[k] / limit}
+        {"type": "ineq", "fun": lambda x, k=k, limit=limit: 1.0 - evaluate(x)[k] / limit}
         for k, limit in limits.active().items()
     ]
     x0 = np.array([design.initial_values[v.name] / v.scale for v in variables])
-    sol = minimize(
-        lambda x: metrics(x)["heat"] / target["heat"],
-        x0,
-        method="SLSQP",
-        bounds=[(v.lower / v.scale, v.upper / v.scale) for v in variables],
-        constraints=constraints,
-        # forward differences of FD_STEP * scale (1 N*s/m): well above the noise of CVODES at rtol
-        # 1e-6 (SciPy's default, 1.5e-8 of a unit, differences that noise and stops at the start)
-        options={"maxiter": 100, "ftol": 1e-9, "eps": FD_STEP},
-    )
-    slsqp_time = time.perf_counter() - began
-    reached = [t for t, heat, ok in log if ok and heat <= target["heat"] * (1 + SAME_OBJECTIVE)]
-    best = min((heat for _, heat, ok in log if ok), default=float("nan"))
-    print(f"  SLSQP over core simulations (finite differences, {len(variables)} decisions): {sol.message} after "
-          f"{sol.nit} iterations, {len(cache)} simulations ({1e3 * slsqp_time / max(len(cache), 1):.0f} ms each), "
-          f"{slsqp_time:.2f} s; best feasible heat {best:.5g} W")  # fmt: skip
-    if reached:
-        ratio = reached[0] / ipopt_time
-        verdict = "met" if ratio >= TARGET_RATIO else "MISSED"
-        print(f"  reached IPOPT's heat (within {SAME_OBJECTIVE:g}) after {reached[0]:.2f} s: time SLSQP / IPOPT = "
-              f"{ratio:.2f}; target >= {TARGET_RATIO:g}: {verdict}")  # fmt: skip
-    else:
-        print(f"  never reached IPOPT's heat {target['heat']:.5g} W within {SAME_OBJECTIVE:g} (best feasible "
-              f"{best:.5g} W, {best / target['heat'] - 1:+.2%}); it stopped after {slsqp_time / ipopt_time:.2f} "
-              f"times IPOPT's time: no time ratio to the same objective exists, and the target >= "
-              f"{TARGET_RATIO:g} is judged MISSED on wall time alone")  # fmt: skip
+    outcome = "stopped by itself"
+    try:
+        sol = minimize(
+            lambda x: evaluate(x)["heat"] / target["heat"], x0, method="SLSQP",
+            bounds=[(v.lower / v.scale, v.upper / v.scale) for v in variables], constraints=constraints,
+            # forward differences of FD_STEP * scale (1 N*s/m): well above the noise of adaptive
+            # integration at rtol 1e-6 (SciPy's default, 1.5e-8 of a unit, differences that noise)
+            options={"maxiter": 200, "ftol": 1e-9, "eps": FD_STEP},
+        )  # fmt: skip
+        outcome = f"stopped by itself ({sol.message})"
+    except _Stop:
+        outcome = "reached IPOPT's heat" if reached is not None else "budget spent"
+    elapsed = time.perf_counter() - began
+    print(f"  SLSQP + finite differences over {label}: {outcome} after {elapsed:.1f} s, {len(cache)} simulations "
+          f"({elapsed / max(len(cache), 1):.3f} s each); IPOPT's optimum there: heat {target['heat']:.5g} W; "
+          f"SLSQP's best feasible {best:.5g} W ({best / target['heat'] - 1:+.3%})")  # fmt: skip
+    for kind, ipopt_time in ipopt_times.items():
+        if reached is not None:
+            ratio = reached / ipopt_time
+            verdict = "met" if ratio >= TARGET_RATIO else "MISSED"
+            print(f"    time to IPOPT's heat, SLSQP / IPOPT ({kind}, {ipopt_time:.2f} s) = {ratio:.1f}x; "
+                  f"target >= {TARGET_RATIO:g}x: {verdict}")  # fmt: skip
+        else:
+            ratio = elapsed / ipopt_time
+            verdict = "met" if ratio >= TARGET_RATIO else "not shown"
+            print(f"    SLSQP / IPOPT ({kind}, {ipopt_time:.2f} s): more than {ratio:.1f}x (IPOPT's heat not "
+                  f"reached); target >= {TARGET_RATIO:g}x: {verdict}")  # fmt: skip
 
 
-def piecewise_problem(base: Scenario, limits: DesignLimits) -> None:
-    """The piecewise-linear characteristic (4 rebound + 4 compression slopes): IPOPT against SLSQP."""
-    problem = DamperDesign.piecewise(base, limits=limits)
-    start = time.perf_counter()
-    design = problem.solve()
-    ipopt_time = time.perf_counter() - start
-    print(f"\npiecewise characteristic ({len(problem.design_variables)} slopes), IPOPT "
-          f"(Hessian: {problem.hessian_method()}):\n" + design.summary())  # fmt: skip
-    print(
-        f"  solved in {ipopt_time:.2f} s (best local solve {design.iterations} iterations, {design.solve_time:.2f} s)"
-    )
-    slsqp_baseline(design, problem, {}, limits, ipopt_time)
+def compare(name: str, problem: DamperDesign, extra_core: dict[str, float], limits: DesignLimits) -> DesignResult:
+    """IPOPT cold and warm on ``problem``, then both SLSQP baselines."""
+    design, cold = timed_solve(problem)
+    _, warm = timed_solve(dataclasses.replace(problem))  # a new design: the cache is on disk only
+    print(f"\n{name}, IPOPT (Hessian: {problem.hessian_method()}):\n" + design.summary())
+    print(f"  solved in {cold:.2f} s cold, {warm:.2f} s warm (best local solve {design.iterations} iterations, "
+          f"{design.solve_time:.2f} s)")  # fmt: skip
+    verdict = "met" if cold <= TARGET_SECONDS else "MISSED"
+    print(f"  cold solve {cold:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
+    times = {"cold": cold, "warm": warm}
+    slsqp_baseline("the NumPy model (solve_ivp)", design, problem, on_numpy(problem), limits, times)
+    core = on_core(problem.scenario)
+    slsqp_baseline("the C++ core", design, problem, lambda v: core({**extra_core, **v}), limits, times)
+    return design
 
 
 def main() -> None:
-    ipopt_growth()
-    base = scenario(10.24)
-    sigma = simulate(base).sigma_dz
-    limits = limits_for(base)
-    start = time.perf_counter()
-    design = DamperDesign(base, limits=limits).solve()
-    ipopt_time = time.perf_counter() - start
-    print("\nstandard problem, IPOPT:\n" + design.summary())
-    verdict = "met" if ipopt_time <= TARGET_SECONDS else "MISSED"
-    print(f"  standard problem (10.24 s record) solved in {ipopt_time:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
+    with tempfile.TemporaryDirectory(prefix="shockheat-bench-cache-") as cache:
+        os.environ["SHOCKHEAT_CACHE"] = cache  # cold means cold: no compiled library from earlier runs
+        base = scenario(10.24)
+        limits = limits_for(base)
+        piecewise = DamperDesign.piecewise(base, limits=limits)
+        simulate(piecewise.scenario)  # the piecewise model's run-time compilation, outside the timings
+        ipopt_growth()
+        standard = DamperDesign(base, limits=limits)
+        sigma_dz = simulate(base).sigma_dz
+        assert sigma_dz is not None  # the consistent set iterates it
+        design = compare("standard problem (10.24 s record)", standard, {"sigma_dz": sigma_dz}, limits)
+        compare("piecewise characteristic (8 slopes)", piecewise, {}, limits)
 
-    slsqp_baseline(design, DamperDesign(base, limits=limits), {"sigma_dz": sigma}, limits, ipopt_time)
-    piecewise_problem(base, limits)
-
-    # ------------------------------------------------------------------ stationarity
     check = verify_design(design, base, length_factor=4.0)
     for label, drive in (("design drive", check.design_drive), ("4x longer drive", check.longer_drive)):
         m = drive.metrics

@@ -4,7 +4,7 @@ one IPOPT run's account, and the conversions between squared and plain metrics."
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import casadi as ca
@@ -28,12 +28,20 @@ class LocalSolution:
 
 @dataclass(frozen=True)
 class Nlp:
-    """Scaled decisions ``theta`` (start, bounds) and the drive's metrics as their expressions."""
+    """Scaled decisions ``theta`` (start, bounds) and the drive's metrics as their expressions.
+
+    ``record``: the drive's data as a symbol (the initial state [SI], then the road's column
+    (zr [m], zr_dot [m/s]) per half step), so that the expressions, and the code compiled from
+    them, serve every record of one length; ``record_values``: its values for this drive;
+    ``evaluate``: ``(theta, record) ->`` heat and the metrics' squares (the peak travel's largest).
+    """
 
     theta: ca.MX
     theta0: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    record: ca.MX
+    record_values: np.ndarray
     squares: dict[str, ca.MX]
     evaluate: ca.Function
 
@@ -49,6 +57,27 @@ def squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
     }
 
 
+def design_problem(nlp: Nlp, limits: Sequence[str]) -> dict[str, ca.MX]:
+    """The design NLP for ``casadi.nlpsol``: least heat over the heat scale, each metric of
+    ``limits`` (keys of :data:`CONSTRAINT_UNITS`) at most its limit. Parameters ``p``: the heat
+    scale [W], the limits' inverse squares (in their units), the record (:attr:`Nlp.record`)."""
+    heat_scale = ca.MX.sym("heat_scale")
+    inverse_squares = ca.MX.sym("inverse_squares", len(limits))
+    g = ca.vertcat(*[ca.vec(nlp.squares[k]) * inverse_squares[i] - 1 for i, k in enumerate(limits)])
+    p = ca.vertcat(heat_scale, inverse_squares, nlp.record)
+    return {"x": nlp.theta, "p": p, "f": nlp.squares["heat"] / heat_scale, "g": g}
+
+
+def least_problem(nlp: Nlp, key: str) -> dict[str, ca.MX]:
+    """The least value of the metric ``key`` over the bounds alone, as an epigraph: the least
+    level with every squared value (over the limit's square) below it. Parameters ``p``: the
+    limit's inverse square, the record."""
+    level = ca.MX.sym("level")
+    inverse_square = ca.MX.sym("inverse_square")
+    g = ca.vec(nlp.squares[key]) * inverse_square - level
+    return {"x": ca.vertcat(nlp.theta, level), "p": ca.vertcat(inverse_square, nlp.record), "f": level, "g": g}
+
+
 def metrics_from_squares(squares: Mapping[str, float]) -> dict[str, float]:
     """Heat [W] and every ride metric in its unit from the heat and the metrics' squares."""
     values = {"heat": float(squares["heat"])}
@@ -57,7 +86,8 @@ def metrics_from_squares(squares: Mapping[str, float]) -> dict[str, float]:
     return values
 
 
-def metric_values(evaluate: ca.Function, theta: np.ndarray) -> dict[str, float]:
-    """Heat [W] and every ride metric in its unit at ``theta``."""
-    out = [float(v) for v in evaluate(theta)]
+def metric_values(evaluate: ca.Function, theta: np.ndarray, record: np.ndarray) -> dict[str, float]:
+    """Heat [W] and every ride metric in its unit at ``theta`` on the drive ``record``
+    (:attr:`Nlp.record_values`)."""
+    out = [float(v) for v in evaluate(theta, record)]
     return metrics_from_squares(dict(zip(("heat", *CONSTRAINT_UNITS), out)))

@@ -27,22 +27,20 @@ import casadi as ca
 import numpy as np
 
 from .. import Scenario, simulate
-from ..analysis.comfort import WK_F2
 from ..errors import InputError
 from ..model import QuarterCar
 from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
+from . import compiled_nlp
 from .limits import CONSTRAINT_UNITS, DesignLimits
-from .nlp import LocalSolution, Nlp, metric_values, metrics_from_squares, squared_metrics
+from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, metrics_from_squares, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
-from .solver_options import HESSIANS, JIT_STEPS, build_nlpsol, hessian_method, ipopt_options
-from .transcription import ShootingTranscription
-from .variables import DesignVariable, design_variables
+from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
+from .transcription import ShootingTranscription, check_rk4_step
+from .variables import DesignVariable, design_variables, grid_points
 
 #: Relative violation of a limit above which a solver's point counts as infeasible.
 FEASIBILITY_TOLERANCE = 1e-6
-#: Largest product of the RK4 step and the damper's relaxation rate accepted (stability ends at 2.78).
-RK4_STEP_LIMIT = 2.0
 #: Starts of the search for the least value of a limit that cannot be met.
 LEAST_STARTS = 3
 
@@ -96,7 +94,7 @@ class DamperDesign:
                 f"the duration {self.scenario.duration} s must be a whole number of RK4 steps of {self.step} s",
                 key="step",
             )
-        self._check_step_stability()
+        check_rk4_step(self.step, self.scenario.parameter_set().model_values(), self.design_variables)
         values = self.scenario.parameter_set().model_values()
         names = self.scenario.model().parameter_names
         unknown = [v.name for v in self.design_variables if v.name not in names]
@@ -116,28 +114,6 @@ class DamperDesign:
                 f"{[str(e) for e in self.scenario.effects]} are not supported",
                 key="effects",
             )
-
-    def _check_step_stability(self) -> None:
-        """Refuse an RK4 step that the stiffest damper within the bounds, or the Wk filter, would
-        make unstable or inaccurate.
-
-        The damper's fastest mode relaxes at about ``c / μ`` [1/s], c the largest slope and
-        ``μ = m1 m2 / (m1 + m2)`` the reduced mass; the Wk band limit has poles at ``2π·100 Hz``.
-        Classic RK4 is stable for ``h |λ| < 2.78`` on the real axis; kept below 2.
-        """
-        values = self.scenario.parameter_set().model_values()
-        mu = values["m1"] * values["m2"] / (values["m1"] + values["m2"])
-        rates = {"the Wk band limit at 100 Hz": 2 * math.pi * WK_F2}
-        slopes = [v.upper for v in self.design_variables if v.velocity_power == 1]
-        if slopes:
-            rates[f"a damper slope of {max(slopes):.4g} N*s/m"] = max(slopes) / mu
-        for what, rate in rates.items():
-            if self.step * rate > RK4_STEP_LIMIT:
-                raise InputError(
-                    f"RK4 step {self.step} s is too long for {what} (rate {rate:.4g} 1/s); "
-                    f"use step <= {RK4_STEP_LIMIT / rate:.3g} s",
-                    key="step",
-                )
 
     @classmethod
     def piecewise(cls, scenario: Scenario, knots_m_s: Sequence[float] = DEFAULT_KNOTS, **options: Any) -> DamperDesign:
@@ -208,14 +184,20 @@ class DamperDesign:
         variables = self.design_variables
         theta = ca.MX.sym("theta", len(variables))
         static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
-        squares = squared_metrics(self.transcription(p0, x0).metrics(theta), static_load)
+        shooting = self.transcription(p0, x0)
+        start = ca.MX.sym("x0", shooting.x0.size)
+        road = ca.MX.sym("road", *shooting.road.shape)
+        squares = squared_metrics(shooting.metrics(theta, start, road), static_load)
+        record = ca.vertcat(start, ca.vec(road))
         return Nlp(
             theta=theta,
             theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
             lower=np.array([var.lower / var.scale for var in variables]),
             upper=np.array([var.upper / var.scale for var in variables]),
+            record=record,
+            record_values=np.concatenate([shooting.x0, shooting.road.ravel(order="F")]),
             squares=squares,
-            evaluate=ca.Function("evaluate", [theta], [ca.mmax(e) for e in squares.values()]),
+            evaluate=ca.Function("evaluate", [theta, record], [ca.mmax(e) for e in squares.values()]),
         )
 
     def evaluate(self, values: Mapping[str, float]) -> dict[str, float]:
@@ -225,7 +207,13 @@ class DamperDesign:
         if missing:
             raise InputError(f"no values for the design variables {missing}", key=missing[0])
         theta = np.array([values[v.name] / v.scale for v in self.design_variables])
-        return metric_values(self._nlp.evaluate, theta)
+        return self._values(theta)
+
+    def _values(self, theta: np.ndarray) -> dict[str, float]:
+        """Heat [W] and ride metrics of the optimiser's model at the scaled decisions ``theta``."""
+        nlp = self._nlp
+        evaluate = self._design_nlp.functions["evaluate"] if self._compile_c() else nlp.evaluate
+        return metric_values(evaluate, theta, nlp.record_values)
 
     # ------------------------------------------------------------------ solving
     def solve(self) -> DesignResult:
@@ -240,9 +228,9 @@ class DamperDesign:
         bounds meets the limits, naming the binding limit and the best value reachable.
         """
         nlp = self._nlp
-        initial = metric_values(nlp.evaluate, nlp.theta0)
+        initial = self._values(nlp.theta0)
         start = np.clip(nlp.theta0, nlp.lower, nlp.upper)
-        grid = [(start, metric_values(nlp.evaluate, start)), *self._grid()]  # the warm start is a candidate too
+        grid = [(start, self._values(start)), *self._grid()]  # the warm start is a candidate too
         if not any(self._worst_violation(values) is None for _, values in grid):
             self._check_reachable(grid)
         best = self._local_solve(start, initial["heat"])
@@ -278,24 +266,32 @@ class DamperDesign:
         )
 
     @cached_property
-    def _solver(self) -> ca.Function:
-        nlp = self._nlp
-        limits = self.limits.active()
-        g = ca.vertcat(*[ca.vec(nlp.squares[k]) / limits[k] ** 2 - 1 for k in limits])
-        heat_scale = ca.MX.sym("heat_scale")  # the warm start's heat, passed as a parameter
-        problem: dict[str, Any] = {"x": nlp.theta, "p": heat_scale, "f": nlp.squares["heat"] / heat_scale, "g": g}
-        return build_nlpsol("damper_design", problem, self._ipopt_options())
+    def _design_nlp(self) -> compiled_nlp.CompiledNlp:
+        """IPOPT's solver of the design NLP (and :attr:`Nlp.evaluate` beside it), compiled when
+        :meth:`_compile_c`. Its parameters: the heat scale [W] (the warm start's heat), the
+        inverse squares of the active limits, the record (:attr:`Nlp.record`)."""
+        problem = design_problem(self._nlp, tuple(self.limits.active()))
+        return compiled_nlp.solver(
+            "damper_design",
+            problem,
+            self._ipopt_options(),
+            functions=(self._nlp.evaluate,),
+            compile_c=self._compile_c(),
+        )
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
+        solver = self._design_nlp.solver
+        inverse_squares = [limit**-2 for limit in self.limits.active().values()]
+        parameters = np.concatenate([[max(abs(heat0), 1e-3)], inverse_squares, nlp.record_values])
         began = time.perf_counter()
-        sol = self._solver(x0=start, p=max(abs(heat0), 1e-3), lbx=nlp.lower, ubx=nlp.upper, ubg=0)
+        sol = solver(x0=start, p=parameters, lbx=nlp.lower, ubx=nlp.upper, ubg=0)
         elapsed = time.perf_counter() - began
-        stats = self._solver.stats()
+        stats = solver.stats()
         # onto the bounds: IPOPT relaxes them by 1e-8 (a slope bound at 0 comes back as -1e-5 N*s/m)
         theta = np.clip(np.asarray(sol["x"], dtype=float).ravel(), nlp.lower, nlp.upper)
         return LocalSolution(
-            theta, metric_values(nlp.evaluate, theta), str(stats["return_status"]), bool(stats["success"]),
+            theta, self._values(theta), str(stats["return_status"]), bool(stats["success"]),
             int(stats["iter_count"]), elapsed,
         )  # fmt: skip
 
@@ -303,15 +299,13 @@ class DamperDesign:
         """Every point of a log-spaced grid over the bounds and its metrics; the variables of one
         group share the grid's value (from a zero lower bound, the grid starts at 1 % of the upper)."""
         nlp = self._nlp
-        groups = list(dict.fromkeys(v.group or v.name for v in self.design_variables))
-        member = [groups.index(v.group or v.name) for v in self.design_variables]
-        axes = []
-        for g in range(len(groups)):
-            lo = max(nlp.lower[i] for i in range(len(member)) if member[i] == g)
-            hi = min(nlp.upper[i] for i in range(len(member)) if member[i] == g)
-            axes.append(np.geomspace(lo if lo > 0 else hi / 100, hi, self.grid_points))
-        points = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(axes), -1)[member, :]
-        columns = [np.asarray(out, dtype=float).ravel() for out in nlp.evaluate.map(points.shape[1])(points)]
+        points = grid_points(self.design_variables, self.grid_points) / np.array(
+            [[v.scale] for v in self.design_variables]
+        )
+        evaluate = self._design_nlp.functions["evaluate"] if self._compile_c() else nlp.evaluate
+        columns = [
+            np.asarray(out, dtype=float).ravel() for out in evaluate.map(points.shape[1])(points, nlp.record_values)
+        ]
         keys = ("heat", *CONSTRAINT_UNITS)
         return [
             (points[:, j], metrics_from_squares({k: c[j] for k, c in zip(keys, columns)}))
@@ -330,10 +324,12 @@ class DamperDesign:
         """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
         return hessian_method(self.hessian, len(self.design_variables))
 
+    def _compile_c(self) -> bool:
+        """Whether the NLP's functions are compiled to C: :attr:`jit`, or by the record's length."""
+        return bool(self.jit) if self.jit is not None else round(self.scenario.duration / self.step) >= JIT_STEPS
+
     def _ipopt_options(self) -> dict[str, Any]:
-        steps = round(self.scenario.duration / self.step)
-        compiled = bool(self.jit) if self.jit is not None else steps >= JIT_STEPS
-        return ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact", compiled)
+        return ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
 
     def _worst_violation(self, values: dict[str, float]) -> str | None:
         """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
@@ -352,19 +348,16 @@ class DamperDesign:
         """
         nlp = self._nlp
         limit = self.limits.active()[key]
-        level = ca.MX.sym("level")  # epigraph: least level with every squared value below it
-        problem: dict[str, Any] = {
-            "x": ca.vertcat(nlp.theta, level),
-            "f": level,
-            "g": ca.vec(nlp.squares[key]) / limit**2 - level,
-        }
-        solver = build_nlpsol("least_" + key, problem, self._ipopt_options())
+        problem = least_problem(nlp, key)
+        solver = compiled_nlp.solver("least_" + key, problem, self._ipopt_options(), compile_c=self._compile_c()).solver
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
+        parameters = np.concatenate([[limit**-2], nlp.record_values])
         best, where = math.inf, nlp.theta0
         for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
             level0 = (values[key] / limit) ** 2
-            x = np.asarray(solver(x0=np.append(theta, level0), lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
-            value = metric_values(nlp.evaluate, x[:-1])[key]
+            x0 = np.append(theta, level0)
+            x = np.asarray(solver(x0=x0, p=parameters, lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
+            value = self._values(x[:-1])[key]
             if value < best:
                 best, where = value, x[:-1]
         return best, where
@@ -381,7 +374,7 @@ class DamperDesign:
 
     def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
         """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
-        best, at = self._least(key, [(start, metric_values(self._nlp.evaluate, start)), *self._grid()])
+        best, at = self._least(key, [(start, self._values(start)), *self._grid()])
         limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
         if best > limit * (1 + FEASIBILITY_TOLERANCE):
             raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)

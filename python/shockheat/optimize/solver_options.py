@@ -1,23 +1,18 @@
-"""IPOPT's options for the damper-design NLPs: which Hessian, and whether CasADi compiles the
-NLP's functions to C.
+"""IPOPT's options for the damper-design NLPs: which Hessian, and from which record length the
+NLP's functions are compiled to C (:mod:`.compiled_nlp`).
 
 The NLP is a single-shooting rollout of thousands of RK4 steps (:mod:`.transcription`); what an
 IPOPT iteration costs is the sweeps through it. The exact Hessian of the Lagrangian (CasADi's AD)
 costs one forward sweep per decision on top of the adjoint; the sweeps run in CasADi's virtual
-machine unless the functions are compiled (CasADi's JIT with the system C compiler, the one that
-builds run-time models too).
+machine unless the functions are compiled (with the system C compiler, the one that builds
+run-time models too).
 """
 
 from __future__ import annotations
 
-import contextlib
-import itertools
-import os
 from typing import Any
 
-import casadi as ca
-
-__all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "build_nlpsol", "hessian_method", "ipopt_options"]
+__all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method", "ipopt_options"]
 
 #: Most decisions for which ``hessian="auto"`` takes the exact Hessian (one forward sweep through
 #: the rollout per decision on top of the adjoint), beyond which IPOPT's limited-memory update:
@@ -42,9 +37,9 @@ def hessian_method(choice: str, n_decisions: int) -> str:
     return "exact" if n_decisions <= EXACT_HESSIAN_DECISIONS else "limited-memory"
 
 
-def ipopt_options(max_iterations: int, tolerance: float, exact_hessian: bool, compiled: bool) -> dict[str, Any]:
+def ipopt_options(max_iterations: int, tolerance: float, exact_hessian: bool) -> dict[str, Any]:
     """The options of ``casadi.nlpsol(..., "ipopt", ...)``: silent, ``max_iter``, ``tol`` (of the
-    scaled problem), the Hessian, and the JIT options when ``compiled``."""
+    scaled problem) and the Hessian."""
     return {
         "ipopt.print_level": 0,
         "print_time": False,
@@ -52,31 +47,4 @@ def ipopt_options(max_iterations: int, tolerance: float, exact_hessian: bool, co
         "ipopt.max_iter": max_iterations,
         "ipopt.tol": tolerance,
         "ipopt.hessian_approximation": "exact" if exact_hessian else "limited-memory",
-        **(_JIT_OPTIONS if compiled else {}),
     }
-
-
-def build_nlpsol(name: str, problem: dict[str, Any], options: dict[str, Any]) -> ca.Function:
-    """``casadi.nlpsol(name, "ipopt", problem, options)``. With ``options["jit"]`` the functions
-    are compiled when the solver is built; CasADi writes their C source into the working directory
-    and leaves it there, so it is written under a name of this process's own and removed once the
-    solver is built. Where compiling fails (no C compiler, a read-only working directory), the
-    solver runs the same functions uncompiled."""
-    solver: ca.Function
-    if not options.get("jit"):
-        solver = ca.nlpsol(name, "ipopt", problem, options)
-        return solver
-    source = f"shockheat_nlp_{os.getpid()}_{next(_jit_count)}"
-    try:
-        solver = ca.nlpsol(name, "ipopt", problem, {**options, "jit_name": source, "jit_temp_suffix": False})
-    except RuntimeError:
-        plain = {k: v for k, v in options.items() if k not in ("jit", "compiler", "jit_options")}
-        solver = ca.nlpsol(name, "ipopt", problem, plain)
-    finally:
-        with contextlib.suppress(OSError):
-            os.remove(source + ".c")
-    return solver
-
-
-_jit_count = itertools.count()
-_JIT_OPTIONS: dict[str, Any] = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}}

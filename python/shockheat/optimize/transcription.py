@@ -8,10 +8,11 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
   dv > 0 else k_compression`` (eq. 3), is smoothed inside the problem only (``blend_switch``; a
   damper with its own smoothing, such as :class:`~shockheat.model.elements.PiecewiseLinearDamper`
   with ``smoothing > 0``, runs as it is). The model's rhs is affine in the
-  damper force and the force is affine in ``k23``, so blending two evaluations of the model's
+  damper force and the force is affine in ``k23``, so the blend of two evaluations of the model's
   own rhs, ``σ f(p | k23 = k_rebound) + (1 - σ) f(p | k23 = k_compression)`` with
-  ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is the model with ``k23 = σ k_rebound + (1 - σ)
-  k_compression``, and is the model itself as ``dv_smooth → 0``;
+  ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is one evaluation with both coefficients set to
+  ``σ k_rebound + (1 - σ) k_compression`` (half the expression of two), and is the model itself
+  as ``dv_smooth → 0``;
 - the ISO 2631-1 Wk filter (:func:`shockheat.analysis.comfort.wk_state_space`, all 8 states)
   is appended, driven by the body acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²``
   and ``dz²``; its fastest poles (the 100 Hz band limit, 628 rad/s) bound the RK4 step;
@@ -24,7 +25,8 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -33,7 +35,9 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from ..analysis.comfort import wk_state_space
+from ..analysis.comfort import WK_F2, wk_state_space
+from ..errors import InputError
+from .variables import DesignVariable
 
 if TYPE_CHECKING:
     from ..model import QuarterCar
@@ -42,6 +46,31 @@ FloatArray = NDArray[np.float64]
 
 #: Names of the quadratures appended after the model's and the filter's states.
 QUADRATURES = ("int_aw2", "int_Ft2", "int_dz2")
+#: Largest product of the RK4 step and the damper's relaxation rate accepted (stability ends at 2.78).
+RK4_STEP_LIMIT = 2.0
+
+
+def check_rk4_step(step: float, values: Mapping[str, float], variables: Sequence[DesignVariable]) -> None:
+    """Refuse an RK4 step ``step`` [s] that the stiffest damper within the bounds of
+    ``variables``, or the Wk filter, would make unstable or inaccurate (``values``: the model's
+    parameter values [SI], for the masses).
+
+    The damper's fastest mode relaxes at about ``c / μ`` [1/s], c the largest slope and
+    ``μ = m1 m2 / (m1 + m2)`` the reduced mass; the Wk band limit has poles at ``2π·100 Hz``.
+    Classic RK4 is stable for ``h |λ| < 2.78`` on the real axis; kept below 2.
+    """
+    mu = values["m1"] * values["m2"] / (values["m1"] + values["m2"])
+    rates = {"the Wk band limit at 100 Hz": 2 * math.pi * WK_F2}
+    slopes = [v.upper for v in variables if v.velocity_power == 1]
+    if slopes:
+        rates[f"a damper slope of {max(slopes):.4g} N*s/m"] = max(slopes) / mu
+    for what, rate in rates.items():
+        if step * rate > RK4_STEP_LIMIT:
+            raise InputError(
+                f"RK4 step {step} s is too long for {what} (rate {rate:.4g} 1/s); "
+                f"use step <= {RK4_STEP_LIMIT / rate:.3g} s",
+                key="step",
+            )
 
 
 @dataclass(frozen=True)
@@ -115,13 +144,13 @@ class ShootingTranscription:
         out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
         if not self.blend_switch:
             return ca.Function("smoothed", [s.x, s.u, s.p], [ca.substitute(out, s.t, ca.SX(0))])
-        i_r = [q.name for q in s.parameters].index("k_rebound")
-        i_c = [q.name for q in s.parameters].index("k_compression")
-        f = ca.Function("model", [s.t, s.x, s.u, s.p], [out])
-        p_rebound = ca.vertcat(*[s.p[i_r] if i == i_c else s.p[i] for i in range(s.p.numel())])
-        p_compression = ca.vertcat(*[s.p[i_c] if i == i_r else s.p[i] for i in range(s.p.numel())])
+        names = [q.name for q in s.parameters]
+        i_r, i_c = names.index("k_rebound"), names.index("k_compression")
         sigma = (1 + ca.tanh(s.output("dv") / self.dv_smooth)) / 2
-        blended = sigma * f(s.t, s.x, s.u, p_rebound) + (1 - sigma) * f(s.t, s.x, s.u, p_compression)
+        k23 = sigma * s.p[i_r] + (1 - sigma) * s.p[i_c]
+        # both coefficients set to the blend: the switch of eq. 3 then picks k23 on either side
+        blended_p = ca.vertcat(*[k23 if i in (i_r, i_c) else s.p[i] for i in range(s.p.numel())])
+        blended = ca.substitute(ca.substitute(out, s.t, ca.SX(0)), s.p, blended_p)
         return ca.Function("smoothed", [s.x, s.u, s.p], [blended])
 
     def _augmented(self) -> ca.Function:
@@ -163,9 +192,12 @@ class ShootingTranscription:
         return self.step_function.mapaccum("rollout", self.n_steps)
 
     # ----------------------------------------------------------------- using
-    def metrics(self, decisions: ca.MX) -> Metrics:
-        """The drive's metrics as expressions of the decision vector."""
-        return self.metrics_of(self._rollout(ca.vertcat(ca.DM(self.x0), decisions), ca.DM(self.road)))
+    def metrics(self, decisions: ca.MX, x0: ca.MX | None = None, road: ca.MX | None = None) -> Metrics:
+        """The drive's metrics as expressions of the decision vector, from the augmented initial
+        state ``x0`` over the ``road`` (6 x N, as :attr:`road`); both default to this drive's
+        values, as constants of the expressions."""
+        start = ca.DM(self.x0) if x0 is None else x0
+        return self.metrics_of(self._rollout(ca.vertcat(start, decisions), ca.DM(self.road) if road is None else road))
 
     def metrics_of(self, states: ca.MX) -> Metrics:
         """The drive's metrics from augmented states at the ends of steps (columns; the last at the

@@ -10,7 +10,10 @@ the parameter set's velocity unit. A design variable is given in SI (``k_rebound
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from ..errors import InputError
 
@@ -81,3 +84,17 @@ def design_variables(spec: tuple[str | DesignVariable, ...]) -> tuple[DesignVari
     if len(set(names)) != len(names):
         raise InputError(f"design variables named twice: {names}", key="variables")
     return tuple(resolved)
+
+
+def grid_points(variables: Sequence[DesignVariable], points_per_group: int) -> np.ndarray:
+    """Every point [SI] (a column per point) of a grid log-spaced over the bounds: the variables of
+    one group share the grid's value (from a zero lower bound, the grid starts at 1 % of the upper)."""
+    groups = list(dict.fromkeys(v.group or v.name for v in variables))
+    member = [groups.index(v.group or v.name) for v in variables]
+    axes = []
+    for g in range(len(groups)):
+        lo = max(v.lower for v, m in zip(variables, member) if m == g)
+        hi = min(v.upper for v, m in zip(variables, member) if m == g)
+        axes.append(np.geomspace(lo if lo > 0 else hi / 100, hi, points_per_group))
+    grid: np.ndarray = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(axes), -1)[member, :]
+    return grid
