@@ -11,6 +11,7 @@ import math
 import re
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 from shockheat import Scenario
@@ -180,3 +181,29 @@ def test_a_limit_must_be_positive() -> None:
     with pytest.raises(InputError, match="travel_peak") as err:
         DesignLimits(travel_peak=0.0)
     assert err.value.key == "travel_peak"
+
+
+def test_the_blended_switch_is_the_blend_of_the_model_on_either_branch(design: DamperDesign) -> None:
+    # Eq. 3 is affine in k23 and the rhs affine in the damper force, so the optimiser's one
+    # evaluation with k23 = σ k_rebound + (1 - σ) k_compression must equal the blend of two
+    # evaluations of the model itself, each with the switch held on one branch (both coefficients
+    # set to that branch's value), σ = (1 + tanh(dv / dv_smooth)) / 2.
+    p0, x0 = design.base_point
+    smoothed = design.transcription(p0, x0).smoothed_model()
+    sym = design.optimiser_model().symbolic()
+    out = ca.substitute(ca.vertcat(sym.rhs, sym.output("a2"), sym.output("F_t"), sym.output("dz")), sym.t, 0)
+    model = ca.Function("model", [sym.x, sym.u, sym.p], [out])
+    names = design.scenario.model().parameter_names
+    i_r, i_c = names.index("k_rebound"), names.index("k_compression")
+    on_rebound, on_compression = p0.copy(), p0.copy()
+    on_rebound[i_c] = p0[i_r]
+    on_compression[i_r] = p0[i_c]
+    rng = np.random.default_rng(5)
+    v1, v2 = design.scenario.model().state_names.index("v1"), design.scenario.model().state_names.index("v2")
+    for dv in np.linspace(-3, 3, 13) * design.dv_smooth:
+        x = x0 + rng.normal(0.0, 1e-3, x0.size)
+        x[v2] = x[v1] + dv
+        u = rng.normal(0.0, 1e-3, 2)
+        sigma = (1 + np.tanh(dv / design.dv_smooth)) / 2
+        expected = sigma * np.asarray(model(x, u, on_rebound)) + (1 - sigma) * np.asarray(model(x, u, on_compression))
+        np.testing.assert_allclose(np.asarray(smoothed(x, u, p0)), expected, rtol=1e-12, atol=1e-12)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import subprocess
 import tempfile
 from collections.abc import Mapping, Sequence
@@ -34,6 +35,10 @@ __all__ = ["COMPILER_FLAGS", "CompiledNlp", "nlp_cache_directory", "solver"]
 #: Hessian): -O1 compiles in 2.9 s and runs an IPOPT iteration in 68 ms, -O2 3.7 s and 66 ms,
 #: -O0 1.3 s and 190 ms.
 COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
+#: The first line of the body of a function CasADi generates from an SX graph (the arithmetic:
+#: the RK4 step and its derivatives); MX functions (the loops over the steps, copies) start otherwise.
+_ARITHMETIC_BODY = re.compile(r"\)\s*\{\n  casadi_real a\d")
+_FUNCTION = re.compile(r"^(?:static int casadi_f\d+|CASADI_SYMBOL_EXPORT int \w+)\(const casadi_real\*\* arg", re.M)
 #: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT).
 _CODE_OPTIONS = ("ipopt.hessian_approximation",)
 
@@ -109,6 +114,7 @@ def _cached_library(
             for f in functions:
                 generator.add(f)
             source = generator.generate(tmp + os.sep)
+            Path(source).write_text(_optimise_arithmetic_only(Path(source).read_text()))
             built = Path(tmp) / "nlp.so"
             command = [compiler, *COMPILER_FLAGS, "-o", str(built), source, "-lm"]
             if subprocess.run(command, capture_output=True).returncode != 0:
@@ -117,3 +123,29 @@ def _cached_library(
     except (OSError, RuntimeError):
         return None
     return target
+
+
+def _optimise_arithmetic_only(source: str) -> str:
+    """The generated C with every function but the arithmetic ones marked for no optimisation
+    (GCC's ``optimize`` pragma; other compilers ignore it and optimise all).
+
+    Most of the code is MX glue, the towers of loops over the rollout's steps and their
+    derivatives, which moves data and costs little at run time but most of the compile time:
+    measured on the standard problem, compiling it unoptimised takes a third off the compile
+    time and nothing measurable off an IPOPT iteration.
+    """
+    pieces, last = [], 0
+    starts = [m.start() for m in _FUNCTION.finditer(source)]
+    for start, end in zip(starts, [*starts[1:], len(source)]):
+        chunk = source[start:end]
+        close = chunk.find("\n}\n")
+        pieces.append(source[last:start])
+        if close < 0 or _ARITHMETIC_BODY.match(chunk, chunk.index(")")):
+            pieces.append(chunk)
+        else:
+            body = chunk[: close + 3]
+            pieces.append(f'#pragma GCC push_options\n#pragma GCC optimize ("O0")\n{body}#pragma GCC pop_options\n')
+            pieces.append(chunk[close + 3 :])
+        last = end
+    pieces.append(source[last:])
+    return "".join(pieces)

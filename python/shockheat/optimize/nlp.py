@@ -30,9 +30,9 @@ class LocalSolution:
 class Nlp:
     """Scaled decisions ``theta`` (start, bounds) and the drive's metrics as their expressions.
 
-    ``record``: the drive's data as a symbol (the initial state [SI], then the road's column
-    (zr [m], zr_dot [m/s]) per half step), so that the expressions, and the code compiled from
-    them, serve every record of one length; ``record_values``: its values for this drive;
+    ``record``: the drive's data as a symbol (the initial state [SI], the model parameters the
+    drive sets [SI], then the road's column (zr [m], zr_dot [m/s]) per half step), so that the
+    expressions, and the code compiled from them, serve every record of one length; ``record_values``: its values for this drive;
     ``evaluate``: ``(theta, record) ->`` heat and the metrics' squares (the peak travel's largest).
     """
 

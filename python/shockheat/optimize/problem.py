@@ -43,6 +43,8 @@ from .variables import DesignVariable, design_variables, grid_points
 FEASIBILITY_TOLERANCE = 1e-6
 #: Starts of the search for the least value of a limit that cannot be met.
 LEAST_STARTS = 3
+#: Model parameters that the warm start's run sets for each drive (``sigma_dz`` as iterated).
+DRIVE_PARAMETERS = ("sigma_dz",)
 
 
 @dataclass(frozen=True)
@@ -144,20 +146,32 @@ class DamperDesign:
         """The optimiser's model of the drive about the base parameters ``p0`` (model order, SI)
         from the initial state ``x0`` [SI] (the damper's slopes do not move the rest point)."""
         model = self.optimiser_model()
+        names = self.scenario.model().parameter_names
         table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
         n = round(self.scenario.duration / self.step)
         zr, zr_dot = table.zr[: 2 * n + 1], table.zr_dot[: 2 * n + 1]
         return ShootingTranscription(
             model, x0, zr, zr_dot, self.step, self.dv_smooth,
-            lambda theta: self.parameter_expression(theta, p0), len(self.design_variables),
+            lambda theta, drive: self.parameter_expression(theta, p0, drive), len(self.design_variables),
+            constants=np.array([p0[names.index(n)] for n in self.drive_parameters()]),
             blend_switch=isinstance(model.damper, DemicBelingardiDamper),
         )  # fmt: skip
 
-    def parameter_expression(self, theta: ca.SX, p0: np.ndarray) -> ca.SX:
-        """The model's parameter vector with the decisions ``theta`` (scaled) put in."""
+    def drive_parameters(self) -> tuple[str, ...]:
+        """The model parameters the warm start's run sets for the drive (:data:`DRIVE_PARAMETERS`
+        the model has): inputs of the NLP, so that one compiled NLP serves every record."""
+        names = self.scenario.model().parameter_names
+        return tuple(n for n in DRIVE_PARAMETERS if n in names)
+
+    def parameter_expression(self, theta: ca.SX, p0: np.ndarray, drive: ca.SX | None = None) -> ca.SX:
+        """The model's parameter vector with the decisions ``theta`` (scaled) put in, and the
+        :meth:`drive_parameters` from ``drive`` (their values in ``p0`` when ``None``)."""
         names = self.scenario.model().parameter_names
         v_scale = float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
         entries: list[Any] = [float(v) for v in p0]
+        if drive is not None:
+            for i, name in enumerate(self.drive_parameters()):
+                entries[names.index(name)] = drive[i]
         for i, var in enumerate(self.design_variables):
             entries[names.index(var.name)] = var.to_model(1.0, v_scale) * var.scale * theta[i]
         p: ca.SX = ca.vertcat(*entries)
@@ -186,16 +200,17 @@ class DamperDesign:
         static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
         shooting = self.transcription(p0, x0)
         start = ca.MX.sym("x0", shooting.x0.size)
+        constants = ca.MX.sym("constants", shooting.constants.size)
         road = ca.MX.sym("road", *shooting.road.shape)
-        squares = squared_metrics(shooting.metrics(theta, start, road), static_load)
-        record = ca.vertcat(start, ca.vec(road))
+        squares = squared_metrics(shooting.metrics(theta, start, road, constants), static_load)
+        record = ca.vertcat(start, constants, ca.vec(road))
         return Nlp(
             theta=theta,
             theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
             lower=np.array([var.lower / var.scale for var in variables]),
             upper=np.array([var.upper / var.scale for var in variables]),
             record=record,
-            record_values=np.concatenate([shooting.x0, shooting.road.ravel(order="F")]),
+            record_values=np.concatenate([shooting.x0, shooting.constants, shooting.road.ravel(order="F")]),
             squares=squares,
             evaluate=ca.Function("evaluate", [theta, record], [ca.mmax(e) for e in squares.values()]),
         )

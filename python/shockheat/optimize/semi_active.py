@@ -121,13 +121,14 @@ class SemiActiveBound:
         m = shooting.n_steps // sub
         n = shooting.x0.size
         interval = shooting.step_function.mapaccum("interval", sub)
-        carried = ca.MX.sym("carried", n + len(variables))
+        fixed = shooting.constants  # the drive's constants ride along beside the coefficients
+        carried = ca.MX.sym("carried", n + len(variables) + fixed.size)
         road = ca.MX.sym("road", 6, sub)
         end = ca.Function("interval_end", [carried, road], [interval(carried, road)[:n, -1]]).map(m)
 
         # warm start: the passive optimum's trajectory at the interval ends, and its ranges for scaling
         steps = shooting.step_function.mapaccum("rollout", shooting.n_steps)
-        rollout = np.asarray(steps(np.concatenate([shooting.x0, theta_passive]), shooting.road), dtype=float)
+        rollout = np.asarray(steps(np.concatenate([shooting.x0, theta_passive, fixed]), shooting.road), dtype=float)
         nodes0 = rollout[:n, sub - 1 :: sub]
         scale = np.maximum(np.max(np.abs(np.hstack([shooting.x0[:, None], nodes0])), axis=1), 1e-6)
 
@@ -135,7 +136,9 @@ class SemiActiveBound:
         th = ca.MX.sym("theta", len(variables), m)  # scaled coefficients per interval
         states = ca.DM(scale) * xs
         starts = ca.horzcat(ca.DM(shooting.x0), states[:, :-1])
-        gaps = (end(ca.vertcat(starts, th), ca.DM(shooting.road)) - states) / ca.DM(scale)
+        gaps = (end(ca.vertcat(starts, th, ca.repmat(ca.DM(fixed), 1, m)), ca.DM(shooting.road)) - states) / ca.DM(
+            scale
+        )
         squares = squared_metrics(shooting.metrics_of(states), static_load)
         limits = self.limits.active()
         g = ca.vertcat(ca.vec(gaps), *[ca.vec(squares[k]) / limits[k] ** 2 - 1 for k in limits])

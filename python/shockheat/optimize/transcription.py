@@ -17,7 +17,8 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
   is appended, driven by the body acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²``
   and ``dz²``; its fastest poles (the 100 Hz band limit, 628 rad/s) bound the RK4 step;
 - classic RK4 with the road sampled at the step's start, middle and end (a table with half the
-  step), rolled out by ``mapaccum`` so the expression graph stays one step long. The decisions
+  step), rolled out by ``mapaccum`` (a tower of loops of :data:`ROLLOUT_BASE` steps) so the
+  expression graph stays one step long. The decisions
   enter the step itself (fixed parameters folded in as numbers) and ride along as constant
   states: the exact Hessian then costs about a third of what a full parameter vector per step
   costs.
@@ -46,6 +47,10 @@ FloatArray = NDArray[np.float64]
 
 #: Names of the quadratures appended after the model's and the filter's states.
 QUADRATURES = ("int_aw2", "int_Ft2", "int_dz2")
+#: Steps per level of the rollout's tower of loops (``mapaccum``'s ``base``; CasADi's default 10).
+#: Measured on the 10.24 s standard problem (5120 steps, compiled): 32 takes a fifth off an IPOPT
+#: iteration and a third off building the NLP's derivatives, at about the same compile time.
+ROLLOUT_BASE = 32
 #: Largest product of the RK4 step and the damper's relaxation rate accepted (stability ends at 2.78).
 RK4_STEP_LIMIT = 2.0
 
@@ -95,9 +100,12 @@ class ShootingTranscription:
     Parameters
     ----------
     model: the quarter car (its :meth:`~shockheat.model.quarter_car.QuarterCar.symbolic` form).
-    parameters: maps the decision vector (SX, ``n_decisions`` long) to the model's parameter
-        vector (model order, SI).
+    parameters: maps the decision vector (SX, ``n_decisions`` long) and the drive's constants
+        (SX, as long as ``constants``) to the model's parameter vector (model order, SI).
     n_decisions: length of the decision vector.
+    constants: values of the model parameters that the drive sets (such as ``sigma_dz`` of the
+        warm start's run), carried through the rollout beside the decisions so that they are
+        inputs of the expressions, not numbers inside them.
     x0: the model's initial state [SI].
     zr, zr_dot: road elevation [m] and velocity [m/s] at ``t = i h/2``, ``i = 0 .. 2N``.
     step: the RK4 step ``h`` [s].
@@ -114,8 +122,9 @@ class ShootingTranscription:
         zr_dot: FloatArray,
         step: float,
         dv_smooth: float,
-        parameters: Callable[[ca.SX], ca.SX],
+        parameters: Callable[[ca.SX, ca.SX], ca.SX],
         n_decisions: int,
+        constants: FloatArray | None = None,
         blend_switch: bool = True,
     ) -> None:
         if zr.size % 2 != 1 or zr.size < 3 or zr.shape != zr_dot.shape:
@@ -127,6 +136,7 @@ class ShootingTranscription:
         self.dv_smooth = float(dv_smooth)
         self._parameters = parameters
         self.n_decisions = int(n_decisions)
+        self.constants = np.zeros(0) if constants is None else np.asarray(constants, dtype=float).ravel()
         self.blend_switch = bool(blend_switch)
         self._sym = model.symbolic()
         self._nx = self._sym.x.numel()
@@ -138,7 +148,7 @@ class ShootingTranscription:
         self._rollout = self._build_rollout()
 
     # ----------------------------------------------------------------- building
-    def _smoothed(self) -> ca.Function:
+    def smoothed_model(self) -> ca.Function:
         """``(x, u, p) -> (xdot, a2, F_t, dz)`` with the switch blended over ``dv_smooth``."""
         s = self._sym
         out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
@@ -159,7 +169,7 @@ class ShootingTranscription:
         xa = ca.SX.sym("xa", nx + nw + len(QUADRATURES))
         u = ca.SX.sym("u", 2)
         p = ca.SX.sym("p", self._sym.p.numel())
-        out = self._smoothed()(xa[:nx], u, p)
+        out = self.smoothed_model()(xa[:nx], u, p)
         xdot, a2, f_t, dz = out[:nx], out[nx], out[nx + 1], out[nx + 2]
         w = xa[nx : nx + nw]
         wk = self._wk
@@ -171,14 +181,14 @@ class ShootingTranscription:
     @cached_property
     def step_function(self) -> ca.Function:
         """One RK4 step ``(carried, road) -> carried``: ``carried`` the augmented state (model,
-        Wk filter, quadratures) followed by the decisions, ``road`` the (zr, zr_dot) at the
-        step's start, middle and end (a column of :attr:`road`)."""
+        Wk filter, quadratures) followed by the decisions and the drive's :attr:`constants`,
+        ``road`` the (zr, zr_dot) at the step's start, middle and end (a column of :attr:`road`)."""
         f = self._augmented()
-        n = self.x0.size
-        carried = ca.SX.sym("carried", n + self.n_decisions)  # states, then the decisions
+        n, m = self.x0.size, self.n_decisions
+        carried = ca.SX.sym("carried", n + m + self.constants.size)
         xa, decisions = carried[:n], carried[n:]
         road = ca.SX.sym("road", 6)
-        p = self._parameters(decisions)
+        p = self._parameters(decisions[:m], decisions[m:])
         h = self.step
         u0, um, u1 = road[0:2], road[2:4], road[4:6]
         k1 = f(xa, u0, p)
@@ -189,15 +199,19 @@ class ShootingTranscription:
         return ca.Function("rk4", [carried, road], [ca.vertcat(x_next, decisions)])
 
     def _build_rollout(self) -> ca.Function:
-        return self.step_function.mapaccum("rollout", self.n_steps)
+        return self.step_function.mapaccum("rollout", self.n_steps, 1, {"base": ROLLOUT_BASE})
 
     # ----------------------------------------------------------------- using
-    def metrics(self, decisions: ca.MX, x0: ca.MX | None = None, road: ca.MX | None = None) -> Metrics:
+    def metrics(
+        self, decisions: ca.MX, x0: ca.MX | None = None, road: ca.MX | None = None, constants: ca.MX | None = None
+    ) -> Metrics:
         """The drive's metrics as expressions of the decision vector, from the augmented initial
-        state ``x0`` over the ``road`` (6 x N, as :attr:`road`); both default to this drive's
-        values, as constants of the expressions."""
+        state ``x0`` over the ``road`` (6 x N, as :attr:`road`) with the drive's ``constants``;
+        each defaults to this drive's values, as numbers in the expressions."""
         start = ca.DM(self.x0) if x0 is None else x0
-        return self.metrics_of(self._rollout(ca.vertcat(start, decisions), ca.DM(self.road) if road is None else road))
+        fixed = ca.DM(self.constants) if constants is None else constants
+        road_in = ca.DM(self.road) if road is None else road
+        return self.metrics_of(self._rollout(ca.vertcat(start, decisions, fixed), road_in))
 
     def metrics_of(self, states: ca.MX) -> Metrics:
         """The drive's metrics from augmented states at the ends of steps (columns; the last at the
