@@ -24,7 +24,9 @@ Each baseline starts where IPOPT does and runs until its best feasible heat come
 :data:`SAME_OBJECTIVE` of IPOPT's optimum evaluated by the baseline's own simulator, or until
 its budget (:data:`BUDGET_FACTOR` times IPOPT's cold time, at least :data:`MIN_BUDGET`) is spent;
 the time ratio baseline / IPOPT is printed, as a lower bound ("more than") when the budget ran
-out. The IPOPT optimum is re-simulated on a record four times longer at the end.
+out, in wall time and in processor time (this process's and the C compiler's: on a machine shared
+with other jobs the wall time grows with their load, the processor time stays what the work costs).
+The IPOPT optimum is re-simulated on a record four times longer at the end.
 
     python benchmarks/bench_optimize.py
 """
@@ -34,10 +36,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import resource
 import sys
 import tempfile
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -48,6 +52,7 @@ from scipy.optimize import minimize
 from shockheat import Scenario, simulate
 from shockheat.analysis.comfort import ride_metrics, weighted_rms
 from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, verify_design
+from shockheat.optimize.solver_options import JIT_STEPS
 from shockheat.road import HarmonicRoad
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
@@ -155,13 +160,43 @@ def limits_for(base: Scenario) -> DesignLimits:
     return DesignLimits(weighted_acceleration_rms=today.weighted_acceleration_rms, tyre_load_ratio=TYRE_LOAD_LIMIT)
 
 
-def timed_solve(problem: DamperDesign) -> tuple[DesignResult, float]:
-    start = time.perf_counter()
+@dataclass(frozen=True)
+class Elapsed:
+    """Wall time [s] and processor time [s] (this process's and its children's: the C compiler)."""
+
+    wall: float
+    cpu: float
+
+    def __truediv__(self, other: Elapsed) -> Elapsed:
+        return Elapsed(self.wall / other.wall, self.cpu / other.cpu)
+
+    def __str__(self) -> str:
+        return f"{self.wall:.2f} s ({self.cpu:.2f} s processor)"
+
+
+class Stopwatch:
+    """Wall and processor time since it was made: on a machine shared with other jobs the
+    processor time stays what the work costs while the wall time grows with the load."""
+
+    def __init__(self) -> None:
+        self.wall, self.cpu = time.perf_counter(), self._cpu()
+
+    @staticmethod
+    def _cpu() -> float:
+        children = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return time.process_time() + children.ru_utime + children.ru_stime
+
+    def elapsed(self) -> Elapsed:
+        return Elapsed(time.perf_counter() - self.wall, self._cpu() - self.cpu)
+
+
+def timed_solve(problem: DamperDesign) -> tuple[DesignResult, Elapsed]:
+    watch = Stopwatch()
     result = problem.solve()
-    return result, time.perf_counter() - start
+    return result, watch.elapsed()
 
 
-def cold_and_warm(problem: DamperDesign, root: Path) -> tuple[DesignResult, float, float]:
+def cold_and_warm(problem: DamperDesign, root: Path) -> tuple[DesignResult, Elapsed, Elapsed]:
     """The design solved cold (an empty NLP cache of its own; the run-time compiled vehicle models
     shared) and warm (a new design of the same shape: the compiled library from that cache)."""
     cache = Path(tempfile.mkdtemp(prefix="cache-", dir=root))
@@ -173,16 +208,19 @@ def cold_and_warm(problem: DamperDesign, root: Path) -> tuple[DesignResult, floa
 
 
 def ipopt_growth(root: Path) -> None:
-    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s; cold: compiles (empty cache), "
-          "warm: the compiled library from the cache")  # fmt: skip
-    print(f"{'record [s]':>10} {'steps':>6} {'iterations':>10} {'IPOPT [s]':>9} {'cold [s]':>8} {'warm [s]':>8} "
-          f"{'heat [W]':>17}")  # fmt: skip
+    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s; cold: the first solve (compiled "
+          "from 2500 steps, into an empty cache), warm: a new design of the same shape; wall [processor] s")  # fmt: skip
+    print(f"{'record [s]':>10} {'steps':>6} {'compiled':>8} {'iterations':>10} {'IPOPT':>13} {'cold':>13} "
+          f"{'warm':>13} {'heat [W]':>17}")  # fmt: skip
     for duration in (2.56, 5.12, 10.24):
         limits = limits_for(scenario(duration))
-        _, cold_time, _ = cold_and_warm(DamperDesign(scenario(duration), limits=limits), root)
-        warm, warm_time = timed_solve(DamperDesign(scenario(duration), limits=limits))
-        print(f"{duration:10.2f} {round(duration / 0.002):6d} {warm.iterations:10d} {warm.solve_time:9.2f} "
-              f"{cold_time:8.2f} {warm_time:8.2f} {warm.initial_objective:7.4f} -> {warm.objective:7.4f}")  # fmt: skip
+        problem = DamperDesign(scenario(duration), limits=limits)
+        warm, cold_time, warm_time = cold_and_warm(problem, root)
+        steps = round(duration / problem.step)
+        cells = [f"{t.wall:5.2f} [{t.cpu:5.2f}]" for t in (cold_time, warm_time)]
+        print(f"{duration:10.2f} {steps:6d} {str(steps >= JIT_STEPS):>8} {warm.iterations:10d} "
+              f"{warm.solve_time:13.2f} {cells[0]:>13} {cells[1]:>13} "
+              f"{warm.initial_objective:7.4f} -> {warm.objective:7.4f}")  # fmt: skip
 
 
 class _Stop(Exception):
@@ -190,28 +228,28 @@ class _Stop(Exception):
 
 
 def slsqp_baseline(label: str, design: DesignResult, problem: DamperDesign, metrics: Metrics,
-                   limits: DesignLimits, ipopt_times: dict[str, float]) -> None:  # fmt: skip
+                   limits: DesignLimits, ipopt_times: dict[str, Elapsed]) -> None:  # fmt: skip
     """SLSQP with finite differences over ``metrics`` from IPOPT's start, against IPOPT's optimum
     evaluated by ``metrics``: the time to reach its heat (within :data:`SAME_OBJECTIVE`), or the
-    best feasible heat when the budget ran out or SLSQP stopped."""
+    best feasible heat when the budget (wall time) ran out or SLSQP stopped."""
     variables = problem.design_variables
     target = metrics(dict(design.values))
-    budget = max(BUDGET_FACTOR * ipopt_times["cold"], MIN_BUDGET)
+    budget = max(BUDGET_FACTOR * ipopt_times["cold"].wall, MIN_BUDGET)
     cache: dict[tuple[float, ...], dict[str, float]] = {}
     best, reached = math.inf, None
-    began = time.perf_counter()
+    watch = Stopwatch()
 
     def evaluate(x: np.ndarray) -> dict[str, float]:
         nonlocal best, reached
         key = tuple(float(v) for v in x)
         if key not in cache:
-            if time.perf_counter() - began > budget:
+            if watch.elapsed().wall > budget:
                 raise _Stop
             cache[key] = m = metrics({var.name: key[i] * var.scale for i, var in enumerate(variables)})
             if all(m[k] <= limit * (1 + 1e-6) for k, limit in limits.active().items()):
                 best = min(best, m["heat"])
                 if best <= target["heat"] * (1 + SAME_OBJECTIVE):
-                    reached = time.perf_counter() - began
+                    reached = watch.elapsed()
                     raise _Stop
         return cache[key]
 
@@ -232,24 +270,26 @@ def slsqp_baseline(label: str, design: DesignResult, problem: DamperDesign, metr
         outcome = f"stopped by itself ({sol.message})"
     except _Stop:
         outcome, stopped = ("reached IPOPT's heat" if reached is not None else "budget spent"), False
-    elapsed = time.perf_counter() - began
-    print(f"  SLSQP + finite differences over {label}: {outcome} after {elapsed:.1f} s, {len(cache)} simulations "
-          f"({elapsed / max(len(cache), 1):.3f} s each); IPOPT's optimum there: heat {target['heat']:.5g} W; "
-          f"SLSQP's best feasible {best:.5g} W ({best / target['heat'] - 1:+.3%})")  # fmt: skip
+    elapsed = watch.elapsed()
+    print(f"  SLSQP + finite differences over {label}: {outcome} after {reached or elapsed}, {len(cache)} "
+          f"simulations ({elapsed.wall / max(len(cache), 1):.3f} s each); IPOPT's optimum there: heat "
+          f"{target['heat']:.5g} W; SLSQP's best feasible {best:.5g} W ({best / target['heat'] - 1:+.3%})")  # fmt: skip
     for kind, ipopt_time in ipopt_times.items():
         if reached is not None:
             ratio = reached / ipopt_time
-            verdict = "met" if ratio >= TARGET_RATIO else "MISSED"
-            print(f"    time to IPOPT's heat, SLSQP / IPOPT ({kind}, {ipopt_time:.2f} s) = {ratio:.1f}x; "
-                  f"target >= {TARGET_RATIO:g}x: {verdict}")  # fmt: skip
+            verdict = "met" if min(ratio.wall, ratio.cpu) >= TARGET_RATIO else "MISSED"
+            print(f"    time to IPOPT's heat, SLSQP / IPOPT ({kind}, {ipopt_time}) = {ratio.wall:.1f}x wall, "
+                  f"{ratio.cpu:.1f}x processor; target >= {TARGET_RATIO:g}x: {verdict}")  # fmt: skip
         elif stopped:
-            print(f"    SLSQP / IPOPT ({kind}, {ipopt_time:.2f} s): SLSQP converged short of IPOPT's heat after "
-                  f"{elapsed / ipopt_time:.1f}x IPOPT's time and never reaches it; target >= {TARGET_RATIO:g}x: met")  # fmt: skip
+            ratio = elapsed / ipopt_time
+            print(f"    SLSQP / IPOPT ({kind}, {ipopt_time}): SLSQP converged short of IPOPT's heat after "
+                  f"{ratio.wall:.1f}x IPOPT's time and never reaches it; target >= {TARGET_RATIO:g}x: met")  # fmt: skip
         else:
             ratio = elapsed / ipopt_time
-            verdict = "met" if ratio >= TARGET_RATIO else "not shown"
-            print(f"    SLSQP / IPOPT ({kind}, {ipopt_time:.2f} s): more than {ratio:.1f}x (IPOPT's heat not "
-                  f"reached within the budget); target >= {TARGET_RATIO:g}x: {verdict}")  # fmt: skip
+            verdict = "met" if min(ratio.wall, ratio.cpu) >= TARGET_RATIO else "not shown"
+            print(f"    SLSQP / IPOPT ({kind}, {ipopt_time}): more than {ratio.wall:.1f}x wall, {ratio.cpu:.1f}x "
+                  f"processor (IPOPT's heat not reached within the budget); target >= {TARGET_RATIO:g}x: "
+                  f"{verdict}")  # fmt: skip
 
 
 def compare(name: str, problem: DamperDesign, extra_core: dict[str, float], limits: DesignLimits,
@@ -257,10 +297,10 @@ def compare(name: str, problem: DamperDesign, extra_core: dict[str, float], limi
     """IPOPT cold and warm on ``problem``, then both SLSQP baselines."""
     design, cold, warm = cold_and_warm(problem, root)
     print(f"\n{name}, IPOPT (Hessian: {problem.hessian_method()}):\n" + design.summary())
-    print(f"  solved in {cold:.2f} s cold, {warm:.2f} s warm (best local solve {design.iterations} iterations, "
+    print(f"  solved in {cold} cold, {warm} warm (best local solve {design.iterations} iterations, "
           f"{design.solve_time:.2f} s)")  # fmt: skip
-    verdict = "met" if cold <= TARGET_SECONDS else "MISSED"
-    print(f"  cold solve {cold:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
+    verdict = "met" if cold.wall <= TARGET_SECONDS else "MISSED"
+    print(f"  cold solve {cold.wall:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
     times = {"cold": cold, "warm": warm}
     slsqp_baseline("the NumPy model (solve_ivp)", design, problem, on_numpy(problem), limits, times)
     core = on_core(problem.scenario)

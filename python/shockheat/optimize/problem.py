@@ -9,7 +9,9 @@ Transcription: single shooting (:class:`~shockheat.optimize.transcription.Shooti
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
 constraints scaled by their limits squared, the exact Hessian of the Lagrangian by CasADi's AD
 for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
-``benchmarks/bench_optimize.py``). On an earlier prototype, full-horizon multiple shooting (1024
+``benchmarks/bench_optimize.py``). The record (initial state, road, ``sigma_dz``), the heat scale
+and the limits are parameters of the NLP, so its compiled functions serve every drive of one
+length, vehicle and set of decisions (:mod:`.compiled_nlp`). On an earlier prototype, full-horizon multiple shooting (1024
 intervals x 4 states) ran 500 iterations in 560 s without converging.
 """
 
@@ -32,7 +34,7 @@ from ..model import QuarterCar
 from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
 from . import compiled_nlp
 from .limits import CONSTRAINT_UNITS, DesignLimits
-from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, metrics_from_squares, squared_metrics
+from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
 from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
@@ -61,7 +63,8 @@ class DamperDesign:
     start (see :meth:`solve`); ``hessian``: ``"exact"`` (CasADi's AD through the rollout),
     ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
     :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``jit``: compile the NLP's functions to C (None:
-    from :data:`~.solver_options.JIT_STEPS` RK4 steps on). :meth:`piecewise` designs the slopes of a piecewise-linear
+    from :data:`~.solver_options.JIT_STEPS` RK4 steps on), once per problem shape into the cache of
+    :mod:`~shockheat.optimize.compiled_nlp`. :meth:`piecewise` designs the slopes of a piecewise-linear
     characteristic instead of the coefficients of eq. 3.
     """
 
@@ -226,9 +229,11 @@ class DamperDesign:
 
     def _values(self, theta: np.ndarray) -> dict[str, float]:
         """Heat [W] and ride metrics of the optimiser's model at the scaled decisions ``theta``."""
-        nlp = self._nlp
-        evaluate = self._design_nlp.functions["evaluate"] if self._compile_c() else nlp.evaluate
-        return metric_values(evaluate, theta, nlp.record_values)
+        return metric_values(self._evaluate(), theta, self._nlp.record_values)
+
+    def _evaluate(self) -> ca.Function:
+        """:attr:`Nlp.evaluate`, compiled beside the solver when the NLP is (:meth:`_compile_c`)."""
+        return self._design_nlp.functions["evaluate"] if self._compile_c() else self._nlp.evaluate
 
     # ------------------------------------------------------------------ solving
     def solve(self) -> DesignResult:
@@ -313,18 +318,9 @@ class DamperDesign:
     def _grid(self) -> list[tuple[np.ndarray, dict[str, float]]]:
         """Every point of a log-spaced grid over the bounds and its metrics; the variables of one
         group share the grid's value (from a zero lower bound, the grid starts at 1 % of the upper)."""
-        nlp = self._nlp
-        points = grid_points(self.design_variables, self.grid_points) / np.array(
-            [[v.scale] for v in self.design_variables]
-        )
-        evaluate = self._design_nlp.functions["evaluate"] if self._compile_c() else nlp.evaluate
-        columns = [
-            np.asarray(out, dtype=float).ravel() for out in evaluate.map(points.shape[1])(points, nlp.record_values)
-        ]
-        keys = ("heat", *CONSTRAINT_UNITS)
+        scales = np.array([[v.scale] for v in self.design_variables])
         return [
-            (points[:, j], metrics_from_squares({k: c[j] for k, c in zip(keys, columns)}))
-            for j in range(points.shape[1])
+            (theta, self._values(theta)) for theta in (grid_points(self.design_variables, self.grid_points) / scales).T
         ]
 
     def _check_reachable(self, grid: list[tuple[np.ndarray, dict[str, float]]]) -> None:
