@@ -258,10 +258,12 @@ def slsqp_baseline(label: str, design: DesignResult, problem: DamperDesign, metr
         for k, limit in limits.active().items()
     ]
     x0 = np.array([design.initial_values[v.name] / v.scale for v in variables])
+    # the heat scaled by its value at the start (what the engineer has; not IPOPT's optimum)
     outcome, stopped = "stopped by itself", True
     try:
+        scale = evaluate(x0)["heat"]
         sol = minimize(
-            lambda x: evaluate(x)["heat"] / target["heat"], x0, method="SLSQP",
+            lambda x: evaluate(x)["heat"] / scale, x0, method="SLSQP",
             bounds=[(v.lower / v.scale, v.upper / v.scale) for v in variables], constraints=constraints,
             # forward differences of FD_STEP * scale (1 N*s/m): well above the noise of adaptive
             # integration at rtol 1e-6 (SciPy's default, 1.5e-8 of a unit, differences that noise)
