@@ -5,8 +5,9 @@ steps (:mod:`.transcription`); compiled, a sweep runs several times faster than 
 virtual machine, but compiling the NLP's functions (objective, constraints, their derivatives,
 the Hessian of the Lagrangian) costs seconds. The record's data (road, initial state, scales,
 limits) are parameters of the NLP, not constants of its code, so one compiled library serves
-every problem of one shape: :func:`solver` names it by a hash of the problem's expression graph
-and reuses it from the cache folder (beside the run-time compiled models of
+every problem of one shape (the vehicle's other parameters, the decisions, the record's length,
+step and smoothing are in the code): :func:`solver` names it by a hash of the problem's
+expression graph and reuses it from the cache folder (beside the run-time compiled models of
 :func:`shockheat.codegen.cache_directory`), within a process and across processes.
 
 Where no C compiler is found, or the cache folder cannot be written, or compiling fails, the
@@ -32,8 +33,9 @@ from ..codegen import c_compiler, cache_directory
 __all__ = ["COMPILER_FLAGS", "CompiledNlp", "nlp_cache_directory", "solver"]
 
 #: Flags of the C compiler. Measured on the 10.24 s standard problem (5120 RK4 steps, exact
-#: Hessian): -O1 compiles in 2.9 s and runs an IPOPT iteration in 68 ms, -O2 3.7 s and 66 ms,
-#: -O0 1.3 s and 190 ms.
+#: Hessian; processor time of the compiler): all at -O2 2.9 s, all at -O1 2.0 s, all at -O0 0.6 s
+#: but an IPOPT iteration three times slower; -O1 with the MX glue at -O0
+#: (:func:`_optimise_arithmetic_only`) 1.0-1.2 s, an iteration as fast as at -O2.
 COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
 #: The first line of the body of a function CasADi generates from an SX graph (the arithmetic:
 #: the RK4 step and its derivatives); MX functions (the loops over the steps, copies) start otherwise.

@@ -22,10 +22,11 @@ __all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method",
 #: the same optimum in 49 iterations (exact: 13) in 0.64 of the time.
 EXACT_HESSIAN_DECISIONS = 3
 HESSIANS = ("auto", "exact", "limited-memory")
-#: RK4 steps of the rollout from which ``jit=None`` compiles the NLP's functions to C (CasADi's
-#: JIT, the system C compiler) instead of running them in CasADi's virtual machine. Measured
-#: (8 slopes): 1280 steps 3.0 s compiled, 2.1 s not (the compilation dominates); 5120 steps
-#: 8.1 s compiled, 21.7 s not.
+#: RK4 steps of the rollout from which ``jit=None`` compiles the NLP's functions to C (the system
+#: C compiler, once per problem shape: :mod:`.compiled_nlp`) instead of running them in CasADi's
+#: virtual machine. Measured on the two slopes of eq. 3 (wall time of the whole solve): 1280
+#: steps 1.5 s uncompiled, 2.5 s compiled the first time, 0.27 s with the library cached; 2560
+#: steps 2.4 s, 2.1 s and 0.45 s; so a first solve gains from compiling from about 2500 steps on.
 JIT_STEPS = 2500
 
 
