@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 from shockheat import Scenario
 from shockheat.optimize import DamperDesign, DesignLimits, DesignResult
+from shockheat.optimize.compiled_nlp import CompilationWarning
 from shockheat.road import road_from_name
 
 DURATION = 1.28
@@ -59,6 +60,7 @@ def test_a_cache_that_cannot_be_written_leaves_the_nlp_uncompiled(
     blocked = tmp_path / "a-file"
     blocked.write_text("not a folder", encoding="utf-8")
     monkeypatch.setenv("SHOCKHEAT_CACHE", str(blocked))
-    result = DamperDesign(drive(1), limits=LIMITS, jit=True).solve()
+    with pytest.warns(CompilationWarning, match="runs uncompiled.*the cache folder"):
+        result = DamperDesign(drive(1), limits=LIMITS, jit=True).solve()
     assert blocked.read_text(encoding="utf-8") == "not a folder"
     assert_same_design(result, DamperDesign(drive(1), limits=LIMITS, jit=False).solve())

@@ -11,7 +11,8 @@ expression graph and reuses it from the cache folder (beside the run-time compil
 :func:`shockheat.codegen.cache_directory`), within a process and across processes.
 
 Where no C compiler is found, or the cache folder cannot be written, or compiling fails, the
-same functions run uncompiled in CasADi's virtual machine.
+same functions run uncompiled in CasADi's virtual machine, with a :class:`CompilationWarning`
+saying why.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import os
 import re
 import subprocess
 import tempfile
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,7 +32,7 @@ import casadi as ca
 
 from ..codegen import c_compiler, cache_directory
 
-__all__ = ["COMPILER_FLAGS", "CompiledNlp", "nlp_cache_directory", "solver"]
+__all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "nlp_cache_directory", "solver"]
 
 #: Flags of the C compiler. Measured on the 10.24 s standard problem (5120 RK4 steps, exact
 #: Hessian; processor time of the compiler): all at -O2 2.9 s, all at -O1 2.0 s, all at -O0 0.6 s
@@ -43,6 +45,10 @@ _ARITHMETIC_BODY = re.compile(r"\)\s*\{\n  casadi_real a\d")
 _FUNCTION = re.compile(r"^(?:static int casadi_f\d+|CASADI_SYMBOL_EXPORT int \w+)\(const casadi_real\*\* arg", re.M)
 #: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT).
 _CODE_OPTIONS = ("ipopt.hessian_approximation",)
+
+
+class CompilationWarning(RuntimeWarning):
+    """The NLP's functions could not be compiled to C: they run uncompiled, several times slower."""
 
 
 @dataclass(frozen=True)
@@ -119,12 +125,19 @@ def _cached_library(
             Path(source).write_text(_optimise_arithmetic_only(Path(source).read_text()))
             built = Path(tmp) / "nlp.so"
             command = [compiler, *COMPILER_FLAGS, "-o", str(built), source, "-lm"]
-            if subprocess.run(command, capture_output=True).returncode != 0:
+            done = subprocess.run(command, capture_output=True, text=True)
+            if done.returncode != 0:
+                _warn(f"{' '.join(command[:-3])} failed: {done.stderr[-2000:]}")
                 return None
             os.replace(built, target)  # atomic: a concurrent process sees the whole file or none
-    except (OSError, RuntimeError):
+    except (OSError, RuntimeError) as err:
+        _warn(f"{err} (the cache folder {directory}: SHOCKHEAT_CACHE or ~/.cache/shockheat/nlp)")
         return None
     return target
+
+
+def _warn(reason: str) -> None:
+    warnings.warn(f"the design NLP runs uncompiled, several times slower: {reason}", CompilationWarning, stacklevel=4)
 
 
 def _optimise_arithmetic_only(source: str) -> str:
