@@ -32,8 +32,9 @@ class Nlp:
 
     ``record``: the drive's data as a symbol (the initial state [SI], the model parameters the
     drive sets [SI], then the road's column (zr [m], zr_dot [m/s]) per half step), so that the
-    expressions, and the code compiled from them, serve every record of one length; ``record_values``: its values for this drive;
-    ``evaluate``: ``(theta, record) ->`` heat and the metrics' squares (the peak travel's largest).
+    expressions, and the code compiled from them, serve every record of one length;
+    ``record_values``: its values for this drive; ``evaluate``: ``(theta, record) ->`` heat [W]
+    and the metrics' squares (the peak travel's largest).
     """
 
     theta: ca.MX

@@ -11,8 +11,9 @@ constraints scaled by their limits squared, the exact Hessian of the Lagrangian 
 for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
 ``benchmarks/bench_optimize.py``). The record (initial state, road, ``sigma_dz``), the heat scale
 and the limits are parameters of the NLP, so its compiled functions serve every drive of one
-length, vehicle and set of decisions (:mod:`.compiled_nlp`). On an earlier prototype, full-horizon multiple shooting (1024
-intervals x 4 states) ran 500 iterations in 560 s without converging.
+length, vehicle and set of decisions (:mod:`.compiled_nlp`). On an earlier prototype,
+full-horizon multiple shooting (1024 intervals x 4 states) ran 500 iterations in 560 s without
+converging.
 """
 
 from __future__ import annotations
@@ -156,7 +157,7 @@ class DamperDesign:
         return ShootingTranscription(
             model, x0, zr, zr_dot, self.step, self.dv_smooth,
             lambda theta, drive: self.parameter_expression(theta, p0, drive), len(self.design_variables),
-            constants=np.array([p0[names.index(n)] for n in self.drive_parameters()]),
+            constants=np.array([p0[names.index(name)] for name in self.drive_parameters()]),
             blend_switch=isinstance(model.damper, DemicBelingardiDamper),
         )  # fmt: skip
 

@@ -136,9 +136,8 @@ class SemiActiveBound:
         th = ca.MX.sym("theta", len(variables), m)  # scaled coefficients per interval
         states = ca.DM(scale) * xs
         starts = ca.horzcat(ca.DM(shooting.x0), states[:, :-1])
-        gaps = (end(ca.vertcat(starts, th, ca.repmat(ca.DM(fixed), 1, m)), ca.DM(shooting.road)) - states) / ca.DM(
-            scale
-        )
+        ends = end(ca.vertcat(starts, th, ca.repmat(ca.DM(fixed), 1, m)), ca.DM(shooting.road))
+        gaps = (ends - states) / ca.DM(scale)
         squares = squared_metrics(shooting.metrics_of(states), static_load)
         limits = self.limits.active()
         g = ca.vertcat(ca.vec(gaps), *[ca.vec(squares[k]) / limits[k] ** 2 - 1 for k in limits])

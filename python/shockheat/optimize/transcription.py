@@ -18,10 +18,10 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
   and ``dz²``; its fastest poles (the 100 Hz band limit, 628 rad/s) bound the RK4 step;
 - classic RK4 with the road sampled at the step's start, middle and end (a table with half the
   step), rolled out by ``mapaccum`` (a tower of loops of :data:`ROLLOUT_BASE` steps) so the
-  expression graph stays one step long. The decisions
-  enter the step itself (fixed parameters folded in as numbers) and ride along as constant
-  states: the exact Hessian then costs about a third of what a full parameter vector per step
-  costs.
+  expression graph stays one step long. The decisions enter the step itself and ride along as
+  constant states, and so do the parameters the drive sets (``constants``: ``sigma_dz``), while
+  the vehicle's other parameters are folded in as numbers: the exact Hessian then costs about a
+  third of what a full parameter vector per step costs, and one compiled NLP serves every record.
 """
 
 from __future__ import annotations
