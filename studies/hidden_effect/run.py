@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """Hidden-effect study: does ``shockheat diagnose`` name the effect a record hides?
 
-    python studies/hidden_effect/run.py            # the study (about 8 minutes on 2 cores)
+    python studies/hidden_effect/run.py            # the study (both cores: a process per core)
     python studies/hidden_effect/run.py --quick    # a smoke run: two seeds, the dyno only
 
 For each kind (damper dyno, vehicle), every registered effect that applies to it and "none" is
 hidden in synthetic records (:mod:`shockheat.diagnosis.synth`: the effect at its default
 parameters, base parameters offset by 5-10 %, the sensors' noise) of several seeds, plus pairs of
-effects; each record is diagnosed and the named effects are compared with the truth. Writes
+effects; each record is diagnosed and the named effects are compared with the truth. A record
+is made by the drive of :data:`DRIVES` for its kind and effect (the kind's default otherwise): an
+effect that shows only under a particular drive (the fade of a warming damper) gets that drive
+and, where its default is off, the parameters that switch it on. Writes
 ``results.json``, ``tables/confusion_<kind>.csv``, ``figures/confusion_<kind>.png``,
 ``figures/error_falls_<kind>.png`` and ``REPORT.md`` beside this script, every number in the
 report computed here.
@@ -17,34 +20,45 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-#: Parameters of effects whose default is off (nothing would be hidden): a fade of the damping
-#: force by 0.4 % per kelvin, inside the declared bound of 1 %/K.
-SETTINGS = {"damper_temperature": {"beta": 0.004}}
-#: Record length [s] and sampling rate [Hz] per kind.
-RECORDS = {"damper_dyno": (8.0, 500.0), "vehicle": (20.0, 200.0)}
-#: Per kind and effect, the drive (synthesize's keyword options) of a record that shows the
-#: effect, where the default drive (vehicle: ISO 8608 class C at 15 m/s) does not; a clean
-#: record is made on each of these drives too. End stops: 40 s on a class D (poor) road at
-#: 15 m/s, on which the suspension reaches 55-80 mm of compression from the design position,
-#: beyond the bump stop's 50 mm free travel, and 40-50 mm of extension, a few contacts a second
-#: (40 s hold enough of them in the held-out half); the rebound stop as a rebound spring engaged
-#: 30 mm above the design position (its default 80 mm is reached only with the wheel hanging, the
-#: tyre off the road by more than the tyre law holds for).
-STOP_DRIVE = {"road": "iso-D", "speed": 15.0, "duration": 40.0}
+#: The drive of a record per kind and hidden effect ("" the kind's default, used for every effect
+#: not listed and for the clean records): record length [s], sampling rate [Hz], and keyword
+#: arguments of ``synthesize`` (``protocol``, ``road``, ``speed``, ``vehicle``, ``settings``).
 DRIVES: dict[str, dict[str, dict[str, Any]]] = {
-    "damper_dyno": {},
-    "vehicle": {
-        "bump_stop": STOP_DRIVE,
-        "rebound_stop": STOP_DRIVE | {"settings": {"gap_rebound_stop": 0.03}},
+    "damper_dyno": {
+        "": {"duration": 8.0, "rate": 500.0},
+        # a minute's warm-up (2-16 Hz at 0.25 m/s per sine, 100 Hz: six samples a period of the
+        # fastest sine): the oil warms by some 12 K; a fade
+        # of 0.4 %/K, inside the declared bound of 1 %/K (the effect's default is off)
+        "damper_temperature": {"duration": 60.0, "rate": 100.0, "protocol": "warm_up",
+                               "settings": {"beta": 0.004}},
+        # on the consistent set's law (one slope per branch) an asymmetry is a compression slope
+        "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
     },
-}
+    "vehicle": {
+        "": {"duration": 20.0, "rate": 200.0},
+        "damper_temperature": {"duration": 60.0, "rate": 200.0, "road": "iso-D", "speed": 25.0,
+                               "settings": {"beta": 0.004}},
+        "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
+        # end stops: 40 s on a class D (poor) road at 15 m/s, on which the suspension reaches
+        # 55-80 mm of compression from the design position (the bump stop's free travel is 50 mm)
+        # and 40-50 mm of extension, a few contacts a second (40 s hold enough of them in the
+        # held-out half); the rebound stop as a rebound spring engaged 30 mm above the design
+        # position (its default 80 mm is reached only with the wheel hanging, the tyre off the
+        # road by more than the tyre law holds for)
+        "bump_stop": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 15.0},
+        "rebound_stop": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 15.0,
+                         "settings": {"gap_rebound_stop": 0.03}},
+    },
+}  # fmt: skip
 #: Pairs of effects hidden together, per kind.
 PAIRS = {
     "damper_dyno": [("coulomb_friction", "digressive_valve"), ("coulomb_friction", "damper_compliance")],
@@ -52,35 +66,24 @@ PAIRS = {
 }
 
 
-def drive_of(kind: str, effects: tuple[str, ...]) -> dict[str, Any]:
-    """The drive options of :data:`DRIVES` for ``effects`` (merged for a pair; {} by default)."""
-    out: dict[str, Any] = {}
+def drive(kind: str, effects: tuple[str, ...]) -> dict[str, Any]:
+    """The keyword arguments of ``synthesize`` for a record of ``kind`` hiding ``effects``: the
+    kind's default drive updated by each effect's entry of :data:`DRIVES` (settings merged)."""
+    out = {k: v for k, v in DRIVES[kind][""].items() if k != "settings"}
+    settings: dict[str, float] = dict(DRIVES[kind][""].get("settings", {}))
     for e in effects:
-        options = DRIVES[kind].get(e, {})
-        out |= {k: v for k, v in options.items() if k != "settings"}
-        out.setdefault("settings", {}).update(options.get("settings", {}))
-    return out
+        entry = DRIVES[kind].get(e, {})
+        out.update({k: v for k, v in entry.items() if k != "settings"})
+        settings.update(entry.get("settings", {}))
+    return out | {"settings": settings}
 
 
-def drive_label(drive: dict[str, Any]) -> str:
-    """A drive of :data:`DRIVES` in words: the road and speed, and any settings."""
-    words = [f"{drive['road']} at {drive['speed']:g} m/s"] if "road" in drive else []
-    words += [f"{drive['duration']:g} s"] if "duration" in drive else []
-    words += [f"{k} = {v:g}" for k, v in drive.get("settings", {}).items()]
-    return ", ".join(words)
-
-
-def run_case(kind: str, effects: tuple[str, ...], seed: int, drive: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Synthesize one record (on ``drive``, default that of :func:`drive_of`), diagnose it, and
-    return what was hidden and what was named."""
+def run_case(kind: str, effects: tuple[str, ...], seed: int) -> dict[str, Any]:
+    """Synthesize one record, diagnose it, and return what was hidden and what was named."""
     from shockheat.diagnosis import diagnose, synthesize
 
-    duration, rate = RECORDS[kind]
-    stated = dict(drive_of(kind, effects) if drive is None else drive)
-    options = dict(stated)
-    duration = options.pop("duration", duration)
-    settings = {k: v for e in effects for k, v in SETTINGS.get(e, {}).items()} | options.pop("settings", {})
-    m = synthesize(effects, kind, seed, duration=duration, rate=rate, settings=settings, **options)
+    options = drive(kind, effects)
+    m = synthesize(effects, kind, seed, **options)
     tic = time.perf_counter()
     d = diagnose([m])
     v = d.verdict
@@ -88,7 +91,8 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int, drive: dict[str, An
         "kind": kind, "hidden": list(effects), "seed": seed, "named": v["effects"], "finding": v["finding"],
         "error_before": v["error_before"], "error_after": v["error_after"], "noise_floor": v["noise_floor"],
         "parameters": v["parameters"], "truth": m.metadata["truth"]["effects"], "seconds": time.perf_counter() - tic,
-        "timings": d.timings, "drive": stated,
+        "timings": d.timings, "drive": {k: Path(v).name if k == "vehicle" else v for k, v in options.items() if k != "settings"},
+        "indistinguishable": v["indistinguishable"],
     }  # fmt: skip
 
 
@@ -119,11 +123,10 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
              "Synthetic records hide one registered effect (at its default parameters), none, or a pair; each is "
              "diagnosed by `shockheat.diagnosis.diagnose` and the named effects are compared with the hidden ones. "
              "Records: base parameters offset by 5-10 % (seeded), the sensors' noise (`model/observables.py`); "
-             + ", ".join(f"{k}: {RECORDS[k][0]:g} s at {RECORDS[k][1]:g} Hz" for k in kinds) + ". "
+             + ", ".join(f"{k}: {DRIVES[k][''].get('duration')} s at {DRIVES[k][''].get('rate')} Hz" for k in kinds)
+             + "; the effects with a drive of their own: "
+             + "; ".join(f"{k} {e}: {_describe(DRIVES[k][e])}" for k in kinds for e in DRIVES[k] if e) + ". "
              "Generated by `run.py`; every number below is computed there.", ""]  # fmt: skip
-    lines += [f"Drives that show an effect the default drive does not ({kind}, `DRIVES` in `run.py`; a clean record "
-              f"is diagnosed on each drive too): " + "; ".join(f"{e}: {drive_label(d)}" for e, d in DRIVES[kind].items())
-              + "." for kind in kinds if DRIVES[kind]] + [""]  # fmt: skip
     for kind in kinds:
         mine = [r for r in rows if r["kind"] == kind]
         labels = [*applicable_effects(kind), "none"]
@@ -161,8 +164,7 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
                   "|---|---|---|---|---|---|"]  # fmt: skip
         groups: dict[str, list[dict[str, Any]]] = {}
         for r in mine:
-            drive = f" ({drive_label(r['drive'])})" if r.get("drive") else ""
-            groups.setdefault((" + ".join(r["hidden"]) or "none") + drive, []).append(r)
+            groups.setdefault(" + ".join(r["hidden"]) or "none", []).append(r)
         for name, group in groups.items():
             exact = sum(set(r["named"]) == set(r["hidden"]) for r in group)
             lines.append(f"| {name} | {len(group)} | {exact} | {np.mean([r['error_before'] for r in group]):.4g} | "
@@ -187,6 +189,11 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
         missed = [r for r in mine if r["hidden"] and set(r["named"]) != set(r["hidden"])]
         invisible = sorted({" + ".join(r["hidden"]) for r in missed if r["error_before"] <= 1.1 * r["noise_floor"]})
         visible = [r for r in missed if r["error_before"] > 1.1 * r["noise_floor"]]
+        confounded = sorted({f"{e} (a change of {b})" for r in mine for e, b in r.get("indistinguishable", {}).items()
+                             if e in r["hidden"]})  # fmt: skip
+        if confounded:
+            lines += [f"Reported by the diagnosis as indistinguishable from a base parameter on its records: "
+                      f"{', '.join(confounded)}.", ""]  # fmt: skip
         if invisible:
             lines += [f"Not named where the base model already reaches the noise floor (held-out NRMSE within 10 % "
                       f"of it: the record does not show the effect, and 'no missing effect' is the right answer): "
@@ -204,13 +211,22 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
     return write_text_atomic(out / "REPORT.md", "\n".join(lines) + "\n")
 
 
+def _describe(entry: dict[str, Any]) -> str:
+    return ", ".join(f"{k} {Path(v).name if k == 'vehicle' else v}" for k, v in entry.items())
+
+
+def _run(case: tuple[str, tuple[str, ...], int]) -> dict[str, Any]:
+    return run_case(*case)
+
+
 def main(argv: list[str] | None = None) -> int:
     from shockheat.diagnosis.candidates import applicable_effects
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="two seeds, the dyno only")
-    parser.add_argument("--seeds", type=int, default=4, help="seeds per dyno case")
-    parser.add_argument("--vehicle-seeds", type=int, default=3, help="seeds per vehicle case")
+    parser.add_argument("--seeds", type=int, default=10, help="seeds per single-effect and clean case")
+    parser.add_argument("--pair-seeds", type=int, default=3, help="seeds per pair of effects")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: one per core)")
     parser.add_argument("--out", default=str(HERE), help="output folder (default: beside this script)")
     parser.add_argument("--report-only", action="store_true", help="rewrite the report from results.json")
     args = parser.parse_args(argv)
@@ -219,18 +235,19 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {write_outputs(rows, Path(args.out), sorted({r['kind'] for r in rows}))}")
         return 0
     kinds = ["damper_dyno"] if args.quick else ["damper_dyno", "vehicle"]
-    rows = []
+    singles, pair_seeds = (2, 1) if args.quick else (args.seeds, args.pair_seeds)
+    cases = []
     for kind in kinds:
-        seeds = range(2 if args.quick else args.seeds if kind == "damper_dyno" else args.vehicle_seeds)
-        cases = [()] + [(e,) for e in applicable_effects(kind)] + [tuple(p) for p in PAIRS[kind]]
-        drives = [{k: v for k, v in d.items() if k != "settings"} for d in DRIVES[kind].values()]
-        clean = [((), d) for d in {json.dumps(d, sort_keys=True): d for d in drives}.values()]
-        for effects, drive in [(c, None) for c in cases] + clean:
-            for seed in seeds:
-                row = run_case(kind, effects, 1000 + seed, drive)
-                rows.append(row)
-                print(f"{kind} {'+'.join(effects) or 'none'} seed {seed}: named {row['named']} "
-                      f"({row['seconds']:.1f} s)", flush=True)  # fmt: skip
+        for effects in [()] + [(e,) for e in applicable_effects(kind)]:
+            cases += [(kind, effects, 1000 + seed) for seed in range(singles)]
+        for pair in PAIRS[kind]:
+            cases += [(kind, tuple(pair), 1000 + seed) for seed in range(pair_seeds)]
+    rows = []
+    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
+        for row in pool.map(_run, cases):
+            rows.append(row)
+            print(f"{row['kind']} {'+'.join(row['hidden']) or 'none'} seed {row['seed']}: named {row['named']} "
+                  f"({row['seconds']:.1f} s)", flush=True)  # fmt: skip
     print(f"wrote {write_outputs(rows, Path(args.out), kinds)}")
     return 0
 

@@ -21,18 +21,21 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    at the declared level alone the score vanishes where the fitted motion does not reach it,
    whatever the switch. The screen is a cheap
    filter: candidates with a score p-value under :data:`SCREEN_ALPHA` are refitted, the
-   :data:`MAX_REFITS` most significant first, and the next as many when none of them passes (at
-   most :data:`REFIT_BATCHES` batches: a score is first-order, and a strongly nonlinear effect,
-   a stiff stop, may rank below effects the refits then refuse).
+   :data:`MAX_REFITS` most significant first.
 3. **refits and acceptance**: each promising effect is added and refitted (its switches free,
    started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
-   falls beyond noise (Diebold–Mariano, p < α, or from a held-out residual significantly above
-   the noise to one that is not); the 95 % interval of at least one switch excludes ``off``; and
-   the fall agrees with the located failure (the fall per sample inside the located samples is
-   not significantly smaller than outside, p ≥ α, or there is no evidence, or no failure is
-   left anywhere).
+   falls beyond noise (forecast encompassing, p < α, or from a held-out residual significantly
+   above the noise to one that is not); the 95 % interval of at least one switch excludes
+   ``off``; and the fall agrees with the located failure (the fall per sample inside the located
+   samples is not significantly smaller than outside, p ≥ α, or there is no evidence, or the
+   candidate leaves no excess over the noise in the located held-out samples: it removed the
+   failure there, wherever else it helped too, or no failure is left anywhere).
+   When no screened candidate is accepted and the model still fails materially (its held-out
+   residual significantly above the noise and its NRMSE more than 10 % above the floor), every
+   candidate not yet refitted is refitted from its declared default magnitude (the score test
+   is local: base parameters that absorbed part of an effect can turn its slope at off away).
    A candidate that passes is confirmed against the smaller model refitted from its solution
    with the effect at off (where that fits better, the optimizer had stopped short, and the fall
    the base parameters reach alone is not credited to the effect).
@@ -77,6 +80,7 @@ from .steps import (
     free_values,
     polished,
     refit,
+    restarts,
     screen,
     still_needed,
     verdict,
@@ -92,9 +96,6 @@ DEFAULT_FREE: dict[str, tuple[str, ...]] = {
     "vehicle": ("m2", "c1", "k_rebound", "k_compression", "c3"),
     "damper_dyno": ("k_rebound", "k_compression", "k1"),
 }
-
-#: Batches of :data:`MAX_REFITS` refits a round tries before it gives up.
-REFIT_BATCHES = 2
 
 Progress = Callable[[str], None]
 
@@ -133,7 +134,7 @@ class Diagnosis:
             "noise_floor_nrmse": self.noise_floor,
             "timings_s": self.timings,
             "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
-                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP, "refit_batches": REFIT_BATCHES,
+                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP,
                        "threshold_fractions": list(THRESHOLD_FRACTIONS)},
         }  # fmt: skip
 
@@ -199,19 +200,18 @@ def diagnose(
         tried.extend(screened)
         promising = sorted((c for c in screened if c.score.p_value < SCREEN_ALPHA),
                            key=lambda c: (c.score.p_value, -c.score.statistic / c.score.degrees))  # fmt: skip
-        promising = promising[: MAX_REFITS * REFIT_BATCHES]
-        if not promising:
-            break
+        promising = promising[:MAX_REFITS]
         tic = time.perf_counter()
-        accepted = []
-        for first in range(0, len(promising), MAX_REFITS):  # the next batch only when none passed
-            batch = promising[first : first + MAX_REFITS]
-            for c in batch:
-                say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
-                refit(c, records, current, first + len(batch), located)  # Bonferroni over all refitted
-            accepted = [c for c in batch if c.accepted]
-            if accepted:
-                break
+        for c in promising:
+            say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
+            refit(c, records, current, len(promising), located)
+        accepted = [c for c in promising if c.accepted]
+        if not accepted:
+            second = restarts(screened, current)
+            for c in second:
+                say(f"round {round_number}: the model still fails; refitting with {c.effect} from its default")
+                refit(c, records, current, len(second), located)
+            accepted = [c for c in second if c.accepted]
         clock["refits"] += time.perf_counter() - tic
         if not accepted:
             break

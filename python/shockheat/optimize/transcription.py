@@ -8,23 +8,26 @@ from :meth:`QuarterCar.symbolic` (no second copy of the equations):
   dv > 0 else k_compression`` (eq. 3), is smoothed inside the problem only (``blend_switch``; a
   damper with its own smoothing, such as :class:`~shockheat.model.elements.PiecewiseLinearDamper`
   with ``smoothing > 0``, runs as it is). The model's rhs is affine in the
-  damper force and the force is affine in ``k23``, so blending two evaluations of the model's
+  damper force and the force is affine in ``k23``, so the blend of two evaluations of the model's
   own rhs, ``σ f(p | k23 = k_rebound) + (1 - σ) f(p | k23 = k_compression)`` with
-  ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is the model with ``k23 = σ k_rebound + (1 - σ)
-  k_compression``, and is the model itself as ``dv_smooth → 0``;
+  ``σ = (1 + tanh(dv / dv_smooth)) / 2``, is one evaluation with both coefficients set to
+  ``σ k_rebound + (1 - σ) k_compression`` (half the expression of two), and is the model itself
+  as ``dv_smooth → 0``;
 - the ISO 2631-1 Wk filter (:func:`shockheat.analysis.comfort.wk_state_space`, all 8 states)
   is appended, driven by the body acceleration ``a2``, with quadratures of ``a_w²``, ``F_t²``
   and ``dz²``; its fastest poles (the 100 Hz band limit, 628 rad/s) bound the RK4 step;
 - classic RK4 with the road sampled at the step's start, middle and end (a table with half the
-  step), rolled out by ``mapaccum`` so the expression graph stays one step long. The decisions
-  enter the step itself (fixed parameters folded in as numbers) and ride along as constant
-  states: the exact Hessian then costs about a third of what a full parameter vector per step
-  costs.
+  step), rolled out by ``mapaccum`` (a tower of loops of :data:`ROLLOUT_BASE` steps) so the
+  expression graph stays one step long. The decisions enter the step itself and ride along as
+  constant states, and so do the parameters the drive sets (``constants``: ``sigma_dz``), while
+  the vehicle's other parameters are folded in as numbers: the exact Hessian then costs about a
+  third of what a full parameter vector per step costs, and one compiled NLP serves every record.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -33,7 +36,9 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from ..analysis.comfort import wk_state_space
+from ..analysis.comfort import WK_F2, wk_state_space
+from ..errors import InputError
+from .variables import DesignVariable
 
 if TYPE_CHECKING:
     from ..model import QuarterCar
@@ -42,6 +47,35 @@ FloatArray = NDArray[np.float64]
 
 #: Names of the quadratures appended after the model's and the filter's states.
 QUADRATURES = ("int_aw2", "int_Ft2", "int_dz2")
+#: Steps per level of the rollout's tower of loops (``mapaccum``'s ``base``; CasADi's default 10).
+#: Measured on the 10.24 s standard problem (5120 steps, compiled): 32 takes a fifth off an IPOPT
+#: iteration and a third off building the NLP's derivatives, at about the same compile time.
+ROLLOUT_BASE = 32
+#: Largest product of the RK4 step and the damper's relaxation rate accepted (stability ends at 2.78).
+RK4_STEP_LIMIT = 2.0
+
+
+def check_rk4_step(step: float, values: Mapping[str, float], variables: Sequence[DesignVariable]) -> None:
+    """Refuse an RK4 step ``step`` [s] that the stiffest damper within the bounds of
+    ``variables``, or the Wk filter, would make unstable or inaccurate (``values``: the model's
+    parameter values [SI], for the masses).
+
+    The damper's fastest mode relaxes at about ``c / μ`` [1/s], c the largest slope and
+    ``μ = m1 m2 / (m1 + m2)`` the reduced mass; the Wk band limit has poles at ``2π·100 Hz``.
+    Classic RK4 is stable for ``h |λ| < 2.78`` on the real axis; kept below 2.
+    """
+    mu = values["m1"] * values["m2"] / (values["m1"] + values["m2"])
+    rates = {"the Wk band limit at 100 Hz": 2 * math.pi * WK_F2}
+    slopes = [v.upper for v in variables if v.velocity_power == 1]
+    if slopes:
+        rates[f"a damper slope of {max(slopes):.4g} N*s/m"] = max(slopes) / mu
+    for what, rate in rates.items():
+        if step * rate > RK4_STEP_LIMIT:
+            raise InputError(
+                f"RK4 step {step} s is too long for {what} (rate {rate:.4g} 1/s); "
+                f"use step <= {RK4_STEP_LIMIT / rate:.3g} s",
+                key="step",
+            )
 
 
 @dataclass(frozen=True)
@@ -66,9 +100,12 @@ class ShootingTranscription:
     Parameters
     ----------
     model: the quarter car (its :meth:`~shockheat.model.quarter_car.QuarterCar.symbolic` form).
-    parameters: maps the decision vector (SX, ``n_decisions`` long) to the model's parameter
-        vector (model order, SI).
+    parameters: maps the decision vector (SX, ``n_decisions`` long) and the drive's constants
+        (SX, as long as ``constants``) to the model's parameter vector (model order, SI).
     n_decisions: length of the decision vector.
+    constants: values of the model parameters that the drive sets (such as ``sigma_dz`` of the
+        warm start's run), carried through the rollout beside the decisions so that they are
+        inputs of the expressions, not numbers inside them.
     x0: the model's initial state [SI].
     zr, zr_dot: road elevation [m] and velocity [m/s] at ``t = i h/2``, ``i = 0 .. 2N``.
     step: the RK4 step ``h`` [s].
@@ -85,8 +122,9 @@ class ShootingTranscription:
         zr_dot: FloatArray,
         step: float,
         dv_smooth: float,
-        parameters: Callable[[ca.SX], ca.SX],
+        parameters: Callable[[ca.SX, ca.SX], ca.SX],
         n_decisions: int,
+        constants: FloatArray | None = None,
         blend_switch: bool = True,
     ) -> None:
         if zr.size % 2 != 1 or zr.size < 3 or zr.shape != zr_dot.shape:
@@ -98,6 +136,7 @@ class ShootingTranscription:
         self.dv_smooth = float(dv_smooth)
         self._parameters = parameters
         self.n_decisions = int(n_decisions)
+        self.constants = np.zeros(0) if constants is None else np.asarray(constants, dtype=float).ravel()
         self.blend_switch = bool(blend_switch)
         self._sym = model.symbolic()
         self._nx = self._sym.x.numel()
@@ -109,19 +148,19 @@ class ShootingTranscription:
         self._rollout = self._build_rollout()
 
     # ----------------------------------------------------------------- building
-    def _smoothed(self) -> ca.Function:
+    def smoothed_model(self) -> ca.Function:
         """``(x, u, p) -> (xdot, a2, F_t, dz)`` with the switch blended over ``dv_smooth``."""
         s = self._sym
         out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
         if not self.blend_switch:
             return ca.Function("smoothed", [s.x, s.u, s.p], [ca.substitute(out, s.t, ca.SX(0))])
-        i_r = [q.name for q in s.parameters].index("k_rebound")
-        i_c = [q.name for q in s.parameters].index("k_compression")
-        f = ca.Function("model", [s.t, s.x, s.u, s.p], [out])
-        p_rebound = ca.vertcat(*[s.p[i_r] if i == i_c else s.p[i] for i in range(s.p.numel())])
-        p_compression = ca.vertcat(*[s.p[i_c] if i == i_r else s.p[i] for i in range(s.p.numel())])
+        names = [q.name for q in s.parameters]
+        i_r, i_c = names.index("k_rebound"), names.index("k_compression")
         sigma = (1 + ca.tanh(s.output("dv") / self.dv_smooth)) / 2
-        blended = sigma * f(s.t, s.x, s.u, p_rebound) + (1 - sigma) * f(s.t, s.x, s.u, p_compression)
+        k23 = sigma * s.p[i_r] + (1 - sigma) * s.p[i_c]
+        # both coefficients set to the blend: the switch of eq. 3 then picks k23 on either side
+        blended_p = ca.vertcat(*[k23 if i in (i_r, i_c) else s.p[i] for i in range(s.p.numel())])
+        blended = ca.substitute(ca.substitute(out, s.t, ca.SX(0)), s.p, blended_p)
         return ca.Function("smoothed", [s.x, s.u, s.p], [blended])
 
     def _augmented(self) -> ca.Function:
@@ -130,7 +169,7 @@ class ShootingTranscription:
         xa = ca.SX.sym("xa", nx + nw + len(QUADRATURES))
         u = ca.SX.sym("u", 2)
         p = ca.SX.sym("p", self._sym.p.numel())
-        out = self._smoothed()(xa[:nx], u, p)
+        out = self.smoothed_model()(xa[:nx], u, p)
         xdot, a2, f_t, dz = out[:nx], out[nx], out[nx + 1], out[nx + 2]
         w = xa[nx : nx + nw]
         wk = self._wk
@@ -142,14 +181,14 @@ class ShootingTranscription:
     @cached_property
     def step_function(self) -> ca.Function:
         """One RK4 step ``(carried, road) -> carried``: ``carried`` the augmented state (model,
-        Wk filter, quadratures) followed by the decisions, ``road`` the (zr, zr_dot) at the
-        step's start, middle and end (a column of :attr:`road`)."""
+        Wk filter, quadratures) followed by the decisions and the drive's :attr:`constants`,
+        ``road`` the (zr, zr_dot) at the step's start, middle and end (a column of :attr:`road`)."""
         f = self._augmented()
-        n = self.x0.size
-        carried = ca.SX.sym("carried", n + self.n_decisions)  # states, then the decisions
+        n, m = self.x0.size, self.n_decisions
+        carried = ca.SX.sym("carried", n + m + self.constants.size)
         xa, decisions = carried[:n], carried[n:]
         road = ca.SX.sym("road", 6)
-        p = self._parameters(decisions)
+        p = self._parameters(decisions[:m], decisions[m:])
         h = self.step
         u0, um, u1 = road[0:2], road[2:4], road[4:6]
         k1 = f(xa, u0, p)
@@ -160,12 +199,19 @@ class ShootingTranscription:
         return ca.Function("rk4", [carried, road], [ca.vertcat(x_next, decisions)])
 
     def _build_rollout(self) -> ca.Function:
-        return self.step_function.mapaccum("rollout", self.n_steps)
+        return self.step_function.mapaccum("rollout", self.n_steps, 1, {"base": ROLLOUT_BASE})
 
     # ----------------------------------------------------------------- using
-    def metrics(self, decisions: ca.MX) -> Metrics:
-        """The drive's metrics as expressions of the decision vector."""
-        return self.metrics_of(self._rollout(ca.vertcat(ca.DM(self.x0), decisions), ca.DM(self.road)))
+    def metrics(
+        self, decisions: ca.MX, x0: ca.MX | None = None, road: ca.MX | None = None, constants: ca.MX | None = None
+    ) -> Metrics:
+        """The drive's metrics as expressions of the decision vector, from the augmented initial
+        state ``x0`` over the ``road`` (6 x N, as :attr:`road`) with the drive's ``constants``;
+        each defaults to this drive's values, as numbers in the expressions."""
+        start = ca.DM(self.x0) if x0 is None else x0
+        fixed = ca.DM(self.constants) if constants is None else constants
+        road_in = ca.DM(self.road) if road is None else road
+        return self.metrics_of(self._rollout(ca.vertcat(start, decisions, fixed), road_in))
 
     def metrics_of(self, states: ca.MX) -> Metrics:
         """The drive's metrics from augmented states at the ends of steps (columns; the last at the
