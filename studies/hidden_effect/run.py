@@ -48,6 +48,15 @@ DRIVES: dict[str, dict[str, dict[str, Any]]] = {
         "damper_temperature": {"duration": 60.0, "rate": 200.0, "road": "iso-D", "speed": 25.0,
                                "settings": {"beta": 0.004}},
         "damper_asymmetry": {"vehicle": str(HERE / "progressive-symmetric.toml")},
+        # end stops: 40 s on a class D (poor) road at 15 m/s, on which the suspension reaches
+        # 55-80 mm of compression from the design position (the bump stop's free travel is 50 mm)
+        # and 40-50 mm of extension, a few contacts a second (40 s hold enough of them in the
+        # held-out half); the rebound stop as a rebound spring engaged 30 mm above the design
+        # position (its default 80 mm is reached only with the wheel hanging, the tyre off the
+        # road by more than the tyre law holds for)
+        "bump_stop": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 15.0},
+        "rebound_stop": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 15.0,
+                         "settings": {"gap_rebound_stop": 0.03}},
     },
 }  # fmt: skip
 #: Pairs of effects hidden together, per kind.

@@ -14,18 +14,24 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    applies to the kind, at its ``off`` values, from one simulation with sensitivities for every
    candidate's switch parameters at once. A switch whose Jacobian column vanishes at ``off`` (a
    law switched by an if-else, a gap not reached) is tested at a small step from off,
-   :data:`SMALL_STEP` of the way to its default, in one more simulation. The screen is a cheap
+   :data:`SMALL_STEP` of the way to its default, in one more simulation. An effect that begins
+   at a threshold (an end stop's free travel, :attr:`~shockheat.model.Effect.thresholds`) is
+   tested at several levels of it instead, the most significant counted with a Bonferroni factor
+   (:mod:`~shockheat.diagnosis.threshold_screen`), and refitted with the level free from there:
+   at the declared level alone the score vanishes where the fitted motion does not reach it,
+   whatever the switch. The screen is a cheap
    filter: candidates with a score p-value under :data:`SCREEN_ALPHA` are refitted, the
    :data:`MAX_REFITS` most significant first.
 3. **refits and acceptance**: each promising effect is added and refitted (its switches free,
    started at the screen's Gauss–Newton step, the base parameters free again). It is accepted
    when all hold: the LR test with effective samples rejects the smaller model at α/m (m the
    candidates refitted in the round, Bonferroni); ΔBIC with n_eff is negative; the held-out error
-   falls beyond noise (forecast encompassing, p < α); the 95 % interval of at least one switch excludes
+   falls beyond noise (forecast encompassing, p < α, or from a held-out residual significantly
+   above the noise to one that is not); the 95 % interval of at least one switch excludes
    ``off``; and the fall agrees with the located failure (the fall per sample inside the located
    samples is not significantly smaller than outside, p ≥ α, or there is no evidence, or the
    candidate leaves no excess over the noise in the located held-out samples: it removed the
-   failure there, wherever else it helped too).
+   failure there, wherever else it helped too, or no failure is left anywhere).
    When no screened candidate is accepted and the model still fails materially (its held-out
    residual significantly above the noise and its NRMSE more than 10 % above the floor), every
    candidate not yet refitted is refitted from its declared default magnitude (the score test
@@ -38,7 +44,8 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    remaining effects (greedy forward addition), up to :data:`MAX_EFFECTS` rounds. After each
    addition every effect accepted before is checked backward: the model without it is refitted,
    and it must pass the acceptance tests against that model again, or it is dropped (an effect
-   that stood in for a later one, e.g. a friction absorbing a blow-off knee, is not kept).
+   that stood in for a later one, e.g. a friction absorbing a blow-off knee, is not kept); after
+   a drop the new effect is checked the same way (it was accepted beside the dropped one).
 4. **verdict**: the effects found with their parameters ± 95 % CI and the held-out error before
    and after; or no missing effect; or, when the baseline's held-out error exceeds the noise
    floor (a one-sided test of the weighted mean square against 1 with n_eff, p < α) and the
@@ -78,6 +85,7 @@ from .steps import (
     still_needed,
     verdict,
 )
+from .threshold_screen import THRESHOLD_FRACTIONS
 
 __all__ = ["DEFAULT_FREE", "Diagnosis", "diagnose", "load_records"]
 
@@ -126,7 +134,8 @@ class Diagnosis:
             "noise_floor_nrmse": self.noise_floor,
             "timings_s": self.timings,
             "method": {"alpha": ALPHA, "screen_alpha": SCREEN_ALPHA, "max_refits": MAX_REFITS,
-                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP},
+                       "max_effects": MAX_EFFECTS, "small_step": SMALL_STEP,
+                       "threshold_fractions": list(THRESHOLD_FRACTIONS)},
         }  # fmt: skip
 
 
@@ -218,7 +227,11 @@ def diagnose(
         clock["refits"] += time.perf_counter() - tic
         current = best.fit
         sequence.append(current)
-        for earlier in [c for c in tried if c.accepted and c is not best]:
+        # every effect accepted before, then (when one of them was dropped) the new one itself:
+        # it was accepted against a model that held the dropped effect
+        checks = [c for c in tried if c.accepted and c is not best]
+        while checks:
+            earlier = checks.pop(0)
             tic = time.perf_counter()
             say(f"round {round_number}: checking that {earlier.effect} is still needed")
             reduced = still_needed(earlier, records, current, located, round_number)
@@ -227,6 +240,8 @@ def diagnose(
                 say(f"round {round_number}: dropped {earlier.effect}")
                 current = reduced
                 sequence.append(current)
+                if earlier is not best and best.accepted and all(c is not best for c in checks):
+                    checks.append(best)
 
     floor = noise_floor_nrmse(current)
     result = verdict(baseline, current, tried, comparisons, floor)

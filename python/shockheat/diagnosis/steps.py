@@ -16,7 +16,7 @@ from ..compare.comparison import Comparison
 from ..compare.metrics import FALSE_ALARM
 from ..errors import ParameterError
 from ..simulation.batch import SigmaDzConvergenceError
-from .candidates import Switch, switches
+from .candidates import Switch, switches, thresholds
 from .fitting import ModelFit, Records, fit_model, jacobian_series, noise_floor_nrmse, residual_floor
 from .located import characterise
 from .score import ScoreTest, collinearity, orthogonal_to, score_test
@@ -27,8 +27,12 @@ from .selection import (
     information_criteria,
     likelihood_ratio_test,
 )
+from .threshold_screen import profiled_scores
 
-__all__ = ["ALPHA", "Candidate", "ordered", "polished", "refit", "restarts", "screen", "still_needed", "verdict"]
+__all__ = [
+    "ALPHA", "Candidate", "fitted_names", "ordered", "polished", "refit", "restarts", "screen", "still_needed",
+    "verdict",
+]  # fmt: skip
 
 #: False-alarm probability of every acceptance test (that of the comparison's views).
 ALPHA = FALSE_ALARM
@@ -76,6 +80,7 @@ class Candidate:
     score: ScoreTest
     screened_at: str
     step_fraction: float = 0.0
+    levels: dict[str, float] = field(default_factory=dict)
     #: Refitted from the effect's declared (realistic) magnitude, the screen having found nothing
     #: acceptable while the model still fails (:func:`restarts`), rather than from the screen's step.
     from_default: bool = False
@@ -99,7 +104,7 @@ class Candidate:
             "failed": self.failed,
         }  # fmt: skip
         if self.fit is not None:
-            names = [s.name for s in switches(self.effect)]
+            names = fitted_names(self.effect)
             out["params"] = {n: self.fit.values[n] for n in names}
             out["ci95"] = {n: list(self.fit.ci95[n]) for n in names if n in self.fit.ci95}
             out["heldout_nrmse"] = self.fit.combined_nrmse("held")
@@ -110,6 +115,11 @@ class Candidate:
 def ordered(effects: Sequence[str]) -> tuple[str, ...]:
     """``effects`` with those that lag the others' force (:data:`_LAST`) at the end."""
     return tuple(sorted(effects, key=lambda n: n in _LAST))
+
+
+def fitted_names(effect: str) -> tuple[str, ...]:
+    """The parameters of ``effect`` a refit frees: its switches, then its thresholds."""
+    return tuple(s.name for s in switches(effect)) + tuple(t.name for t in thresholds(effect))
 
 
 def _stack(blocks: Sequence[np.ndarray]) -> np.ndarray:
@@ -141,6 +151,12 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
     vanished = [
         e for e in remaining if np.all(np.linalg.norm(stacked[:, columns[e]], axis=0) <= VANISHING * base_scale)
     ]
+    # effects that begin at a threshold: profiled over its level instead (a step of the switch
+    # does not make a stop that the motion never reaches show)
+    starting = [e for e in remaining if thresholds(e)]
+    profiled = profiled_scores(records, current, starting, ordered(tuple(current.effects) + tuple(starting)),
+                               run_failures())  # fmt: skip
+    vanished = [e for e in vanished if e not in profiled]
     stepped: tuple[list[np.ndarray], np.ndarray, list[str], float] | None = None
     if vanished:
         # the vanishing effects alone, at their small step: a model without the other candidates
@@ -161,6 +177,13 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
     out = []
     for e in remaining:
         fraction = 0.0
+        if e in profiled:
+            found = profiled[e]
+            where = "off, at the most significant of {} threshold levels ({}; p-value times {})".format(
+                found.tried, ", ".join(f"{n} = {v:g}" for n, v in found.levels.items()), found.tried
+            )
+            out.append(Candidate(e, round_number, found.test, where, 0.0, dict(found.levels)))
+            continue
         if e in vanished and stepped is not None:
             r, jac, fraction = stepped[0], stepped[1], stepped[3]
             where = f"a step of {fraction:g} of the way from off to the default"
@@ -212,7 +235,8 @@ def refit(
     start = dict(current.values)
     for k, s in enumerate(table):
         start[s.name] = _start_switch(s, float(candidate.score.step[k]), candidate.step_fraction)
-    free = tuple(current.free) + tuple(s.name for s in table)
+    start.update(candidate.levels)
+    free = tuple(current.free) + fitted_names(candidate.effect)
     try:
         fit = fit_model(records.problem(effects, free, start), records.channels)
     except run_failures() as err:  # the refit went where the model does not run
@@ -226,7 +250,7 @@ def refit(
         # at off. Where it fits better than before, the optimizer had stopped short, and the
         # candidate must pass against the better smaller fit: a fall the base parameters can
         # reach alone is not the effect's.
-        names = {s.name for s in table}
+        names = set(fitted_names(candidate.effect))
         start = {k: v for k, v in fit.values.items() if k not in names and k in current.values}
         try:
             again = fit_model(records.problem(current.effects, current.free, start), records.channels)
@@ -256,7 +280,7 @@ def still_needed(
     must pass the acceptance tests against it again; when it does not, it is dropped (marked so
     in place) and the reduced fit is returned, else None."""
     table = switches(earlier.effect)
-    names = {s.name for s in table}
+    names = set(fitted_names(earlier.effect))
     effects = tuple(e for e in current.effects if e != earlier.effect)
     free = tuple(n for n in current.free if n not in names)
     start = {k: v for k, v in current.values.items() if k not in names}
@@ -298,15 +322,24 @@ def acceptance_tests(
     if aligned and p_disagree < ALPHA:
         where = [m & s.held for m, s in zip(located, larger.series)]
         p_left = excess_over_noise(larger, where)[1] if any(w.any() for w in where) else 0.0
+    whole = excess_over_noise(smaller)[1] < ALPHA <= excess_over_noise(larger)[1]
     passed = {
         "likelihood_ratio": lr.p_value < ALPHA / max(1, refits),
         "delta_bic": large.bic - small.bic < 0.0,
         # significant on the weighted residual, and a fall of the error the verdict reports
         # (the channels' combined held-out NRMSE, each channel over its own spread): the two
-        # weigh the channels differently and can disagree (a fall in the low-noise channel only)
-        "heldout_falls": p_held < ALPHA and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
+        # weigh the channels differently and can disagree (a fall in the low-noise channel only).
+        # Significant: by the held-out test, or from a held-out residual that exceeds the
+        # noise to one that does not (a fall concentrated in a few large events, as at an end
+        # stop's contacts, is heavy-tailed: the held-out test has little power there, the excess test
+        # of the whole held-out residual against the noise level keeps it)
+        "heldout_falls": (p_held < ALPHA or whole) and larger.combined_nrmse("held") < smaller.combined_nrmse("held"),
         "ci_excludes_off": any(excludes.values()),
-        "agreement": p_disagree >= ALPHA or p_left >= ALPHA,
+        # the fall is not significantly smaller where the failure was located; or the located
+        # failure is left at the noise; or the larger model leaves no failure anywhere (a location
+        # found at a baseline that bent its parameters to stand in for a localized effect need
+        # not mark where that effect acts)
+        "agreement": p_disagree >= ALPHA or p_left >= ALPHA or whole,
     }
     return {
         "n": n, "n_eff": n_eff, "delta_bic": large.bic - small.bic, "delta_aicc": large.aicc - small.aicc,
@@ -315,7 +348,7 @@ def acceptance_tests(
         "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
                     "nrmse_after": larger.combined_nrmse("held")},
         "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree,
-        "located_excess_p_value": p_left, "passed": passed,
+        "located_excess_p_value": p_left, "explains_the_whole_failure": whole, "passed": passed,
     }  # fmt: skip
 
 
@@ -368,9 +401,10 @@ def verdict(
     }
     for c in found:
         assert c.fit is not None
-        for s in switches(c.effect):
-            out["parameters"][s.name] = {"value": final.values[s.name], "ci95": list(final.ci95.get(s.name, ())),
-                                         "unit": s.unit, "effect": c.effect}  # fmt: skip
+        units = [(s.name, s.unit) for s in switches(c.effect)] + [(t.name, t.unit) for t in thresholds(c.effect)]
+        for name, unit in units:
+            out["parameters"][name] = {"value": final.values[name], "ci95": list(final.ci95.get(name, ())),
+                                       "unit": unit, "effect": c.effect}  # fmt: skip
     z, p = excess_over_noise(final)
     out["remaining_excess"] = {"z": z, "p_value": p}
     accepted = {c.effect for c in found}
