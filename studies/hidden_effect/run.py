@@ -78,11 +78,27 @@ def drive(kind: str, effects: tuple[str, ...]) -> dict[str, Any]:
     return out | {"settings": settings}
 
 
-def run_case(kind: str, effects: tuple[str, ...], seed: int) -> dict[str, Any]:
-    """Synthesize one record, diagnose it, and return what was hidden and what was named."""
+def clean_drives(kind: str) -> list[str]:
+    """The effects of :data:`DRIVES` whose drive differs from the kind's default by more than
+    the effect's own settings (road, speed, protocol, parameter set, length): one each per
+    distinct drive, so that a clean record is diagnosed on every drive the study uses."""
+    seen = {json.dumps(drive(kind, ()) | {"settings": {}}, sort_keys=True)}
+    out = []
+    for effect in DRIVES[kind]:
+        key = json.dumps(drive(kind, (effect,)) | {"settings": {}}, sort_keys=True) if effect else ""
+        if effect and key not in seen:
+            seen.add(key)
+            out.append(effect)
+    return out
+
+
+def run_case(kind: str, effects: tuple[str, ...], seed: int, drive_of: str = "") -> dict[str, Any]:
+    """Synthesize one record, diagnose it, and return what was hidden and what was named.
+    ``drive_of``: for a clean record, the effect whose drive of :data:`DRIVES` it is made on
+    (without that effect's settings, which would switch it on)."""
     from shockheat.diagnosis import diagnose, synthesize
 
-    options = drive(kind, effects)
+    options = drive(kind, effects) if not drive_of else drive(kind, (drive_of,)) | {"settings": {}}
     m = synthesize(effects, kind, seed, **options)
     tic = time.perf_counter()
     d = diagnose([m])
@@ -215,7 +231,7 @@ def _describe(entry: dict[str, Any]) -> str:
     return ", ".join(f"{k} {Path(v).name if k == 'vehicle' else v}" for k, v in entry.items())
 
 
-def _run(case: tuple[str, tuple[str, ...], int]) -> dict[str, Any]:
+def _run(case: tuple[Any, ...]) -> dict[str, Any]:
     return run_case(*case)
 
 
@@ -225,7 +241,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="two seeds, the dyno only")
     parser.add_argument("--seeds", type=int, default=10, help="seeds per single-effect and clean case")
-    parser.add_argument("--pair-seeds", type=int, default=3, help="seeds per pair of effects")
+    parser.add_argument(
+        "--pair-seeds",
+        type=int,
+        default=3,
+        help="seeds per pair of effects, and of clean records on each effect's own drive",
+    )
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: one per core)")
     parser.add_argument("--out", default=str(HERE), help="output folder (default: beside this script)")
     parser.add_argument("--report-only", action="store_true", help="rewrite the report from results.json")
@@ -242,6 +263,7 @@ def main(argv: list[str] | None = None) -> int:
             cases += [(kind, effects, 1000 + seed) for seed in range(singles)]
         for pair in PAIRS[kind]:
             cases += [(kind, tuple(pair), 1000 + seed) for seed in range(pair_seeds)]
+        cases += [(kind, (), 1000 + seed, effect) for effect in clean_drives(kind) for seed in range(pair_seeds)]
     rows = []
     with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
         for row in pool.map(_run, cases):
