@@ -2,9 +2,9 @@
 when the error the verdict reports (the channels' combined NRMSE, each over its own spread) rises."""
 
 import numpy as np
+from shockheat.diagnosis.acceptance import acceptance_tests
 from shockheat.diagnosis.candidates import Switch
 from shockheat.diagnosis.fitting import ModelFit, Series
-from shockheat.diagnosis.steps import acceptance_tests
 
 N = 4000
 

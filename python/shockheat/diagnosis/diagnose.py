@@ -66,12 +66,12 @@ import numpy as np
 from ..compare.comparison import Comparison, compare
 from ..compare.prediction import DEFAULT_VEHICLE
 from ..io import Measurement
+from .acceptance import ALPHA
 from .candidates import applicable_effects, requirements_met
 from .fitting import ModelFit, base_fit, load_records, noise_floor_nrmse
 from .located import located_samples
 from .sequence import ModelSequence
 from .steps import (
-    ALPHA,
     MAX_EFFECTS,
     MAX_REFITS,
     SCREEN_ALPHA,
