@@ -112,6 +112,19 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int, drive_of: str = "")
     }  # fmt: skip
 
 
+def coverage(rows: list[dict[str, Any]]) -> tuple[int, int]:
+    """Of the hidden effects' fitted parameters (per record, per parameter with a true value and an
+    interval), how many 95 % intervals hold the record's true value, and how many there are."""
+    held = fitted = 0
+    for r in rows:
+        for name, p in r["parameters"].items():
+            truth = r["truth"].get(p["effect"], {}).get(name)
+            if p["effect"] in r["hidden"] and truth is not None and p["ci95"]:
+                fitted += 1
+                held += p["ci95"][0] <= truth <= p["ci95"][1]
+    return held, fitted
+
+
 def confusion(rows: list[dict[str, Any]], labels: list[str]) -> np.ndarray:
     """Counts of (hidden, named) over the single-effect and clean cases; a record naming several
     effects counts once per named effect, one naming none counts under "none"."""
@@ -176,14 +189,16 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
                   f"- pairs found in full: {both} of {len(pairs)};",
                   f"- mean time per diagnosis: {np.mean([r['seconds'] for r in mine]):.1f} s.", "",
                   f"![confusion](figures/confusion_{kind}.png)", "",
-                  "| hidden | records | named exactly | held-out NRMSE before | after | noise floor |",
-                  "|---|---|---|---|---|---|"]  # fmt: skip
+                  "| hidden | records | named exactly | truth in the 95 % CI | held-out NRMSE before | after | noise floor |",
+                  "|---|---|---|---|---|---|---|"]  # fmt: skip
         groups: dict[str, list[dict[str, Any]]] = {}
         for r in mine:
             groups.setdefault(" + ".join(r["hidden"]) or "none", []).append(r)
         for name, group in groups.items():
             exact = sum(set(r["named"]) == set(r["hidden"]) for r in group)
-            lines.append(f"| {name} | {len(group)} | {exact} | {np.mean([r['error_before'] for r in group]):.4g} | "
+            held, fitted = coverage(group)
+            lines.append(f"| {name} | {len(group)} | {exact} | {f'{held} of {fitted}' if fitted else '-'} | "
+                         f"{np.mean([r['error_before'] for r in group]):.4g} | "
                          f"{np.mean([r['error_after'] for r in group]):.4g} | "
                          f"{np.mean([r['noise_floor'] for r in group]):.4g} |")  # fmt: skip
         fig = new_figure(8, 4)
