@@ -112,17 +112,21 @@ def run_case(kind: str, effects: tuple[str, ...], seed: int, drive_of: str = "")
     }  # fmt: skip
 
 
-def coverage(rows: list[dict[str, Any]]) -> tuple[int, int]:
+def coverage(rows: list[dict[str, Any]]) -> tuple[int, int, int]:
     """Of the hidden effects' fitted parameters (per record, per parameter with a true value and an
-    interval), how many 95 % intervals hold the record's true value, and how many there are."""
-    held = fitted = 0
+    interval), how many bounded 95 % intervals hold the record's true value, how many there are,
+    and how many are unbounded (a parameter the records do not determine)."""
+    held = fitted = unbounded = 0
     for r in rows:
         for name, p in r["parameters"].items():
             truth = r["truth"].get(p["effect"], {}).get(name)
             if p["effect"] in r["hidden"] and truth is not None and p["ci95"]:
                 fitted += 1
-                held += p["ci95"][0] <= truth <= p["ci95"][1]
-    return held, fitted
+                if not all(np.isfinite(p["ci95"])):
+                    unbounded += 1
+                else:
+                    held += p["ci95"][0] <= truth <= p["ci95"][1]
+    return held, fitted, unbounded
 
 
 def confusion(rows: list[dict[str, Any]], labels: list[str]) -> np.ndarray:
@@ -196,8 +200,9 @@ def write_outputs(rows: list[dict[str, Any]], out: Path, kinds: list[str]) -> Pa
             groups.setdefault(" + ".join(r["hidden"]) or "none", []).append(r)
         for name, group in groups.items():
             exact = sum(set(r["named"]) == set(r["hidden"]) for r in group)
-            held, fitted = coverage(group)
-            lines.append(f"| {name} | {len(group)} | {exact} | {f'{held} of {fitted}' if fitted else '-'} | "
+            held, fitted, unbounded = coverage(group)
+            cell = f"{held} of {fitted}" + (f" ({unbounded} unbounded)" if unbounded else "") if fitted else "-"
+            lines.append(f"| {name} | {len(group)} | {exact} | {cell} | "
                          f"{np.mean([r['error_before'] for r in group]):.4g} | "
                          f"{np.mean([r['error_after'] for r in group]):.4g} | "
                          f"{np.mean([r['noise_floor'] for r in group]):.4g} |")  # fmt: skip

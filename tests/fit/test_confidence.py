@@ -90,3 +90,29 @@ def test_two_files_with_different_roads_fit_narrower_than_one():
         assert width["joint"] < min(width["one"], width["two"]), (name, width)
         low, high = joint.ci95[name]
         assert low <= NOMINAL[name] <= high  # the records were made with the set's values
+
+
+def test_a_direction_the_data_do_not_fix_is_undetermined_not_narrow():
+    """y = (a + b) s(t) + noise: only a + b is fixed by the data (the gas spring in parallel with
+    the main spring is such a pair). The pseudo-inverse leaves the null direction a - b out, so
+    its marginal variances come out as small as those of a + b alone; both are therefore named
+    ``undetermined``, and the diagnosis's marginal interval for them is unbounded. A third
+    parameter c with its own regressor stays determined."""
+    from types import SimpleNamespace
+
+    from shockheat.diagnosis.fitting import _marginal
+
+    rng = np.random.default_rng(3)
+    n = 2000
+    t = np.arange(n) / n
+    s = np.sin(2 * np.pi * 3 * t)
+    design = np.column_stack([s, s, np.cos(2 * np.pi * 5 * t)])
+    r = 0.1 * rng.standard_normal(n)
+    c = confidence(["a", "b", "c"], -design, r, [[slice(0, n)]], np.ones(3))
+    assert set(c.undetermined) == {"a", "b"}
+    assert np.diag(c.covariance)[0] < 1.0  # the pseudo-inverse's marginal: no uncertainty left
+    result = SimpleNamespace(problem=SimpleNamespace(free=("a", "b", "c")), confidence=c,
+                             values={"a": 0.3, "b": 0.2, "c": 1.0})  # fmt: skip
+    assert _marginal(result, "a") == (-np.inf, np.inf)  # type: ignore[arg-type]
+    lo, hi = _marginal(result, "c")  # type: ignore[arg-type]
+    assert np.isfinite(lo) and np.isfinite(hi) and lo < 1.0 < hi

@@ -221,8 +221,11 @@ def fit_model(problem: FitProblem, channels: Sequence[str] | None) -> ModelFit:
     of the series of ``channels``; the residual over the whole record at the fitted values. The
     estimator's unidentifiable parameters are kept in ``extra`` (its warning is the diagnosis's
     to report, not to raise once per candidate); their intervals are the marginal ones of the
-    estimator's covariance (a parameter strongly correlated with another is poorly determined,
-    and its marginal interval is wide accordingly), unbounded where that is not finite."""
+    estimator's covariance where they are only strongly correlated with another parameter (a
+    poorly determined parameter, its marginal interval wide accordingly), and unbounded where
+    that is not finite or where they take part in a near-singular direction (the pseudo-inverse
+    gives that direction no variance: a gas spring in parallel with the main spring came out at
+    eight times its true stiffness with an interval of ±0.1 %)."""
     series = problem_series(problem, channels)
     rows = np.zeros(problem.size, dtype=bool)
     for s in series:
@@ -241,6 +244,8 @@ def fit_model(problem: FitProblem, channels: Sequence[str] | None) -> ModelFit:
 
 def _marginal(result: FitResult, name: str) -> tuple[float, float]:
     """``value ± 1.96 sd`` [SI] from the estimator's covariance, unbounded where it is not finite."""
+    if name in result.confidence.undetermined:
+        return (-np.inf, np.inf)
     index = list(result.problem.free).index(name)
     variance = float(result.confidence.covariance[index, index])
     value = result.values[name]

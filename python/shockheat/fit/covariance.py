@@ -56,7 +56,9 @@ class Confidence:
     ``correlation`` (p × p), ``half_width`` (p) of the 95 % intervals (NaN where unidentifiable),
     ``singular_values`` of the scaled Jacobian (relative to the largest), ``unidentifiable``
     names, ``bandwidths`` the HAC lag window of each file [samples], ``residual_variance``
-    ``s²`` [-].
+    ``s²`` [-]; ``undetermined`` the unidentifiable names that take part in a near-singular
+    direction, whose variance the pseudo-inverse leaves out (their marginal variances in
+    ``covariance`` are not an uncertainty: the data do not fix them at all).
     """
 
     names: tuple[str, ...]
@@ -69,6 +71,7 @@ class Confidence:
     unidentifiable: tuple[str, ...]
     bandwidths: tuple[int, ...]
     residual_variance: float
+    undetermined: tuple[str, ...] = ()
 
 
 def andrews_bandwidth(scores: FloatArray) -> int:
@@ -141,6 +144,7 @@ def confidence(
     flagged: set[str] = set()
     for k in np.flatnonzero(~keep):
         flagged.update(names[i] for i in np.flatnonzero(np.abs(vt[k]) > NULL_SHARE))
+    undetermined = tuple(name for name in names if name in flagged)
     for i in range(p):
         for j in range(i + 1, p):
             if abs(correlation[i, j]) > CORRELATION_LIMIT:
@@ -149,4 +153,4 @@ def confidence(
     half_width = Z95 * sd
     half_width[[names.index(name) for name in unidentifiable]] = np.nan
     return Confidence(names, fisher, hac, covariance, correlation, half_width, relative, unidentifiable,
-                      tuple(bandwidths), variance)  # fmt: skip
+                      tuple(bandwidths), variance, undetermined)  # fmt: skip
