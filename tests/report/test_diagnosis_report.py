@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import datetime as dt
+import math
 from typing import Any
 
 import pytest
@@ -77,6 +78,15 @@ def test_parameters_carry_the_units_their_effects_declare(tmp_path):
     )
     assert "interval not available" in table.rows[1][5]  # type: ignore[union-attr]
     assert table.rows[2][5] == "no parameters"  # type: ignore[union-attr]
+
+
+def test_an_interval_with_an_unbounded_side_is_said_to_be_unbounded(tmp_path):
+    """A parameter the records do not determine has an unbounded interval, which the diagnosis's
+    JSON writes as nulls (JSON has no infinity): the report says so instead of failing."""
+    result = _result()
+    result["candidates"][0]["ci95"] = {"F_c": [None, None], "v_eps": [-math.inf, 0.02]}
+    cell = diagnosis_document(result, {}, created=WHEN).sections[0].blocks[1].rows[0][5]  # type: ignore[union-attr]
+    assert cell.count("95 % interval unbounded (not determined by these records)") == 2
 
 
 def test_no_accepted_effect_is_said_so(tmp_path):

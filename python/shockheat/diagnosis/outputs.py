@@ -57,7 +57,12 @@ def summary(diagnosis: Diagnosis) -> str:
              f"held-out NRMSE {v['error_before']:.4g} -> {v['error_after']:.4g} (noise floor {v['noise_floor']:.4g})"]  # fmt: skip
     for name, p in v["parameters"].items():
         lo, hi = p["ci95"] if len(p["ci95"]) == 2 else (float("nan"), float("nan"))
-        lines.append(f"  {p['effect']}: {name} = {p['value']:.4g} {p['unit']} (95 % CI {lo:.4g} .. {hi:.4g})")
+        interval = (
+            f"95 % CI {lo:.4g} .. {hi:.4g}"
+            if math.isfinite(lo) and math.isfinite(hi)
+            else ("95 % CI unbounded: not determined by these records" if len(p["ci95"]) == 2 else "no 95 % CI")
+        )
+        lines.append(f"  {p['effect']}: {name} = {p['value']:.4g} {p['unit']} ({interval})")
     for effect, base in v.get("indistinguishable", {}).items():
         lines.append(f"  {effect}: not testable on these records, its effect is that of a change of {base}")
     for suggestion in {s for r in v.get("residual", []) for s in r["suggested_terms"]}:

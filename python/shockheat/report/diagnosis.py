@@ -59,11 +59,15 @@ def _optional_number(value: Any, key: str) -> float | None:
 
 
 def _interval(value: Any, key: str) -> str:
-    """A 95 % interval as text: ``[low, high]`` from a pair, ``± h`` from a half-width."""
+    """A 95 % interval as text: ``[low, high]`` from a pair, ``± h`` from a half-width. An end
+    given as ``None`` (JSON's null, which has no infinity) or infinite is an unbounded side: the
+    records do not determine the parameter."""
     if value is None:
         return "interval not available"
     if isinstance(value, Sequence) and not isinstance(value, str) and len(value) == 2:
-        low, high = (_number(v, key) for v in value)
+        low, high = (math.inf * sign if v is None else _number(v, key) for v, sign in zip(value, (-1, 1)))
+        if not (math.isfinite(low) and math.isfinite(high)):
+            return "95 % interval unbounded (not determined by these records)"
         return f"95 % interval {low:.4g} to {high:.4g}"
     return f"95 % interval ± {_number(value, key):.4g}"
 
