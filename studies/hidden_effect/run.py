@@ -260,6 +260,11 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="two seeds, the dyno only")
+    parser.add_argument(
+        "--kind",
+        choices=("damper_dyno", "vehicle"),
+        help="run this kind only; the other kind's rows of an existing results.json are kept in the report",
+    )
     parser.add_argument("--seeds", type=int, default=10, help="seeds per single-effect and clean case")
     parser.add_argument(
         "--pair-seeds",
@@ -275,7 +280,10 @@ def main(argv: list[str] | None = None) -> int:
         rows = json.loads((Path(args.out) / "results.json").read_text())
         print(f"wrote {write_outputs(rows, Path(args.out), sorted({r['kind'] for r in rows}))}")
         return 0
-    kinds = ["damper_dyno"] if args.quick else ["damper_dyno", "vehicle"]
+    kinds = ["damper_dyno"] if args.quick else [args.kind] if args.kind else ["damper_dyno", "vehicle"]
+    kept: list[dict[str, Any]] = []
+    if args.kind and (Path(args.out) / "results.json").is_file():
+        kept = [r for r in json.loads((Path(args.out) / "results.json").read_text()) if r["kind"] != args.kind]
     singles, pair_seeds = (2, 1) if args.quick else (args.seeds, args.pair_seeds)
     cases = []
     for kind in kinds:
@@ -290,7 +298,8 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(row)
             print(f"{row['kind']} {'+'.join(row['hidden']) or 'none'} seed {row['seed']}: named {row['named']} "
                   f"({row['seconds']:.1f} s)", flush=True)  # fmt: skip
-    print(f"wrote {write_outputs(rows, Path(args.out), kinds)}")
+    rows = kept + rows
+    print(f"wrote {write_outputs(rows, Path(args.out), sorted({r['kind'] for r in rows}))}")
     return 0
 
 
