@@ -1,8 +1,9 @@
 """The library effects through the core: each effect's physics in a simulated run.
 
-Expected numbers come from physics invariants (a unilateral tyre contact is never tensile, a stop
-pushes only beyond its gap, the energy balance closes with the stop's and the gas spring's stored
-energy, a body at rest stays at rest) and from the base model's run on the same road.
+Expected numbers come from physics invariants (a unilateral tyre contact is never tensile and
+carries nothing off the road, a stop pushes only beyond its gap, the energy balance closes with
+the stop's and the gas spring's stored energy, a body at rest stays at rest) and from the base
+model's run on the same road.
 """
 
 import dataclasses
@@ -46,6 +47,28 @@ def test_tyre_lift_off_keeps_the_contact_force_compressive_where_the_base_pulls(
     # The residual is the quadratures' integration error across the lift-off's kink (rounded over
     # F_lift_width = 1 N, a few hundred times over the run); at rtol 1e-9 it is of order 1e-6 of
     # the energy exchanged (the smooth base run closes to 1e-8), with either CVODES family.
+    error, scale = balance_error(lifted)
+    assert error < 3e-6 * scale
+
+
+def test_tyre_lift_off_carries_nothing_once_the_free_radius_tyre_leaves_the_road():
+    # The cubic read from the free radius: the wheel is off the road where D exceeds the static
+    # compression delta0 (numpy's root of the cubic under the static load). More than c3/c4
+    # (10 mm) off the road the base cubic pushes the wheel away; with lift-off the road carries
+    # nothing there.
+    base = run()
+    lifted = run(("tyre_lift_off",), F_lift_width=1.0)
+    p = lifted.parameters
+    load = (p["m1"] + p["m2"]) * p["g"]
+    roots = np.roots([p["c5"], p["c4"], p["c3"], -load])
+    delta0 = float(roots[(np.abs(roots.imag) < 1e-12) & (roots.real > 0)].real[0])
+    far = base["D"] > delta0 + 1.5 * p["c3"] / p["c4"]
+    assert far.sum() > 20 and np.all(load - base["F_t"][far] > 0)  # the base pushes the lifted wheel away
+    airborne = lifted["D"] > delta0 + 1e-3
+    assert airborne.sum() > 20  # the wheel does fly (the effect is exercised)
+    # 1 mm off the road the compression's hyperbola (width 1 N / c3 = 0.2 mm) leaves
+    # c3 * width^2 / (4 mm) = 0.05 N, the force's hyperbola at most 0.5 N.
+    assert np.all(lifted["F_contact"][airborne] < 0.6) and np.all(lifted["F_contact"] > 0)
     error, scale = balance_error(lifted)
     assert error < 3e-6 * scale
 

@@ -134,18 +134,32 @@ def test_end_stops_push_only_beyond_the_gap(name, force_channel, sign):
         assert y["E"] - base["E"] == pytest.approx(stored, rel=1e-9, abs=1e-12)
 
 
-@pytest.mark.parametrize("D", [-0.2, -0.1, -0.05, 0.0, 0.02, 0.05, 0.067, 0.08, 0.12])
-def test_tyre_lift_off_never_pulls_the_wheel_down(D):
-    # D = z1 - zr > 0 unloads the tyre; the free-radius cubic of the consistent set carries the
-    # static load at 67 mm compression, so D beyond ~0.067 m would be tensile without lift-off.
+@pytest.mark.parametrize("D", [-0.2, -0.1, -0.05, 0.0, 0.02, 0.05, 0.067, 0.07, 0.08, 0.12])
+def test_tyre_lift_off_never_pulls_the_wheel_down_nor_pushes_it_once_off_the_road(D):
+    # D = z1 - zr > 0 unloads the tyre; the free-radius cubic F(delta) of the consistent set
+    # carries the static load at delta0 = 67 mm of compression, so at D = delta0 the wheel leaves
+    # the road. The base law is tensile just beyond it and, more than c3/c4 = 10 mm off the road,
+    # pushes the wheel away (contact force > 0 at D = 0.08, 0.12); the lift-off law's contact
+    # force is the cubic at the compression clipped at the free radius, F(max(delta0 - D, 0)).
     y, values = evaluate(("tyre_lift_off",), {"F_lift_width": 1.0}, {"z1": D})
     base, _ = evaluate((), {}, {"z1": D})
+    c3, c4, c5 = values["c3"], values["c4"], values["c5"]
     load = (values["m1"] + values["m2"]) * values["g"]
-    contact_base = load - base["F_t"]
+    roots = np.roots([c5, c4, c3, -load])  # the static compression, by numpy (not the model's Newton)
+    delta0 = float(roots[(np.abs(roots.imag) < 1e-12) & (roots.real > 0)].real[0])
+    compression = max(delta0 - D, 0.0)
+    expected = c3 * compression + c4 * compression**2 + c5 * compression**3
+    if D > delta0 + c3 / c4:
+        assert load - base["F_t"] > 0  # the base cubic's branch that pushes a lifted wheel away
     assert y["F_contact"] > 0
-    # smooth_max's excess over max(N, 0): width^2 / (4|N|) away from 0, width/2 at most.
-    excess = 1.0 / (4 * abs(contact_base)) if abs(contact_base) > 10 else 0.5
-    assert y["F_contact"] == pytest.approx(max(contact_base, 0.0), abs=excess * 1.01)
+    # The two hyperbolas' excess (width^2 / (4|a|) away from 0, width/2 at most): in compression
+    # of width 1 N / c3 times the cubic's tangent, and in force of width 1 N.
+    width = 1.0 / c3
+    gap = abs(delta0 - D)
+    excess_delta = width**2 / (4 * gap) if gap > 10 * width else width / 2
+    tangent = c3 + 2 * c4 * (compression + excess_delta) + 3 * c5 * (compression + excess_delta) ** 2
+    excess_force = 1.0 / (4 * expected) if expected > 10 else 0.5
+    assert y["F_contact"] == pytest.approx(expected, abs=1.01 * (tangent * excess_delta + excess_force))
 
 
 def test_convection_follows_churchill_bernstein_at_the_air_speed():

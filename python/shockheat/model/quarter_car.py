@@ -157,6 +157,7 @@ class QuarterCar(NamedModel):
             kinematics={"dz": dz, "dv": dv, "D": D, "D_dot": D_dot, "zr": zr, "zr_dot": zr_dot,
                         "v1": xs["v1"], "v2": xs["v2"]},
             inputs={q.name: u[len(INPUTS) + i] for i, q in enumerate(self.command_inputs)},
+            elements={"spring": self.spring, "damper": self.damper, "tyre": self.tyre}, element_context=element_ctx,
         )  # fmt: skip
         for effect in self.effects:
             effect.modify_forces(ctx)

@@ -8,7 +8,7 @@ its own), and say so in words:
   (eq. 4 literally) into the cubic's far rest point near D = -0.99 m: a regime the model
   allows but no tyre has;
 - the tyre in tension: the contact force ``(m1 + m2) g - F_t`` below zero, where a real wheel
-  would lift off (the model has no lift-off);
+  would lift off (the base model has no lift-off; the effect ``tyre_lift_off`` adds it);
 - suspension travel ``|dz|`` beyond :data:`TRAVEL_LIMIT` (no bump or rebound stops modelled);
 - the damper injecting energy: ``P = F_sh dv < 0`` for more than :data:`INJECTION_NOISE` of the
   damper's absolute work (a dissipative damper never does; the literal Table 1 law does).

@@ -21,10 +21,12 @@ effect stores to ``ctx.stored_energy``, so that the energy balance
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import casadi as ca
 
+from ..elements.base import Element, ElementContext
 from ..quantities import Quantity
 
 
@@ -36,7 +38,10 @@ class ModelContext:
     ``F_t`` [N] in the sign convention of eqs. 5-6; ``kinematics`` holds ``dz``, ``dv``, ``D``,
     ``D_dot``, ``zr``, ``zr_dot``, ``v1``, ``v2``; ``inputs`` maps the command inputs the
     effects declare (:attr:`Effect.inputs`) to their symbols, in the input's unit; ``outputs``
-    maps added channel names to ``(expression, unit)``.
+    maps added channel names to ``(expression, unit)``. ``elements`` maps the model's force
+    elements by role (``spring``, ``damper``, ``tyre``) and ``element_context`` is what their laws
+    read, for an effect that evaluates an element's law anew (the tyre's law without tension);
+    both are empty where the model has no such elements (the damper dyno).
     """
 
     t: ca.SX
@@ -48,6 +53,8 @@ class ModelContext:
     outputs: dict[str, tuple[ca.SX, str]] = field(default_factory=dict)
     other_dissipation: list[ca.SX] = field(default_factory=list)
     stored_energy: list[ca.SX] = field(default_factory=list)
+    elements: Mapping[str, Element] = field(default_factory=dict)
+    element_context: ElementContext | None = None
 
 
 class Effect:

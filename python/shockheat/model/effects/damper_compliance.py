@@ -5,9 +5,9 @@ from __future__ import annotations
 import casadi as ca
 
 from ..quantities import Quantity
+from ..smoothing import smooth_max
 from .base import Effect, ModelContext
 from .registry import register_effect
-from .smoothing import smooth_max
 
 #: Half width [m/s] of the velocity interval over which the law's tangent damping is taken as a
 #: secant: small against the stroke speeds (0.1-1 m/s), large against the rounding of a kink.

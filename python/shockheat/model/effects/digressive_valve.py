@@ -5,9 +5,9 @@ from __future__ import annotations
 import casadi as ca
 
 from ..quantities import Quantity
+from ..smoothing import smooth_max
 from .base import Effect, ModelContext
 from .registry import register_effect
-from .smoothing import smooth_max
 
 
 def knee_factor(speed: ca.SX, ratio: ca.SX, v_knee: ca.SX, width: ca.SX) -> ca.SX:
@@ -15,7 +15,7 @@ def knee_factor(speed: ca.SX, ratio: ca.SX, v_knee: ca.SX, width: ca.SX) -> ca.S
 
     Below the knee it is 1; above it, times a force ``c*speed`` linear in the speed it gives
     ``c*(v_knee + ratio*(speed - v_knee))``: the slope drops to ``ratio`` times the low-speed one.
-    ``smax`` is :func:`~shockheat.model.effects.smoothing.smooth_max` of width ``width`` [m/s].
+    ``smax`` is :func:`~shockheat.model.smoothing.smooth_max` of width ``width`` [m/s].
     """
     return ratio + (1 - ratio) * v_knee / smooth_max(speed, v_knee, width)
 

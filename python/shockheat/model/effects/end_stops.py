@@ -5,9 +5,9 @@ from __future__ import annotations
 import casadi as ca
 
 from ..quantities import Quantity
+from ..smoothing import positive_power
 from .base import Effect, ModelContext
 from .registry import register_effect
-from .smoothing import positive_power
 
 #: Penetration [m] at which a stop's ``k`` is its secant stiffness (so k is in N/m for any n).
 REFERENCE_PENETRATION = 0.01

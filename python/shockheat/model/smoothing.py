@@ -1,4 +1,4 @@
-"""Smooth replacements of ``max`` and switches for the effects' laws.
+"""Smooth replacements of ``max`` and switches for the laws of effects and elements.
 
 The right-hand side must stay continuously differentiable for CVODES and for the generated
 Jacobians, so the effects replace a hard ``max(a, b)`` by a hyperbola of width ``w`` and a hard
