@@ -57,9 +57,9 @@ DRIVES: dict[str, dict[str, dict[str, Any]]] = {
         "bump_stop": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 15.0},
         "rebound_stop": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 15.0,
                          "settings": {"gap_rebound_stop": 0.03}},
-        # lift-off: 40 s on a class D road at 30 m/s, on which the wheel leaves the road about 1 %
-        # of the time, by up to some 40 mm (beyond 10 mm the base tyre cubic pushes it away)
-        "tyre_lift_off": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 30.0},
+        # lift-off: 40 s on a class D road at 35 m/s, on which the wheel leaves the road some 1-3 %
+        # of the time, by 20-120 mm (beyond 10 mm the base tyre cubic pushes it away)
+        "tyre_lift_off": {"duration": 40.0, "rate": 200.0, "road": "iso-D", "speed": 35.0},
     },
 }  # fmt: skip
 #: Pairs of effects hidden together, per kind.

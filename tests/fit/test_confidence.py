@@ -116,3 +116,23 @@ def test_a_direction_the_data_do_not_fix_is_undetermined_not_narrow():
     assert _marginal(result, "a") == (-np.inf, np.inf)  # type: ignore[arg-type]
     lo, hi = _marginal(result, "c")  # type: ignore[arg-type]
     assert np.isfinite(lo) and np.isfinite(hi) and lo < 1.0 < hi
+
+
+def test_a_poorly_determined_direction_widens_the_intervals_as_ordinary_least_squares_says():
+    """y = a s(t) + b (s(t) + 1e-5 c(t)) + noise: a and b are nearly collinear (relative singular
+    value about 1e-5, below the identifiability limit, above the numerical one). The inverse keeps
+    that direction, so their variances are those of ordinary least squares, s² (JᵀJ)⁻¹ by
+    numpy's inverse of the 2 × 2 normal matrix (an independent path): wide, not the
+    pseudo-inverse's narrow marginal, and the parameters are unidentifiable but not undetermined."""
+    rng = np.random.default_rng(4)
+    n = 4000
+    t = np.arange(n) / n
+    s = np.sin(2 * np.pi * 3 * t)
+    design = np.column_stack([s, s + 1e-5 * np.cos(2 * np.pi * 5 * t)])
+    r = 0.1 * rng.standard_normal(n)
+    c = confidence(["a", "b"], -design, r, [[slice(0, n)]], np.ones(2))
+    assert 1e-7 < c.singular_values[-1] < 1e-4
+    assert set(c.unidentifiable) == {"a", "b"} and c.undetermined == ()
+    expected = float(r @ r) / (n - 2) * np.linalg.inv(design.T @ design)
+    np.testing.assert_allclose(np.diag(c.fisher), np.diag(expected), rtol=1e-4)
+    assert np.sqrt(c.covariance[0, 0]) > 100.0  # some 1e5 times the noise-only deviation 0.1/sqrt(n/2)

@@ -222,10 +222,10 @@ def fit_model(problem: FitProblem, channels: Sequence[str] | None) -> ModelFit:
     estimator's unidentifiable parameters are kept in ``extra`` (its warning is the diagnosis's
     to report, not to raise once per candidate); their intervals are the marginal ones of the
     estimator's covariance where they are only strongly correlated with another parameter (a
-    poorly determined parameter, its marginal interval wide accordingly), and unbounded where
-    that is not finite or where they take part in a near-singular direction (the pseudo-inverse
-    gives that direction no variance: a gas spring in parallel with the main spring came out at
-    eight times its true stiffness with an interval of ±0.1 %)."""
+    poorly determined parameter, its marginal interval wide accordingly: the covariance keeps
+    near-singular directions), and unbounded where that is not finite or where they take part in
+    a direction below the Jacobian's numerical rank (:attr:`~shockheat.fit.covariance.Confidence.undetermined`, to which the
+    pseudo-inverse gives no variance)."""
     series = problem_series(problem, channels)
     rows = np.zeros(problem.size, dtype=bool)
     for s in series:

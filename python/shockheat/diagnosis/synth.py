@@ -32,9 +32,8 @@ a minute-long record runs through tens of kelvin, as a dyno's warm-up cycle does
 A drive shows an effect only where the motion reaches it. The default drive (class C at 15 m/s)
 keeps the stroke within about ±30 mm of the design position: the end stops (50 mm of compression,
 80 mm of extension before contact by default) are never reached. A poor road (``road="iso-D"``) at
-15 m/s reaches 55-80 mm of compression and 40-50 mm of extension; at 30 m/s the wheel hops off the
-road a few times in a minute (about 1 % of the time), by up to some 40 mm, the record that shows
-``tyre_lift_off``: more than 10 mm off the road the base free-radius cubic pushes the wheel away
+15 m/s reaches 55-80 mm of compression and 40-50 mm of extension; at 35 m/s the wheel hops off the
+road some 1-3 % of the time, by 20-120 mm, the record that shows ``tyre_lift_off``: more than 10 mm off the road the base free-radius cubic pushes the wheel away
 (:mod:`shockheat.model.effects.tyre_lift_off`), and within 10 mm it pulls by at most
 ``c3^2/(4 c4)`` (12.5 N), too little to show.
 

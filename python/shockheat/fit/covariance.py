@@ -20,7 +20,13 @@ With ``J`` the Jacobian of the weighted residual ``r`` (n samples, p parameters)
   :data:`RELATIVE_SINGULAR_VALUE` (Fisher information 1e-8 of the best-determined direction) is
   near-singular, and the parameters taking part in it (``|v_k,i| >`` :data:`NULL_SHARE`) are
   unidentifiable, as is every pair with ``|correlation| >`` :data:`CORRELATION_LIMIT`. Their
-  intervals are not stated (``None``): the data do not determine them.
+  intervals are not stated (``None``): the data determine them poorly at best.
+- **Rank**: the inverse of ``JᵀJ`` keeps every direction down to ``s_k / s_1 >=``
+  :data:`NUMERICAL_SINGULAR_VALUE`, near-singular ones too, so that a poorly determined direction
+  widens the marginal variances of the parameters in it as much as the data say. Only the
+  directions below, which carry no information beyond the Jacobian's own error, are left out
+  (a pseudo-inverse); the parameters taking part in them are ``undetermined``, and no variance
+  is an uncertainty for them.
 """
 
 from __future__ import annotations
@@ -33,12 +39,15 @@ import numpy as np
 from ..compare.experiment import FloatArray
 
 __all__ = [
-    "CORRELATION_LIMIT", "NULL_SHARE", "RELATIVE_SINGULAR_VALUE", "Confidence", "andrews_bandwidth", "confidence",
+    "CORRELATION_LIMIT", "NULL_SHARE", "NUMERICAL_SINGULAR_VALUE", "RELATIVE_SINGULAR_VALUE", "Confidence", "andrews_bandwidth", "confidence",
     "long_run_covariance",
 ]  # fmt: skip
 
 #: Relative singular value of the scaled Jacobian below which a direction is near-singular.
 RELATIVE_SINGULAR_VALUE = 1e-4
+#: Relative singular value below which a direction holds no information beyond the Jacobian's
+#: own error (sensitivities to some 1e-8 of the largest): the inverse leaves it out.
+NUMERICAL_SINGULAR_VALUE = 1e-7
 #: Share of a near-singular direction's unit vector that names a parameter as taking part.
 NULL_SHARE = 0.3
 #: |correlation| above which both parameters of a pair are called unidentifiable.
@@ -56,9 +65,9 @@ class Confidence:
     ``correlation`` (p × p), ``half_width`` (p) of the 95 % intervals (NaN where unidentifiable),
     ``singular_values`` of the scaled Jacobian (relative to the largest), ``unidentifiable``
     names, ``bandwidths`` the HAC lag window of each file [samples], ``residual_variance``
-    ``s²`` [-]; ``undetermined`` the unidentifiable names that take part in a near-singular
-    direction, whose variance the pseudo-inverse leaves out (their marginal variances in
-    ``covariance`` are not an uncertainty: the data do not fix them at all).
+    ``s²`` [-]; ``undetermined`` the names that take part in a direction below
+    :data:`NUMERICAL_SINGULAR_VALUE`, whose variance the pseudo-inverse leaves out (their
+    marginal variances in ``covariance`` are not an uncertainty: the data do not fix them at all).
     """
 
     names: tuple[str, ...]
@@ -120,8 +129,10 @@ def confidence(
     u, s, vt = np.linalg.svd(scaled, full_matrices=False)
     relative = s / s[0] if s.size and s[0] > 0 else np.zeros_like(s)
     keep = relative >= RELATIVE_SINGULAR_VALUE
-    # The inverse of JᵀJ on the determined directions only (pseudo-inverse), in parameter units.
-    inverse_scaled = (vt[keep].T / s[keep] ** 2) @ vt[keep]
+    informative = relative >= NUMERICAL_SINGULAR_VALUE
+    # The inverse of JᵀJ on the informative directions (a pseudo-inverse where some are not), in
+    # parameter units: a near-singular direction stays in it and widens its parameters' variances.
+    inverse_scaled = (vt[informative].T / s[informative] ** 2) @ vt[informative]
     information_inverse = inverse_scaled * scale[:, None] * scale[None, :]
     variance = float(residual @ residual) / max(n - p, 1)
     fisher = variance * information_inverse
@@ -144,7 +155,8 @@ def confidence(
     flagged: set[str] = set()
     for k in np.flatnonzero(~keep):
         flagged.update(names[i] for i in np.flatnonzero(np.abs(vt[k]) > NULL_SHARE))
-    undetermined = tuple(name for name in names if name in flagged)
+    lost = {names[i] for k in np.flatnonzero(~informative) for i in np.flatnonzero(np.abs(vt[k]) > NULL_SHARE)}
+    undetermined = tuple(name for name in names if name in lost)
     for i in range(p):
         for j in range(i + 1, p):
             if abs(correlation[i, j]) > CORRELATION_LIMIT:
