@@ -217,3 +217,35 @@ def test_compliance_reads_a_measured_stroke_like_the_quarter_car_one():
                        {z1: 0.01, z2: 0.03, v1: -0.1, v2: 0.2, F: 150.0})  # fmt: skip
     dyno = rate({"dz": dz, "dv": dv}, {"F_mount": F}, {dz: 0.02, dv: 0.3, F: 150.0})
     assert dyno == pytest.approx(quarter_car, rel=1e-12)
+
+
+@pytest.mark.parametrize("listed", [("coulomb_friction", "digressive_valve"), ("digressive_valve", "coulomb_friction")])
+def test_seal_friction_acts_in_parallel_with_the_valve_whatever_the_listed_order(listed):
+    # Forces in parallel add: the blow-off valve reshapes the hydraulic force only, the seal's
+    # friction adds to it unscaled, so with both effects F_sh is the valve-only force plus the
+    # friction-only force less the base force, in either listed order (beyond the knee, where the
+    # valve's factor differs from 1).
+    for dv in (-1.2, -0.4, 0.4, 1.2):
+        both = damper_force(listed, {}, dv)
+        valve = damper_force(("digressive_valve",), {}, dv)
+        friction = damper_force(("coulomb_friction",), {}, dv)
+        base = damper_force((), {}, dv)
+        assert both == pytest.approx(valve + friction - base, rel=1e-12, abs=1e-9)
+    a = QuarterCar("free_radius", effects=[effect_by_name(n) for n in listed])
+    assert [e.name for e in a.effects] == ["digressive_valve", "coulomb_friction"]  # valve_law before parallel
+
+
+def test_an_unknown_stage_and_a_requirement_a_later_stage_would_break_are_refused():
+    from shockheat.model.effects import Effect
+    from shockheat.model.effects.base import canonical_order
+
+    class Bogus(Effect):
+        name, stage = "bogus", "somewhere"
+
+    class NeedsContact(Effect):
+        name, stage, requires = "needs_contact", "parallel", ("tyre_lift_off",)
+
+    with pytest.raises(ValueError, match="unknown stage 'somewhere'"):
+        canonical_order([Bogus()])
+    with pytest.raises(ValueError, match="requires 'tyre_lift_off', which acts at a later stage"):
+        canonical_order([effect_by_name("tyre_lift_off"), NeedsContact()])

@@ -29,6 +29,7 @@ import casadi as ca
 import numpy as np
 
 from .effects import Effect, ModelContext
+from .effects.base import canonical_order
 from .elements import DemicBelingardiDamper, Element, ElementContext
 from .named import NamedModel
 from .quantities import Quantity
@@ -55,7 +56,8 @@ class DamperDyno(NamedModel):
     damper:
         the damper element (default the paper's :class:`DemicBelingardiDamper`, eq. 3).
     effects:
-        effect instances acting on the damper force, applied in order.
+        effect instances acting on the damper force, applied stage by stage
+        (:data:`~shockheat.model.effects.base.STAGES`), in the given order within a stage.
     damper_shape:
         ``"tanh"`` or ``"maclaurin3"`` when ``damper`` is not given.
     """
@@ -68,7 +70,7 @@ class DamperDyno(NamedModel):
     ) -> None:
         self.damper: Element = damper if damper is not None else DemicBelingardiDamper(damper_shape)
         self.damper_shape: str = getattr(self.damper, "shape", damper_shape)
-        self.effects: tuple[Effect, ...] = tuple(effects)
+        self.effects: tuple[Effect, ...] = canonical_order(effects)
         self._symbolic  # noqa: B018 - build now, so an effect that does not apply fails here, by name
 
     @property

@@ -22,6 +22,7 @@ import casadi as ca
 import numpy as np
 
 from .effects import Effect, ModelContext
+from .effects.base import canonical_order
 from .elements import CubicSpring, CubicTyre, DemicBelingardiDamper, Element, ElementContext
 from .named import NamedModel
 from .quantities import Quantity
@@ -78,7 +79,8 @@ class QuarterCar(NamedModel):
     damper_shape:
         ``"tanh"`` (eq. 3) or ``"maclaurin3"``. Ignored when ``damper`` is given.
     effects:
-        :class:`~shockheat.model.effects.Effect` instances, applied in order.
+        :class:`~shockheat.model.effects.Effect` instances, applied stage by stage
+        (:data:`~shockheat.model.effects.base.STAGES`), in the given order within a stage.
     spring, damper, tyre:
         :class:`~shockheat.model.elements.Element` instances replacing the paper's
         :class:`CubicSpring`, :class:`DemicBelingardiDamper` and :class:`CubicTyre`.
@@ -105,7 +107,7 @@ class QuarterCar(NamedModel):
         self.tyre: Element = tyre if tyre is not None else CubicTyre(tyre_reference)
         self.tyre_reference = getattr(self.tyre, "reference", tyre_reference)
         self.damper_shape = getattr(self.damper, "shape", damper_shape)
-        self.effects: tuple[Effect, ...] = tuple(effects)
+        self.effects: tuple[Effect, ...] = canonical_order(effects)
         names = [q.name for q in (*self.parameters, *self.states, *self.inputs)]
         duplicates = sorted({n for n in names if names.count(n) > 1}) if len(set(names)) < len(names) else []
         if duplicates:

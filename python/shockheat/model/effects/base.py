@@ -21,13 +21,21 @@ effect stores to ``ctx.stored_energy``, so that the energy balance
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import casadi as ca
 
 from ..elements.base import Element, ElementContext
 from ..quantities import Quantity
+
+#: The stages of the chain of forces, in the order a model applies its effects (each effect's
+#: :attr:`Effect.stage`), so that a model's equations do not hang on the order its effects are
+#: listed in: the valve's law is reshaped (asymmetry, blow-off), hydraulic force is added (a
+#: controlled valve), the whole hydraulic force fades as the oil heats; then forces act in
+#: parallel with the valve (seal friction, gas, end stops), the mount in series transmits their
+#: sum, forces are added in the tyre, and the contact's clip (lift-off) comes last.
+STAGES = ("valve_law", "valve_added", "oil_fade", "parallel", "series", "tyre", "contact")
 
 
 @dataclass
@@ -67,7 +75,8 @@ class Effect:
     crosses a level set by one of its shape parameters (the free travel before an end stop) names
     those parameters in ``thresholds``: until the state reaches the level the effect has no
     first-order trace, whatever its switch, so a diagnosis screens it over a range of levels and
-    fits the level with the switch.
+    fits the level with the switch. ``stage`` (one of :data:`STAGES`) places it in the chain of
+    forces: a model applies its effects stage by stage, in the listed order within a stage.
 
     Register a subclass with :func:`~shockheat.model.effects.register_effect` (or the entry-point
     group ``shockheat.effects``) to make it available by name to scenarios and parameter files.
@@ -79,6 +88,7 @@ class Effect:
     inputs: tuple[Quantity, ...] = ()
     requires: tuple[str, ...] = ()
     thresholds: tuple[str, ...] = ()
+    stage: str = "parallel"
 
     def modify_forces(self, ctx: ModelContext) -> None:
         """Change ``ctx.forces`` in place (default: no change)."""
@@ -98,3 +108,19 @@ class Effect:
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"
+
+
+def canonical_order(effects: Sequence[Effect]) -> tuple[Effect, ...]:
+    """``effects`` stage by stage (:data:`STAGES`), in their given order within a stage; raises
+    ``ValueError`` for an unknown stage, or for an effect listed before one it requires that a
+    later stage puts after it."""
+    for e in effects:
+        if e.stage not in STAGES:
+            raise ValueError(f"effect {e.name!r}: unknown stage {e.stage!r}; stages: {', '.join(STAGES)}")
+    ordered = tuple(sorted(effects, key=lambda e: STAGES.index(e.stage)))
+    for i, e in enumerate(ordered):
+        later = {o.name for o in ordered[i + 1 :]}
+        for name in e.requires:
+            if name in later:
+                raise ValueError(f"effect {e.name!r} (stage {e.stage}) requires {name!r}, which acts at a later stage")
+    return ordered

@@ -42,6 +42,7 @@ class DamperAsymmetry(Effect):
     """
 
     name = "damper_asymmetry"
+    stage = "valve_law"
     parameters = (
         Quantity("compression_ratio", "-", "compression force / rebound force at equal speed", 0.5, 0.05, 2.0, off=1.0),
         Quantity("v_asym", "m/s", "velocity width of the rebound/compression transition", 0.005, 1e-5, 0.5),

@@ -65,6 +65,7 @@ class DamperCompliance(Effect):
     """
 
     name = "damper_compliance"
+    stage = "series"
     parameters = (
         Quantity("C_mount", "m/N", "series compliance of mounts and oil (1/stiffness)", 2e-6, 0.0, 1e-4, off=0.0),
         Quantity("c_mount_min", "N*s/m", "floor of the tangent damping in the lag", 200.0, 1.0, 1e5),

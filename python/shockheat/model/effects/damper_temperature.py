@@ -47,6 +47,7 @@ class DamperTemperature(Effect):
     """
 
     name = "damper_temperature"
+    stage = "oil_fade"
     # Bounds: a car damper with its oil weighs 1-4 kg at about 0.5 kJ/(kg K): C_th 100 J/K to
     # 20 kJ/K (truck dampers); h_conv from still air (about 5) to fast airflow (a few hundred)
     # W/(m^2 K); S_cool 10 cm^2 to 1 m^2; air and oil temperatures of -73 to 77 C and -73 to

@@ -43,6 +43,7 @@ class DigressiveValve(Effect):
     """
 
     name = "digressive_valve"
+    stage = "valve_law"
     parameters = (
         Quantity("ratio_rebound", "-", "rebound slope above the knee / below it", 0.35, 0.01, 1.0, off=1.0),
         Quantity("v_knee_rebound", "m/s", "rebound blow-off knee velocity", 0.15, 0.005, 2.0),

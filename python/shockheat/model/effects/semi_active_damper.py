@@ -48,6 +48,7 @@ class SemiActiveDamper(Effect):
     """
 
     name = "semi_active_damper"
+    stage = "valve_added"
     # Bounds: a CDC or MR car damper spans about 300-5000 N s/m and 0-1500 N of yield force
     # between its softest and hardest current (0-2 A): up to some 2e4 N s/(m A) and 5e3 N/A. A
     # solenoid valve answers in 5-20 ms, an MR coil in 10-50 ms: tau from 1 ms to 0.2 s.

@@ -16,6 +16,7 @@ class TyreDamping(Effect):
     """
 
     name = "tyre_damping"
+    stage = "tyre"
     # Bounds: the carcass damping of a car tyre is 50-500 N*s/m; >= 0 (it dissipates), up to
     # 2000 N*s/m.
     parameters = (Quantity("c_t", "N*s/m", "tyre damping coefficient", 100.0, 0.0, 2000.0, off=0.0),)

@@ -49,6 +49,7 @@ class TyreLiftOff(Effect):
     """
 
     name = "tyre_lift_off"
+    stage = "contact"
     parameters = (
         Quantity("lift_off", "-", "weight of the lift-off law (1 on, 0 tensile base law)", 1.0, 0.0, 1.0, off=0.0),
         Quantity("F_lift_width", "N", "force width over which lift-off is rounded", 1.0, 1e-3, 100.0),
