@@ -134,7 +134,9 @@ def test_effect_tables_in_a_parameter_file_add_the_effect_and_set_its_values(tmp
     path = _set_with_effects(tmp_path, "[effects.coulomb_friction]\nF_c = 55.0\n\n[effects.damper_temperature]\n")
     scenario = Scenario(vehicle=path, effects=("tyre_damping", "coulomb_friction"))
     model = scenario.model()
-    assert [e.name for e in model.effects] == ["coulomb_friction", "damper_temperature", "tyre_damping"]
+    # the file's effects and the scenario's, each once, applied stage by stage (the oil's fade of
+    # the hydraulic force, then the seal friction in parallel, then the tyre's damping)
+    assert [e.name for e in model.effects] == ["damper_temperature", "coulomb_friction", "tyre_damping"]
     values = dict(zip(model.parameter_names, scenario.parameter_vector(model)))
     assert values["F_c"] == 55.0  # from the file
     assert values["v_eps"] == effect_by_name("coulomb_friction").parameters[1].default  # not in the file
