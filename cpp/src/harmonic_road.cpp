@@ -13,14 +13,15 @@ namespace shockheat {
 namespace {
 
 constexpr int kLanes = 8;  // consecutive points evaluated together (one AVX-512 register)
-constexpr int kRows = 4;   // lane groups per tile: a tile is kRows * kLanes = 32 points
+constexpr int kRows = 8;   // lane groups per tile: a tile is kRows * kLanes = 64 points
 constexpr int kTile = kRows * kLanes;
 
 // Per harmonic, the exactly evaluated rotations: e^{i omega (dx l)} for l < kLanes (the lanes of
-// a row), e^{i omega (dx kLanes)} (row to row) and e^{i omega (dx kTile)} (tile to tile).
+// the first row), e^{i omega (dx kLanes)} (row to row; with omega, and twice its cosine, the
+// coefficient of the three-term recurrence) and e^{i omega (dx kTile)} (tile to tile).
 struct Rotations {
   std::vector<double> lane_re, lane_im;  // K x kLanes, harmonic-major
-  std::vector<double> row_re, row_im, tile_re, tile_im;
+  std::vector<double> row_re, row_im, row_re_omega, row_im_omega, row_twice_cos, tile_re, tile_im;
 };
 
 Rotations rotations(const Harmonics& h, double dx) {
@@ -28,10 +29,9 @@ Rotations rotations(const Harmonics& h, double dx) {
   Rotations r;
   r.lane_re.resize(K * kLanes);
   r.lane_im.resize(K * kLanes);
-  r.row_re.resize(K);
-  r.row_im.resize(K);
-  r.tile_re.resize(K);
-  r.tile_im.resize(K);
+  for (auto* v : {&r.row_re, &r.row_im, &r.row_re_omega, &r.row_im_omega, &r.row_twice_cos,
+                  &r.tile_re, &r.tile_im})
+    v->resize(K);
   for (std::size_t k = 0; k < K; ++k) {
     for (int l = 0; l < kLanes; ++l) {
       const double beta = (dx * l) * h.omega[k];
@@ -41,6 +41,9 @@ Rotations rotations(const Harmonics& h, double dx) {
     const double row = (dx * kLanes) * h.omega[k], tile = (dx * kTile) * h.omega[k];
     r.row_re[k] = std::cos(row);
     r.row_im[k] = std::sin(row);
+    r.row_re_omega[k] = h.omega[k] * r.row_re[k];
+    r.row_im_omega[k] = h.omega[k] * r.row_im[k];
+    r.row_twice_cos[k] = 2.0 * r.row_re[k];
     r.tile_re[k] = std::cos(tile);
     r.tile_im[k] = std::sin(tile);
   }
@@ -51,7 +54,46 @@ Rotations rotations(const Harmonics& h, double dx) {
 // SSE2 ones, whichever the clone of `tile` is compiled for).
 typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
 
-// One tile of 32 points starting at the phasors c_k = a_k e^{i theta_k} (theta_k the phase of
+// Harmonics [k, k + G) of one tile, added into the rows' sums. Of the phasor v = c e^{i beta}
+// only the two sequences the sums need are carried, s = Im v and w = omega Re v; rows 0 and 1
+// come from c by exactly evaluated rotations, the rows after them by the three-term recurrence
+// q_{r+1} = 2 cos(omega dx kLanes) q_r - q_{r-1} that both sequences satisfy (two operations a
+// row and harmonic where a complex rotation takes four; from exact rows 0 and 1 its round-off
+// over the tile's eight rows stays at a few ulp of a_k).
+template <std::size_t G>
+__attribute__((always_inline)) inline void add_harmonics(std::size_t k, const double* omega, const Rotations& r,
+                          const double* c_re, const double* c_im, Lanes* zs, Lanes* dzs) {
+  Lanes s0[G], s1[G], w0[G], w1[G];
+  for (std::size_t g = 0; g < G; ++g) {
+    const double cr = c_re[k + g], ci = c_im[k + g];
+    Lanes er, ei;  // the lane rotations of harmonic k + g (unaligned loads)
+    std::memcpy(&er, r.lane_re.data() + (k + g) * kLanes, sizeof er);
+    std::memcpy(&ei, r.lane_im.data() + (k + g) * kLanes, sizeof ei);
+    const Lanes vr = cr * er - ci * ei;
+    s0[g] = cr * ei + ci * er;
+    w0[g] = omega[k + g] * vr;
+    s1[g] = vr * r.row_im[k + g] + s0[g] * r.row_re[k + g];
+    w1[g] = vr * r.row_re_omega[k + g] - s0[g] * r.row_im_omega[k + g];
+    zs[0] += s0[g];
+    dzs[0] += w0[g];
+    zs[1] += s1[g];
+    dzs[1] += w1[g];
+  }
+  for (int row = 2; row < kRows; ++row) {
+    for (std::size_t g = 0; g < G; ++g) {
+      const double twice_cos = r.row_twice_cos[k + g];
+      const Lanes s2 = twice_cos * s1[g] - s0[g], w2 = twice_cos * w1[g] - w0[g];
+      s0[g] = s1[g];
+      w0[g] = w1[g];
+      s1[g] = s2;
+      w1[g] = w2;
+      zs[row] += s2;
+      dzs[row] += w2;
+    }
+  }
+}
+
+// One tile of 64 points starting at the phasors c_k = a_k e^{i theta_k} (theta_k the phase of
 // harmonic k at the tile's first point): z = sum_k Im(c_k e^{i beta}), dz/dx = sum_k omega_k
 // Re(c_k e^{i beta}). On return c_k has advanced by one tile. Compiled for the widest vector
 // unit the processor has.
@@ -59,47 +101,11 @@ __attribute__((target_clones("avx512f", "arch=haswell", "default")))
 void tile(std::size_t K, const double* omega, const Rotations& r, double* c_re, double* c_im,
           double* z, double* dz) {
   Lanes zs[kRows] = {}, dzs[kRows] = {};
-  const double* lre = r.lane_re.data();
-  const double* lim = r.lane_im.data();
-  // Four harmonics at a time: their rotations are independent chains the processor overlaps.
-  constexpr std::size_t kGroup = 4;
+  // Two harmonics at a time: their recurrences are independent chains the processor overlaps.
+  constexpr std::size_t kGroup = 2;
   std::size_t k = 0;
-  for (; k + kGroup <= K; k += kGroup) {
-    Lanes vr[kGroup], vi[kGroup];
-    for (std::size_t g = 0; g < kGroup; ++g) {
-      const double cr = c_re[k + g], ci = c_im[k + g];
-      Lanes er, ei;  // the lane rotations of harmonic k + g (unaligned loads)
-      std::memcpy(&er, lre + (k + g) * kLanes, sizeof er);
-      std::memcpy(&ei, lim + (k + g) * kLanes, sizeof ei);
-      vr[g] = cr * er - ci * ei;
-      vi[g] = cr * ei + ci * er;
-    }
-    for (int row = 0; row < kRows; ++row) {
-      for (std::size_t g = 0; g < kGroup; ++g) {
-        zs[row] += vi[g];
-        dzs[row] += omega[k + g] * vr[g];
-        const double rr = r.row_re[k + g], ri = r.row_im[k + g];
-        const Lanes nr = vr[g] * rr - vi[g] * ri;
-        vi[g] = vr[g] * ri + vi[g] * rr;
-        vr[g] = nr;
-      }
-    }
-  }
-  for (; k < K; ++k) {
-    const double cr = c_re[k], ci = c_im[k], w = omega[k];
-    const double rr = r.row_re[k], ri = r.row_im[k];
-    Lanes er, ei;
-    std::memcpy(&er, lre + k * kLanes, sizeof er);
-    std::memcpy(&ei, lim + k * kLanes, sizeof ei);
-    Lanes vr = cr * er - ci * ei, vi = cr * ei + ci * er;
-    for (int row = 0; row < kRows; ++row) {
-      zs[row] += vi;
-      dzs[row] += w * vr;
-      const Lanes nr = vr * rr - vi * ri;
-      vi = vr * ri + vi * rr;
-      vr = nr;
-    }
-  }
+  for (; k + kGroup <= K; k += kGroup) add_harmonics<kGroup>(k, omega, r, c_re, c_im, zs, dzs);
+  for (; k < K; ++k) add_harmonics<1>(k, omega, r, c_re, c_im, zs, dzs);
   for (std::size_t k = 0; k < K; ++k) {
     const double cr = c_re[k], ci = c_im[k];
     c_re[k] = cr * r.tile_re[k] - ci * r.tile_im[k];
