@@ -35,6 +35,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SHOCKHEAT_MODE
 # ---- the extension ---------------------------------------------------------------------------
 python_add_library(_core MODULE WITH_SOABI
   cpp/bindings/module.cpp
+  cpp/bindings/tables.cpp
   cpp/src/batch.cpp
   cpp/src/cvodes_callbacks.cpp
   cpp/src/cvodes_integrator.cpp
@@ -42,6 +43,7 @@ python_add_library(_core MODULE WITH_SOABI
   cpp/src/harmonic_road.cpp
   cpp/src/json_lite.cpp
   cpp/src/model.cpp
+  cpp/src/number_rows.cpp
   cpp/src/rk4_integrator.cpp
   cpp/src/rk4_sensitivities.cpp
   cpp/src/road_table.cpp

@@ -10,13 +10,16 @@
 #include <memory>
 #include <set>
 
+#include "arrays.hpp"
+#include "tables.hpp"
+
 #include "shockheat/errors.hpp"
-#include "shockheat/harmonic_road.hpp"
 #include "shockheat/model.hpp"
 #include "shockheat/road_table.hpp"
 #include "shockheat/simulation.hpp"
 
 namespace py = pybind11;
+using shockheat::bindings::array;
 using shockheat::Method;
 using shockheat::Model;
 using shockheat::Request;
@@ -162,16 +165,6 @@ py::dict merged(const py::object& request, const py::kwargs& kwargs) {
   }
   for (auto item : kwargs) d[item.first] = item.second;
   return d;
-}
-
-// A NumPy array that takes over v's buffer: the outputs are not copied.
-py::array_t<double> array(std::vector<double>&& v, std::vector<py::ssize_t> shape) {
-  auto owner = std::make_unique<std::vector<double>>(std::move(v));
-  double* data = owner->data();
-  py::capsule free_when_done(owner.get(),
-                             [](void* p) { delete static_cast<std::vector<double>*>(p); });
-  owner.release();  // the capsule owns it now
-  return py::array_t<double>(shape, data, free_when_done);
 }
 
 py::dict to_dict(Result&& r) {
@@ -356,48 +349,5 @@ PYBIND11_MODULE(_core, m) {
       py::arg("model"), py::arg("requests"), py::arg("n_threads") = 0,
       "Simulate many requests across n_threads threads (0 = all cores); results in order.");
 
-  m.def(
-      "sample_harmonics",
-      [](std::vector<double> omega, std::vector<double> amplitude, std::vector<double> phase,
-         const std::vector<double>& anchors, std::size_t block, double dx, std::size_t n,
-         unsigned threads) {
-        shockheat::Harmonics h{std::move(omega), std::move(amplitude), std::move(phase)};
-        std::vector<double> z(n), dzdx(n);
-        {
-          py::gil_scoped_release release;
-          shockheat::sample_harmonics(h, anchors, block, dx, n, z.data(), dzdx.data(), threads);
-        }
-        const auto size = static_cast<py::ssize_t>(n);
-        return py::make_tuple(array(std::move(z), {size}), array(std::move(dzdx), {size}));
-      },
-      py::arg("omega"), py::arg("amplitude"), py::arg("phase"), py::arg("anchors"),
-      py::arg("block"), py::arg("dx"), py::arg("n"), py::arg("threads") = 0,
-      "z = sum_k a_k sin(omega_k x + phi_k) [m] and dz/dx [-] at x_j = x0 + j dx, j < n (omega [rad/m],\n"
-      "a [m], phi [rad]); anchors[a] [m]: point a * block. GIL released; threads = 0: every core.");
-
-  py::class_<shockheat::RoadTable>(m, "RoadTable",
-                                   "Uniform road table with cubic Hermite interpolation.")
-      .def(py::init([](double t0, double dt, std::vector<double> zr, std::vector<double> zr_dot,
-                       std::vector<std::vector<double>> commands) {
-             return shockheat::RoadTable(t0, dt, std::move(zr), std::move(zr_dot), std::move(commands));
-           }),
-           py::arg("t0"), py::arg("dt"), py::arg("zr"), py::arg("zr_dot"),
-           py::arg("commands") = std::vector<std::vector<double>>{})
-      .def_property_readonly("n_commands", &shockheat::RoadTable::n_commands)
-      .def_property_readonly("t0", &shockheat::RoadTable::t0)
-      .def_property_readonly("dt", &shockheat::RoadTable::dt)
-      .def_property_readonly("t_end", &shockheat::RoadTable::t_end)
-      .def(
-          "evaluate",
-          [](const shockheat::RoadTable& road,
-             py::array_t<double, py::array::c_style | py::array::forcecast> t) {
-            const auto nu = static_cast<py::ssize_t>(2 + road.n_commands());
-            py::array_t<double> out({t.size(), nu});
-            const double* tp = t.data();
-            double* op = out.mutable_data();
-            for (py::ssize_t i = 0; i < t.size(); ++i) road.eval_checked(tp[i], op + nu * i);
-            return out;
-          },
-          py::arg("t"),
-          "u = [zr, zr_dot, commands...] at each t (flattened): an (n, 2 + n_commands) array.");
+  shockheat::bindings::bind_tables(m);
 }

@@ -136,3 +136,9 @@ def sample_harmonics(
 ) -> tuple[FloatArray, FloatArray]:
     """z = sum_k a_k sin(omega_k x + phi_k) [m] and dz/dx [-] at x_j = x0 + j dx, j < n;
     anchors[a] [m] the position of point a * block. ValueError on inconsistent sizes."""
+
+def parse_number_rows(text: str, start: int, n_columns: int, threads: int = 1) -> FloatArray | None:
+    """The rows of ``text[start:]`` as an (n_columns, rows) array, or None where the text is not
+    plain rows of ``n_columns`` finite numbers ('\n' between rows, ',' between cells, no blank,
+    comment or '\r'; trailing blanks and line ends ignored). Values as Python's float() reads
+    the cells, to the bit."""

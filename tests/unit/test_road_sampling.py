@@ -62,7 +62,7 @@ def test_sampled_table_is_the_numpy_synthesis_to_1e12(x0, n_points):
 def test_threads_give_the_same_bits():
     """Each block starts from its own anchor, so splitting the blocks between threads cannot
     change a bit."""
-    road = polyharmonic_good_asphalt(seed=3, n_harmonics=37)  # not a multiple of the 4 harmonics done together
+    road = polyharmonic_good_asphalt(seed=3, n_harmonics=37)  # odd: not a multiple of the 2 harmonics done together
     omega = 2 * np.pi * road.spatial_frequencies
     anchors = 5.0 + 0.01 * 300 * np.arange(34)
     args = (omega, road.amplitudes, road.phases, anchors, 300, 0.01, 10_000)

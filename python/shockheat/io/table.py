@@ -6,11 +6,15 @@ one row of numbers a line. Lines that are blank (also a trailing one) or whose f
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
-Reading is vectorised (the fast path): comment and blank lines are found by substring search
-(only when there are some are the rows filtered line by line), and all rows are
-parsed by one call of :func:`numpy.loadtxt` (its C reader). Only when that fails does a second
-pass go cell by cell to name the first offending line and column (the slow path). NaN/inf
-cells are found by one vectorised test and named the same way.
+Reading is vectorised. The fast path: the rows below the header are read in one pass by the
+compiled core (``shockheat._core.parse_number_rows``: in place, the GIL released, each cell by
+``std::from_chars``, which rounds as Python's and NumPy's readers do, so the numbers are the same
+to the bit) wherever they are plain rows of finite numbers with the header's cell count. Anything
+else goes the general way: comment and blank lines are found by substring search (only when
+there are some are the rows filtered line by line), and all rows are parsed by one call of
+:func:`numpy.loadtxt` (its C reader). Only when that fails does a second pass go cell by cell to
+name the first offending line and column (the slow path). NaN/inf cells are found by one
+vectorised test and named the same way.
 """
 
 from __future__ import annotations
@@ -132,6 +136,10 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
             break
         start = end + 1
     header = tuple(cell.strip() for cell in text[start:end].split(","))
+    columns = _parse_plain(text, end + 1, len(header))
+    if columns is not None:  # (columns, rows): the table is its transpose, each column contiguous
+        rows = np.arange(header_line + 1, header_line + 1 + columns.shape[1], dtype=np.int64)
+        return NumericTable(source, header, header_line, columns.T, rows)
     body = text[end + 1 :].rstrip(" \t\n")
     if not body:
         return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
@@ -160,6 +168,18 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
             column=column + 1,
         )
     return NumericTable(source, header, header_line, data, numbers)
+
+
+def _parse_plain(text: str, start: int, n_columns: int) -> FloatArray | None:
+    """``text[start:]`` as a (columns, rows) array when it is plain rows of ``n_columns`` finite
+    numbers (trailing blanks and line ends aside), by the compiled core; None otherwise, or
+    without the core."""
+    try:
+        from .. import _core
+    except ImportError:  # pragma: no cover - only without a built extension
+        return None
+    columns: FloatArray | None = _core.parse_number_rows(text, start, n_columns, threads=1)
+    return columns
 
 
 def _parse_fast(body: str, n_columns: int, file: str | None = None, skip: int = 0) -> FloatArray | None:
