@@ -217,10 +217,11 @@ class HarmonicRoad(Road):
         anchors X_a = x0 + (dx B) a. At each anchor every phase theta_ak = omega_k X_a + phi_k
         (omega_k = 2 pi n_k) is evaluated directly, so no round-off accumulates along the road;
         inside a block the phasors a_k e^{i theta_ak} are rotated by exactly evaluated steps
-        e^{i omega_k dx b} (``shockheat._core.sample_harmonics``, vectorised, the GIL released),
-        which keeps the sum within a few 1e-16 of sum_k |a_k| of the direct sum with the same
-        anchors (an hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about 0.3 s). One
-        thread: on a busy 2-core machine a second one gained nothing. Without the compiled core,
+        e^{i omega_k dx b} and, within tiles of 64 points, carried by the three-term recurrence of
+        the sine (``shockheat._core.sample_harmonics``, vectorised, the GIL released), which keeps
+        the sum within a few 1e-16 of sum_k |a_k| of the direct sum with the same anchors (an
+        hour's table at 1 ms, 3.6e6 points x 400 harmonics, in about 0.2 s). One thread: on a
+        busy 2-core machine a second one gained nothing. Without the compiled core,
         the direct NumPy sum of :meth:`elevation` and :meth:`slope`.
         """
         if not (math.isfinite(dx) and dx > 0.0) or int(n_points) != n_points or n_points < 1:
