@@ -117,6 +117,105 @@ void tile(std::size_t K, const double* omega, const Rotations& r, double* c_re, 
   }
 }
 
+typedef long long LaneInts __attribute__((vector_size(kLanes * sizeof(long long))));
+
+// sin and cos of eight phases [rad] (|theta| <= kReducedExactly), each within about 1 ulp of the
+// exact value: the reduction by pi/2 in three parts of Cephes' sin.c and cos.c (S. L. Moshier; exact
+// for these magnitudes) and its minimax polynomials on [-pi/4, pi/4] (peak relative error
+// 2.1e-16). Its own code rather than the C library's scalar calls, so that the eight lanes are
+// evaluated at once; the quadrant is found without an integer conversion (which AVX-512F lacks
+// for doubles): adding 2^52 rounds x 2/pi to an integer k and leaves k in the low bits.
+// Largest |theta| [rad] whose reduction by pi/2 is exact: k pi/2 with k < 2^28 (the parts of
+// pi/2 have 23 and 21 significant bits, times k exact). Beyond it (12 000 km down a road at the
+// highest frequency of the ISO 8608 band, 2.83 cycles/m) the C library's sin and cos take over.
+constexpr double kReducedExactly = 2.1e8;
+
+__attribute__((always_inline)) inline void sincos_lanes(Lanes theta, Lanes& sine, Lanes& cosine) {
+  constexpr double kShift = 4503599627370496.0;  // 2^52
+  const Lanes x = theta < 0.0 ? -theta : theta;
+  Lanes shifted = x * 0.63661977236758134308 + kShift;  // 2^52 + k, k = round(x / (pi/2))
+  asm("" : "+m"(shifted));  // rounded to the integer here, not folded with the subtraction
+  const LaneInts quadrant = reinterpret_cast<const LaneInts&>(shifted) & 3;
+  const Lanes y = 2.0 * (shifted - kShift);  // k pi/2 = y pi/4
+  const Lanes z = ((x - y * 7.85398125648498535156e-1) - y * 3.77489470793079817668e-8) -
+                  y * 2.69515142907905952645e-15;  // |z| <= pi/4
+  const Lanes zz = z * z;
+  Lanes ps = Lanes{} + 1.58962301576546568060e-10;
+  for (double coefficient : {-2.50507477628578072866e-8, 2.75573136213857245213e-6,
+                             -1.98412698295895385996e-4, 8.33333333332211858878e-3,
+                             -1.66666666666666307295e-1})
+    ps = ps * zz + coefficient;
+  Lanes pc = Lanes{} - 1.13585365213876817300e-11;
+  for (double coefficient : {2.08757008419747316778e-9, -2.75573141792967388112e-7,
+                             2.48015872888517045348e-5, -1.38888888888730564116e-3,
+                             4.16666666666665929218e-2})
+    pc = pc * zz + coefficient;
+  const Lanes s = z + z * zz * ps;                 // sin z
+  const Lanes c = 1.0 - 0.5 * zz + zz * zz * pc;  // cos z
+  const LaneInts odd = (quadrant & 1) != 0;       // x = k pi/2 + z
+  Lanes sx = odd ? c : s, cx = odd ? s : c;
+  sx = (quadrant & 2) != 0 ? -sx : sx;
+  cx = ((quadrant + 1) & 2) != 0 ? -cx : cx;
+  sine = theta < 0.0 ? -sx : sx;  // sin is odd, cos even
+  cosine = cx;
+}
+
+// The phases omega_k x + phi_k [rad] of eight harmonics at x [m], rounded as the caller's NumPy
+// expression rounds them: a product, then a sum, never one fused multiply-add (GCC fuses them in
+// C++ on processors that have it; the empty asm hides the product from it). A fused phase
+// differs by up to an ulp of omega_k x, 7e-11 rad an hour down the road, and the road by 1e-11
+// of sum_k |a_k|.
+__attribute__((always_inline)) inline Lanes phases(double x, Lanes omega, Lanes phase) {
+  Lanes product = x * omega;
+  asm("" : "+m"(product));  // rounded here: not fused with the sum
+  return product + phase;
+}
+
+// sin and cos of eight phases [rad]: sincos_lanes where its reduction is exact, else the C
+// library's.
+__attribute__((always_inline)) inline void lane_sincos(Lanes theta, Lanes& sine, Lanes& cosine) {
+  bool reduced_exactly = true;
+  for (int l = 0; l < kLanes; ++l) reduced_exactly = reduced_exactly && std::abs(theta[l]) <= kReducedExactly;
+  if (reduced_exactly) {
+    sincos_lanes(theta, sine, cosine);
+    return;
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    sine[l] = std::sin(theta[l]);
+    cosine[l] = std::cos(theta[l]);
+  }
+}
+
+// The phasors c_k = a_k e^{i theta_k} of the K harmonics at the anchor x [m].
+__attribute__((target_clones("avx512f", "arch=haswell", "default")))
+void anchor_phasors(std::size_t K, double x, const double* omega, const double* phase,
+                    const double* amplitude, double* c_re, double* c_im) {
+  std::size_t k = 0;
+  for (; k + kLanes <= K; k += kLanes) {
+    Lanes w, p, a, s, c;
+    std::memcpy(&w, omega + k, sizeof w);
+    std::memcpy(&p, phase + k, sizeof p);
+    std::memcpy(&a, amplitude + k, sizeof a);
+    lane_sincos(phases(x, w, p), s, c);
+    const Lanes re = a * c, im = a * s;
+    std::memcpy(c_re + k, &re, sizeof re);
+    std::memcpy(c_im + k, &im, sizeof im);
+  }
+  if (k < K) {  // the last K mod 8 harmonics, padded
+    Lanes w = {}, p = {}, a = {}, s, c;
+    for (std::size_t l = 0; k + l < K; ++l) {
+      w[l] = omega[k + l];
+      p[l] = phase[k + l];
+      a[l] = amplitude[k + l];
+    }
+    lane_sincos(phases(x, w, p), s, c);
+    for (std::size_t l = 0; k + l < K; ++l) {
+      c_re[k + l] = a[l] * c[l];
+      c_im[k + l] = a[l] * s[l];
+    }
+  }
+}
+
 // Blocks [first, last) of the table.
 void sample_blocks(const Harmonics& h, const Rotations& r, const std::vector<double>& anchors,
                    std::size_t block, std::size_t n, std::size_t first, std::size_t last,
@@ -125,11 +224,7 @@ void sample_blocks(const Harmonics& h, const Rotations& r, const std::vector<dou
   std::vector<double> c_re(K), c_im(K);
   double tz[kTile], tdz[kTile];
   for (std::size_t a = first; a < last; ++a) {
-    for (std::size_t k = 0; k < K; ++k) {
-      const double theta = anchors[a] * h.omega[k] + h.phase[k];
-      c_re[k] = h.amplitude[k] * std::cos(theta);
-      c_im[k] = h.amplitude[k] * std::sin(theta);
-    }
+    anchor_phasors(K, anchors[a], h.omega.data(), h.phase.data(), h.amplitude.data(), c_re.data(), c_im.data());
     const std::size_t begin = a * block, end = std::min(n, begin + block);
     for (std::size_t j = begin; j < end; j += kTile) {
       tile(K, h.omega.data(), r, c_re.data(), c_im.data(), tz, tdz);

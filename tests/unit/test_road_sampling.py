@@ -59,6 +59,19 @@ def test_sampled_table_is_the_numpy_synthesis_to_1e12(x0, n_points):
     assert np.max(np.abs(slope - slope_ref)) < 1e-12 * np.sum(omega * road.amplitudes)
 
 
+@pytest.mark.parametrize("x0", [-123.4, 2.0e7])  # negative phases; beyond the vector sine's exact reduction
+def test_sampled_table_equals_the_sum_of_sines_anywhere(x0):
+    """The anchors' sines and cosines, by the core's own eight-lane kernel where its reduction by
+    pi/2 is exact and by the C library's beyond, within the round-off bound of the direct sum."""
+    road = HarmonicRoad([0.011, 0.4, 2.83, 7.5, 0.05, 1.3, 0.9, 2.2, 0.3], np.full(9, 1e-3), -np.arange(9.0))
+    z, slope = road.sample(x0, 0.01, 3000)
+    x = x0 + 0.01 * np.arange(3000)
+    omega = 2 * np.pi * road.spatial_frequencies
+    phase_error = np.finfo(float).eps * (1.0 + omega.max() * np.abs(x).max())  # as in the test above
+    assert np.max(np.abs(z - road.elevation(x))) < 4 * phase_error * np.sum(road.amplitudes)
+    assert np.max(np.abs(slope - road.slope(x))) < 4 * phase_error * np.sum(omega * road.amplitudes)
+
+
 def test_threads_give_the_same_bits():
     """Each block starts from its own anchor, so splitting the blocks between threads cannot
     change a bit."""
