@@ -72,6 +72,18 @@ def test_sampled_table_equals_the_sum_of_sines_anywhere(x0):
     assert np.max(np.abs(slope - road.slope(x))) < 4 * phase_error * np.sum(omega * road.amplitudes)
 
 
+@pytest.mark.parametrize("scale", [1.0, 1e6, 2e8, 1e9])  # the last beyond the eight-lane reduction's bound
+def test_anchor_sines_are_numpys_to_an_ulp(scale):
+    """With one point a block every point is an anchor: z = a sin(theta) and dz/dx = a omega
+    cos(theta) from the core's own sine and cosine, against NumPy's of the same phases."""
+    anchors = np.random.default_rng(0).uniform(-scale, scale, 4096)
+    for omega, phase in ((1.0, 0.0), (0.0731, 2.5), (17.8, -1.0)):
+        z, dz = _core.sample_harmonics([omega], [1.0], [phase], anchors, 1, 0.01, anchors.size, threads=1)
+        theta = anchors * omega + phase
+        assert np.max(np.abs(z - np.sin(theta))) <= 2 * np.finfo(float).eps
+        assert np.max(np.abs(dz / omega - np.cos(theta))) <= 2 * np.finfo(float).eps
+
+
 def test_threads_give_the_same_bits():
     """Each block starts from its own anchor, so splitting the blocks between threads cannot
     change a bit."""
