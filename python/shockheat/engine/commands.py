@@ -132,6 +132,8 @@ def check_signals(model: NamedModel, signals: Mapping[str, CommandSignal], span:
     """Every check :func:`command_columns` makes, at once for a whole run over ``span`` [s]: the
     names, and each signal's unit, time range and values (a long run is refused before it starts,
     not at the segment the signal ends in)."""
+    if not signals:  # nothing to check (the common case: a run without command signals)
+        return
     check_signal_names(model, signals)
     owners = _owners(model)
     for q in model.command_inputs:
@@ -157,9 +159,11 @@ def command_columns(
     lie within the input's declared ``lower``/``upper`` bounds, and a signal read from a file must
     be in the input's unit. An input without a signal keeps its ``default``.
     """
+    if not signals:
+        return None
     check_signals(model, signals, span)
     inputs = model.command_inputs
-    if not inputs or not signals:
+    if not inputs:
         return None
     nodes = t0 + dt * np.arange(n_nodes)
     columns = np.empty((len(inputs), n_nodes))
