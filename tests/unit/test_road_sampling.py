@@ -59,10 +59,35 @@ def test_sampled_table_is_the_numpy_synthesis_to_1e12(x0, n_points):
     assert np.max(np.abs(slope - slope_ref)) < 1e-12 * np.sum(omega * road.amplitudes)
 
 
+@pytest.mark.parametrize("x0", [-123.4, 2.0e7])  # negative phases; beyond the vector sine's exact reduction
+def test_sampled_table_equals_the_sum_of_sines_anywhere(x0):
+    """The anchors' sines and cosines, by the core's own eight-lane kernel where its reduction by
+    pi/2 is exact and by the C library's beyond, within the round-off bound of the direct sum."""
+    road = HarmonicRoad([0.011, 0.4, 2.83, 7.5, 0.05, 1.3, 0.9, 2.2, 0.3], np.full(9, 1e-3), -np.arange(9.0))
+    z, slope = road.sample(x0, 0.01, 3000)
+    x = x0 + 0.01 * np.arange(3000)
+    omega = 2 * np.pi * road.spatial_frequencies
+    phase_error = np.finfo(float).eps * (1.0 + omega.max() * np.abs(x).max())  # as in the test above
+    assert np.max(np.abs(z - road.elevation(x))) < 4 * phase_error * np.sum(road.amplitudes)
+    assert np.max(np.abs(slope - road.slope(x))) < 4 * phase_error * np.sum(omega * road.amplitudes)
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e6, 2e8, 1e9])  # the last beyond the eight-lane reduction's bound
+def test_anchor_sines_are_numpys_to_an_ulp(scale):
+    """With one point a block every point is an anchor: z = a sin(theta) and dz/dx = a omega
+    cos(theta) from the core's own sine and cosine, against NumPy's of the same phases."""
+    anchors = np.random.default_rng(0).uniform(-scale, scale, 4096)
+    for omega, phase in ((1.0, 0.0), (0.0731, 2.5), (17.8, -1.0)):
+        z, dz = _core.sample_harmonics([omega], [1.0], [phase], anchors, 1, 0.01, anchors.size, threads=1)
+        theta = anchors * omega + phase
+        assert np.max(np.abs(z - np.sin(theta))) <= 2 * np.finfo(float).eps
+        assert np.max(np.abs(dz / omega - np.cos(theta))) <= 2 * np.finfo(float).eps
+
+
 def test_threads_give_the_same_bits():
     """Each block starts from its own anchor, so splitting the blocks between threads cannot
     change a bit."""
-    road = polyharmonic_good_asphalt(seed=3, n_harmonics=37)  # not a multiple of the 4 harmonics done together
+    road = polyharmonic_good_asphalt(seed=3, n_harmonics=37)  # odd: not a multiple of the 2 harmonics done together
     omega = 2 * np.pi * road.spatial_frequencies
     anchors = 5.0 + 0.01 * 300 * np.arange(34)
     args = (omega, road.amplitudes, road.phases, anchors, 300, 0.01, 10_000)
