@@ -19,8 +19,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import re
-import subprocess
 import tempfile
 import warnings
 from collections.abc import Mapping, Sequence
@@ -31,18 +29,16 @@ from typing import Any
 import casadi as ca
 
 from ..codegen import c_compiler, cache_directory
+from .c_units import ARITHMETIC_FLAGS, GLUE_FLAGS, LINK_FLAGS, build_library, split_source
 
 __all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "nlp_cache_directory", "solver"]
 
-#: Flags of the C compiler. Measured on the 10.24 s standard problem (5120 RK4 steps, exact
-#: Hessian; processor time of the compiler): all at -O2 2.9 s, all at -O1 2.0 s, all at -O0 0.6 s
-#: but an IPOPT iteration three times slower; -O1 with the MX glue at -O0
-#: (:func:`_optimise_arithmetic_only`) 1.0-1.2 s, an iteration as fast as at -O2.
-COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
-#: The first line of the body of a function CasADi generates from an SX graph (the arithmetic:
-#: the RK4 step and its derivatives); MX functions (the loops over the steps, copies) start otherwise.
-_ARITHMETIC_BODY = re.compile(r"\)\s*\{\n  casadi_real a\d")
-_FUNCTION = re.compile(r"^(?:static int casadi_f\d+|CASADI_SYMBOL_EXPORT int \w+)\(const casadi_real\*\* arg", re.M)
+#: Flags of the C compiler, by translation unit (:mod:`.c_units`). Measured on the 10.24 s standard
+#: problem (5120 RK4 steps, exact Hessian; processor time of the compiler): all in one file at -O2
+#: 2.9 s, at -O1 2.0 s, at -O0 0.6 s but an IPOPT iteration three times slower; the arithmetic at
+#: -O1 and the MX glue at -O0 1.0-1.5 s; the arithmetic at -Og, apart from the glue, 1.0-1.2 s,
+#: an iteration as fast as at -O2.
+COMPILER_FLAGS = (*ARITHMETIC_FLAGS, *GLUE_FLAGS, *LINK_FLAGS)
 #: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT).
 _CODE_OPTIONS = ("ipopt.hessian_approximation",)
 
@@ -121,13 +117,11 @@ def _cached_library(
                 generator.add(plain.get_function(internal))
             for f in functions:
                 generator.add(f)
-            source = generator.generate(tmp + os.sep)
-            Path(source).write_text(_optimise_arithmetic_only(Path(source).read_text()))
+            source = Path(generator.generate(tmp + os.sep))
             built = Path(tmp) / "nlp.so"
-            command = [compiler, *COMPILER_FLAGS, "-o", str(built), source, "-lm"]
-            done = subprocess.run(command, capture_output=True, text=True)
-            if done.returncode != 0:
-                _warn(f"{' '.join(command[:-3])} failed: {done.stderr[-2000:]}")
+            failure = build_library(compiler, split_source(source.read_text(), name), Path(tmp), built)
+            if failure is not None:
+                _warn(failure)
                 return None
             os.replace(built, target)  # atomic: a concurrent process sees the whole file or none
     except (OSError, RuntimeError) as err:
@@ -138,29 +132,3 @@ def _cached_library(
 
 def _warn(reason: str) -> None:
     warnings.warn(f"the design NLP runs uncompiled, several times slower: {reason}", CompilationWarning, stacklevel=4)
-
-
-def _optimise_arithmetic_only(source: str) -> str:
-    """The generated C with every function but the arithmetic ones marked for no optimisation
-    (GCC's ``optimize`` pragma; other compilers ignore it and optimise all).
-
-    Most of the code is MX glue, the towers of loops over the rollout's steps and their
-    derivatives, which moves data and costs little at run time but most of the compile time:
-    measured on the standard problem, compiling it unoptimised takes a third off the compile
-    time and nothing measurable off an IPOPT iteration.
-    """
-    pieces, last = [], 0
-    starts = [m.start() for m in _FUNCTION.finditer(source)]
-    for start, end in zip(starts, [*starts[1:], len(source)]):
-        chunk = source[start:end]
-        close = chunk.find("\n}\n")
-        pieces.append(source[last:start])
-        if close < 0 or _ARITHMETIC_BODY.match(chunk, chunk.index(")")):
-            pieces.append(chunk)
-        else:
-            body = chunk[: close + 3]
-            pieces.append(f'#pragma GCC push_options\n#pragma GCC optimize ("O0")\n{body}#pragma GCC pop_options\n')
-            pieces.append(chunk[close + 3 :])
-        last = end
-    pieces.append(source[last:])
-    return "".join(pieces)

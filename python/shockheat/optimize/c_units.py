@@ -1,0 +1,153 @@
+"""The C that CasADi generates for an NLP, split into translation units compiled side by side.
+
+A generated file holds two kinds of functions. The arithmetic ones, generated from SX graphs (the
+RK4 step and its derivatives), run once per step of the rollout and are worth optimising; the
+rest, from MX graphs (the towers of loops over the steps, copies, the exported entry points),
+move data, cost little at run time, but are most of the code. :func:`split_source` puts the
+arithmetic into one unit compiled at :data:`ARITHMETIC_FLAGS` and the rest into :data:`GLUE_UNITS`
+more at :data:`GLUE_FLAGS`; :func:`build_library` compiles the units in concurrent processes and
+links them into one shared library. Functions called across units are given external linkage with
+hidden visibility, so that only CasADi's exported entry points are seen outside the library.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = [
+    "ARITHMETIC_FLAGS",
+    "GLUE_FLAGS",
+    "GLUE_UNITS",
+    "LINK_FLAGS",
+    "TranslationUnit",
+    "build_library",
+    "split_source",
+]
+
+#: Flags of every unit: position-independent, internal functions hidden; CasADi's exported entry
+#: points are marked visible when ``GCC_HASCLASSVISIBILITY`` is defined.
+COMMON_FLAGS = ("-fPIC", "-fvisibility=hidden", "-DGCC_HASCLASSVISIBILITY")
+#: The arithmetic unit: -Og. Measured on the 10.24 s standard problem (5120 RK4 steps, exact
+#: Hessian; processor time of GCC 12): 0.37 s at -Og, 0.74-0.89 s at -O1 or -O2, with IPOPT's
+#: solve as fast (0.53 s for 7 iterations at -Og, -O1 and -O2 alike).
+ARITHMETIC_FLAGS = ("-Og", *COMMON_FLAGS)
+#: The glue units: -O0 (three quarters of the code, 0.6 s at -O0; optimising it gains nothing
+#: measurable at run time).
+GLUE_FLAGS = ("-O0", *COMMON_FLAGS)
+#: Glue units compiled side by side with the arithmetic unit. Measured on the standard problem on
+#: two cores shared with other jobs (load 3-4): one glue unit 1.1-1.2 s of processor time, 1.8-1.9 s
+#: wall; two 1.1-1.2 s and the same wall time; three 1.3 s and 2.2-2.3 s wall.
+GLUE_UNITS = 1
+LINK_FLAGS = ("-shared",)
+
+#: The head of a function CasADi generates: an internal one (``static int casadi_f<n>``) or an
+#: exported entry point.
+_FUNCTION = re.compile(r"^(?:static int casadi_f\d+|CASADI_SYMBOL_EXPORT int \w+)\(const casadi_real\*\* arg", re.M)
+#: The first line of the body of a function generated from an SX graph (its work variables).
+_ARITHMETIC_BODY = re.compile(r"\)\s*\{\n  casadi_real a\d")
+#: A definition of one of CasADi's runtime helpers (``casadi_sq``, ``casadi_fmax``, ...).
+_HELPER = re.compile(r"^((?:casadi_real|casadi_int|void|int) casadi_\w+\([^)]*\)) \{", re.M)
+#: A function defined in the preamble: a runtime helper or an exported version query.
+_DEFINITION = re.compile(r"^((?:CASADI_SYMBOL_EXPORT )?(?:casadi_real|casadi_int|void|int) \w+\([^)]*\))\s*\{", re.M)
+#: The end of the block that defines ``CASADI_SYMBOL_EXPORT``: the macros a unit needs.
+_EXPORT_MACRO = "/* Symbol visibility in DLLs */"
+
+
+@dataclass(frozen=True)
+class TranslationUnit:
+    """One C file of a library and the flags it is compiled with."""
+
+    name: str
+    source: str
+    flags: tuple[str, ...]
+
+
+def split_source(source: str, name: str, glue_units: int = GLUE_UNITS) -> list[TranslationUnit]:
+    """The generated C ``source`` as one arithmetic unit (``name_arith.c``) and ``glue_units``
+    glue units (``name_glue<i>.c``); the source alone, at :data:`ARITHMETIC_FLAGS`, if it has no
+    arithmetic function or is not laid out as CasADi 3.6-3.8 lays it out."""
+    starts = [m.start() for m in _FUNCTION.finditer(source)]
+    macros_start = source.find(_EXPORT_MACRO)
+    if not starts or macros_start < 0 or macros_start > starts[0]:
+        return [TranslationUnit(f"{name}.c", source, ARITHMETIC_FLAGS)]
+    preamble = source[: starts[0]]
+    macros_end = preamble.index("#endif\n#endif\n", macros_start) + len("#endif\n#endif\n")
+    # every internal function gets external linkage (hidden) and a declaration in every unit
+    arithmetic, glue, declarations = [], [], []
+    for start, end in zip(starts, [*starts[1:], len(source)]):
+        chunk = source[start:end]
+        close = chunk.find("\n}\n")
+        head = chunk[: chunk.index(")") + 1]
+        if not chunk.startswith("static "):
+            glue.append(chunk)
+            continue
+        chunk, head = chunk[len("static ") :], head[len("static ") :]
+        declarations.append(f"{head};\n")
+        if close >= 0 and _ARITHMETIC_BODY.match(chunk, len(head) - 1):
+            arithmetic.append(chunk)
+        else:
+            glue.append(chunk)
+    if not arithmetic:
+        return [TranslationUnit(f"{name}.c", source, ARITHMETIC_FLAGS)]
+    declared = "".join(declarations)
+    helpers = "".join(f"{m.group(1)};\n" for m in _HELPER.finditer(preamble))
+    units = [
+        TranslationUnit(
+            f"{name}_arith.c", preamble[:macros_end] + "\n" + helpers + "".join(arithmetic), ARITHMETIC_FLAGS
+        )
+    ]
+    parts: list[list[str]] = [[] for _ in range(max(1, min(glue_units, len(glue))))]
+    sizes = [0] * len(parts)
+    for chunk in sorted(glue, key=len, reverse=True):  # balanced by size, the largest first
+        i = sizes.index(min(sizes))
+        parts[i].append(chunk)
+        sizes[i] += len(chunk)
+    for i, part in enumerate(parts):
+        # the runtime helpers are defined in the first glue unit and declared in the others
+        head = preamble if i == 0 else _declarations_only(preamble)
+        units.append(TranslationUnit(f"{name}_glue{i}.c", head + declared + "".join(part), GLUE_FLAGS))
+    return units
+
+
+def _declarations_only(preamble: str) -> str:
+    """``preamble`` with each function it defines (CasADi's runtime helpers, its version
+    queries) replaced by a declaration; the macros and the static tables kept."""
+    pieces, last = [], 0
+    for m in _DEFINITION.finditer(preamble):
+        line_end = preamble.index("\n", m.end())
+        one_line = preamble[m.end() : line_end].rstrip().endswith("}")
+        end = line_end + 1 if one_line else preamble.index("\n}\n", m.end()) + 3
+        pieces.append(preamble[last : m.start()])
+        pieces.append(f"{m.group(1)};\n")
+        last = end
+    pieces.append(preamble[last:])
+    return "".join(pieces)
+
+
+def build_library(compiler: str, units: Sequence[TranslationUnit], folder: Path, target: Path) -> str | None:
+    """Compile ``units`` in ``folder``, each in its own process at the same time, and link them
+    into the shared library ``target``; ``None`` when built, else the compiler's complaint."""
+    objects, jobs = [], []
+    for unit in units:
+        path = folder / unit.name
+        path.write_text(unit.source, encoding="utf-8")
+        obj = path.with_suffix(".o")
+        objects.append(obj)
+        command = [compiler, "-c", *unit.flags, "-o", str(obj), str(path)]
+        jobs.append((command, subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)))
+    failures = []
+    for command, job in jobs:
+        _, stderr = job.communicate()
+        if job.returncode != 0:
+            failures.append(f"{' '.join(command[:-3])} failed: {stderr[-2000:]}")
+    if failures:
+        return "\n".join(failures)
+    command = [compiler, *LINK_FLAGS, "-o", str(target), *map(str, objects), "-lm"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        return f"{' '.join(command[:3])} failed: {done.stderr[-2000:]}"
+    return None
