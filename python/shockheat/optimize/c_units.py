@@ -4,8 +4,8 @@ A generated file holds two kinds of functions. The arithmetic ones, generated fr
 RK4 step and its derivatives), run once per step of the rollout and are worth optimising; the
 rest, from MX graphs (the towers of loops over the steps, copies, the exported entry points),
 move data, cost little at run time, but are most of the code. :func:`split_source` puts the
-arithmetic into one unit compiled at :data:`ARITHMETIC_FLAGS` and the rest into :data:`GLUE_UNITS`
-more at :data:`GLUE_FLAGS`; :func:`build_library` compiles the units in concurrent processes and
+arithmetic, with CasADi's runtime helpers (the copies and clears the glue calls), into one unit
+compiled at :data:`ARITHMETIC_FLAGS` and the rest into :data:`GLUE_UNITS` more at :data:`GLUE_FLAGS`; :func:`build_library` compiles the units in concurrent processes and
 links them into one shared library. Functions called across units are given external linkage with
 hidden visibility, so that only CasADi's exported entry points are seen outside the library.
 """
@@ -32,8 +32,9 @@ __all__ = [
 #: points are marked visible when ``GCC_HASCLASSVISIBILITY`` is defined.
 COMMON_FLAGS = ("-fPIC", "-fvisibility=hidden", "-DGCC_HASCLASSVISIBILITY")
 #: The arithmetic unit: -Og. Measured on the 10.24 s standard problem (5120 RK4 steps, exact
-#: Hessian; processor time of GCC 12): 0.37 s at -Og, 0.74-0.89 s at -O1 or -O2, with IPOPT's
-#: solve as fast (0.53 s for 7 iterations at -Og, -O1 and -O2 alike).
+#: Hessian; processor time of GCC 12, least of five): 0.38 s at -Og, 0.54 s at -O1, and the glue
+#: 0.59 s, against 1.17 s for the whole file at -O1 with the glue marked -O0; IPOPT's solve as fast
+#: (0.73 s for 15 iterations in each; with the runtime helpers left in the glue at -O0, 0.85 s).
 ARITHMETIC_FLAGS = ("-Og", *COMMON_FLAGS)
 #: The glue units: -O0 (three quarters of the code, 0.6 s at -O0; optimising it gains nothing
 #: measurable at run time).
@@ -51,9 +52,10 @@ _FUNCTION = re.compile(r"^(?:static int casadi_f\d+|CASADI_SYMBOL_EXPORT int \w+
 _ARITHMETIC_BODY = re.compile(r"\)\s*\{\n  casadi_real a\d")
 #: A definition of one of CasADi's runtime helpers (``casadi_sq``, ``casadi_fmax``, ...).
 _HELPER = re.compile(r"^((?:casadi_real|casadi_int|void|int) casadi_\w+\([^)]*\)) \{", re.M)
-#: A function defined in the preamble: a runtime helper or an exported version query.
-_DEFINITION = re.compile(r"^((?:CASADI_SYMBOL_EXPORT )?(?:casadi_real|casadi_int|void|int) \w+\([^)]*\))\s*\{", re.M)
-#: The end of the block that defines ``CASADI_SYMBOL_EXPORT``: the macros a unit needs.
+#: A definition of an exported function in the preamble (CasADi's version queries).
+_EXPORTED = re.compile(r"^(CASADI_SYMBOL_EXPORT (?:casadi_real|casadi_int|void|int) \w+\([^)]*\))\s*\{", re.M)
+#: The comment before the block that defines ``CASADI_SYMBOL_EXPORT``: its place in the preamble
+#: tells that the source is laid out as this module expects.
 _EXPORT_MACRO = "/* Symbol visibility in DLLs */"
 
 
@@ -75,7 +77,6 @@ def split_source(source: str, name: str, glue_units: int = GLUE_UNITS) -> list[T
     if not starts or macros_start < 0 or macros_start > starts[0]:
         return [TranslationUnit(f"{name}.c", source, ARITHMETIC_FLAGS)]
     preamble = source[: starts[0]]
-    macros_end = preamble.index("#endif\n#endif\n", macros_start) + len("#endif\n#endif\n")
     # every internal function gets external linkage (hidden) and a declaration in every unit
     arithmetic, glue, declarations = [], [], []
     for start, end in zip(starts, [*starts[1:], len(source)]):
@@ -94,12 +95,10 @@ def split_source(source: str, name: str, glue_units: int = GLUE_UNITS) -> list[T
     if not arithmetic:
         return [TranslationUnit(f"{name}.c", source, ARITHMETIC_FLAGS)]
     declared = "".join(declarations)
-    helpers = "".join(f"{m.group(1)};\n" for m in _HELPER.finditer(preamble))
-    units = [
-        TranslationUnit(
-            f"{name}_arith.c", preamble[:macros_end] + "\n" + helpers + "".join(arithmetic), ARITHMETIC_FLAGS
-        )
-    ]
+    # the runtime helpers (copies, clears: most of what the glue does) are optimised with the
+    # arithmetic; CasADi's exported version queries stay in the first glue unit
+    units = [TranslationUnit(f"{name}_arith.c", _declared(preamble, _EXPORTED) + "".join(arithmetic), ARITHMETIC_FLAGS)]
+    glue_preamble = _declared(preamble, _HELPER)
     parts: list[list[str]] = [[] for _ in range(max(1, min(glue_units, len(glue))))]
     sizes = [0] * len(parts)
     for chunk in sorted(glue, key=len, reverse=True):  # balanced by size, the largest first
@@ -107,25 +106,21 @@ def split_source(source: str, name: str, glue_units: int = GLUE_UNITS) -> list[T
         parts[i].append(chunk)
         sizes[i] += len(chunk)
     for i, part in enumerate(parts):
-        # the runtime helpers are defined in the first glue unit and declared in the others
-        head = preamble if i == 0 else _declarations_only(preamble)
+        head = glue_preamble if i == 0 else _declared(glue_preamble, _EXPORTED)
         units.append(TranslationUnit(f"{name}_glue{i}.c", head + declared + "".join(part), GLUE_FLAGS))
     return units
 
 
-def _declarations_only(preamble: str) -> str:
-    """``preamble`` with each function it defines (CasADi's runtime helpers, its version
-    queries) replaced by a declaration; the macros and the static tables kept."""
+def _declared(preamble: str, definitions: re.Pattern[str]) -> str:
+    """``preamble`` with each function it defines that ``definitions`` matches (its head, the
+    first group) replaced by a declaration; the macros, the static tables and the rest kept."""
     pieces, last = [], 0
-    for m in _DEFINITION.finditer(preamble):
-        line_end = preamble.index("\n", m.end())
-        one_line = preamble[m.end() : line_end].rstrip().endswith("}")
-        end = line_end + 1 if one_line else preamble.index("\n}\n", m.end()) + 3
-        pieces.append(preamble[last : m.start()])
-        pieces.append(f"{m.group(1)};\n")
-        last = end
-    pieces.append(preamble[last:])
-    return "".join(pieces)
+    for m in definitions.finditer(preamble):
+        line_end = preamble.index("\n", m.start())
+        one_line = preamble[m.start() : line_end].rstrip().endswith("}")
+        pieces += [preamble[last : m.start()], f"{m.group(1)};\n"]
+        last = line_end + 1 if one_line else preamble.index("\n}\n", m.start()) + 3
+    return "".join(pieces) + preamble[last:]
 
 
 def build_library(compiler: str, units: Sequence[TranslationUnit], folder: Path, target: Path) -> str | None:
