@@ -5,8 +5,9 @@ RK4 step and its derivatives), run once per step of the rollout and are worth op
 rest, from MX graphs (the towers of loops over the steps, copies, the exported entry points),
 move data, cost little at run time, but are most of the code. :func:`split_source` puts the
 arithmetic, with CasADi's runtime helpers (the copies and clears the glue calls), into one unit
-compiled at :data:`ARITHMETIC_FLAGS` and the rest into :data:`GLUE_UNITS` more at :data:`GLUE_FLAGS`; :func:`build_library` compiles the units in concurrent processes and
-links them into one shared library. Functions called across units are given external linkage with
+compiled at :data:`ARITHMETIC_FLAGS`, and the rest into :data:`GLUE_UNITS` more at
+:data:`GLUE_FLAGS`; :func:`build_library` compiles the units in concurrent processes and links
+them into one shared library. Functions called across units are given external linkage with
 hidden visibility, so that only CasADi's exported entry points are seen outside the library.
 """
 
