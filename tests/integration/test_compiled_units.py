@@ -42,9 +42,10 @@ def test_the_split_units_compute_what_the_virtual_machine_computes(tmp_path: Pat
     for f in functions:
         generator.add(f)
     source = Path(generator.generate(str(tmp_path) + os.sep)).read_text(encoding="utf-8")
-    units = split_source(source, "rollout")
-    assert [u.flags for u in units] == [ARITHMETIC_FLAGS, GLUE_FLAGS]
-    assert "casadi_real a0" in units[0].source and "casadi_real a0" not in units[1].source
+    units = split_source(source, "rollout", arithmetic_units=2, glue_units=2)
+    assert [u.flags for u in units] == [ARITHMETIC_FLAGS] * 2 + [GLUE_FLAGS] * 2
+    assert all("casadi_real a0" in u.source for u in units[:2])
+    assert not any("casadi_real a0" in u.source for u in units[2:])
     library = tmp_path / "rollout.so"
     assert build_library(c_compiler(), units, tmp_path, library) is None
 
@@ -54,8 +55,8 @@ def test_the_split_units_compute_what_the_virtual_machine_computes(tmp_path: Pat
         compiled = ca.external(f.name(), str(library))
         np.testing.assert_allclose(np.array(compiled(x0, road)), np.array(f(x0, road)), rtol=1e-12, atol=1e-15)
     # only CasADi's entry points are exported: a function called across units stays hidden
-    crossing = re.search(r"^int casadi_(f\d+)\(", units[0].source, re.M)
-    assert crossing is not None and f"int casadi_{crossing.group(1)}(" in units[1].source
+    crossing = re.search(r"^int casadi_(f\d+)\(.*\{$", units[0].source, re.M)
+    assert crossing is not None and f"int casadi_{crossing.group(1)}(" in units[2].source
     loaded = ctypes.CDLL(str(library))
     assert hasattr(loaded, "energy_hess")
     with pytest.raises(AttributeError):

@@ -21,6 +21,7 @@ from pathlib import Path
 
 __all__ = [
     "ARITHMETIC_FLAGS",
+    "ARITHMETIC_UNITS",
     "GLUE_FLAGS",
     "GLUE_UNITS",
     "LINK_FLAGS",
@@ -40,7 +41,10 @@ ARITHMETIC_FLAGS = ("-Og", *COMMON_FLAGS)
 #: The glue units: -O0 (three quarters of the code, 0.6 s at -O0; optimising it gains nothing
 #: measurable at run time).
 GLUE_FLAGS = ("-O0", *COMMON_FLAGS)
-#: Glue units compiled side by side with the arithmetic unit. Measured on the standard problem on
+#: Arithmetic units compiled side by side (with the exact Hessian by forward sensitivities the
+#: arithmetic takes longest to compile: on the standard problem 0.5-0.7 s, the glue 0.4 s).
+ARITHMETIC_UNITS = 2
+#: Glue units compiled side by side with the arithmetic units. Measured on the standard problem on
 #: two cores shared with other jobs (load 3-4): one glue unit 1.1-1.2 s of processor time, 1.8-1.9 s
 #: wall; two 1.1-1.2 s and the same wall time; three 1.3 s and 2.2-2.3 s wall.
 GLUE_UNITS = 1
@@ -69,10 +73,13 @@ class TranslationUnit:
     flags: tuple[str, ...]
 
 
-def split_source(source: str, name: str, glue_units: int = GLUE_UNITS) -> list[TranslationUnit]:
-    """The generated C ``source`` as one arithmetic unit (``name_arith.c``) and ``glue_units``
-    glue units (``name_glue<i>.c``); the source alone, at :data:`ARITHMETIC_FLAGS`, if it has no
-    arithmetic function or is not laid out as CasADi 3.6-3.8 lays it out."""
+def split_source(
+    source: str, name: str, arithmetic_units: int = ARITHMETIC_UNITS, glue_units: int = GLUE_UNITS
+) -> list[TranslationUnit]:
+    """The generated C ``source`` as ``arithmetic_units`` arithmetic units (``name_arith<i>.c``)
+    and ``glue_units`` glue units (``name_glue<i>.c``), each kind balanced by size; the source
+    alone, at :data:`ARITHMETIC_FLAGS`, if it has no arithmetic function or is not laid out as
+    CasADi 3.6-3.8 lays it out."""
     starts = [m.start() for m in _FUNCTION.finditer(source)]
     macros_start = source.find(_EXPORT_MACRO)
     if not starts or macros_start < 0 or macros_start > starts[0]:
@@ -96,20 +103,35 @@ def split_source(source: str, name: str, glue_units: int = GLUE_UNITS) -> list[T
     if not arithmetic:
         return [TranslationUnit(f"{name}.c", source, ARITHMETIC_FLAGS)]
     declared = "".join(declarations)
-    # the runtime helpers (copies, clears: most of what the glue does) are optimised with the
-    # arithmetic; CasADi's exported version queries stay in the first glue unit
-    units = [TranslationUnit(f"{name}_arith.c", _declared(preamble, _EXPORTED) + "".join(arithmetic), ARITHMETIC_FLAGS)]
+    # the runtime helpers (copies, clears: most of what the glue does) are defined, optimised, in
+    # the first arithmetic unit; CasADi's exported version queries in the first glue unit
+    helpers = _declared(preamble, _EXPORTED)
+    no_definitions = _declared(_declared(preamble, _EXPORTED), _HELPER)
+    units = [
+        TranslationUnit(
+            f"{name}_arith{i}.c", (helpers if i == 0 else no_definitions) + declared + part, ARITHMETIC_FLAGS
+        )
+        for i, part in enumerate(_balanced(arithmetic, arithmetic_units))
+    ]
     glue_preamble = _declared(preamble, _HELPER)
-    parts: list[list[str]] = [[] for _ in range(max(1, min(glue_units, len(glue))))]
+    units += [
+        TranslationUnit(
+            f"{name}_glue{i}.c", (glue_preamble if i == 0 else no_definitions) + declared + part, GLUE_FLAGS
+        )
+        for i, part in enumerate(_balanced(glue, glue_units))
+    ]
+    return units
+
+
+def _balanced(chunks: list[str], count: int) -> list[str]:
+    """``chunks`` joined into at most ``count`` parts of about equal length (the largest first)."""
+    parts: list[list[str]] = [[] for _ in range(max(1, min(count, len(chunks))))]
     sizes = [0] * len(parts)
-    for chunk in sorted(glue, key=len, reverse=True):  # balanced by size, the largest first
+    for chunk in sorted(chunks, key=len, reverse=True):
         i = sizes.index(min(sizes))
         parts[i].append(chunk)
         sizes[i] += len(chunk)
-    for i, part in enumerate(parts):
-        head = glue_preamble if i == 0 else _declared(glue_preamble, _EXPORTED)
-        units.append(TranslationUnit(f"{name}_glue{i}.c", head + declared + "".join(part), GLUE_FLAGS))
-    return units
+    return ["".join(part) for part in parts]
 
 
 def _declared(preamble: str, definitions: re.Pattern[str]) -> str:

@@ -39,8 +39,9 @@ __all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "nlp_cache_dir
 #: -O1 and the MX glue at -O0 1.0-1.5 s; the arithmetic at -Og, apart from the glue, 1.0-1.2 s,
 #: an iteration as fast as at -O2.
 COMPILER_FLAGS = (*ARITHMETIC_FLAGS, *GLUE_FLAGS, *LINK_FLAGS)
-#: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT).
-_CODE_OPTIONS = ("ipopt.hessian_approximation",)
+#: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT):
+#: the Hessian's kind, and the functions given in place of CasADi's derivatives.
+_CODE_OPTIONS = ("ipopt.hessian_approximation", "hess_lag", "grad_f", "jac_g")
 
 
 class CompilationWarning(RuntimeWarning):
@@ -75,7 +76,9 @@ def solver(
     library = _cached_library(name, problem, options, functions)
     if library is None:
         return solver(name, problem, options, functions, compile_c=False)
-    loaded = ca.nlpsol(name, "ipopt", str(library), dict(options))
+    # the functions given as options are in the library, compiled: not passed again
+    steering = {k: v for k, v in options.items() if not isinstance(v, ca.Function)}
+    loaded = ca.nlpsol(name, "ipopt", str(library), steering)
     return CompiledNlp(loaded, {f.name(): ca.external(f.name(), str(library)) for f in functions}, True)
 
 
@@ -92,8 +95,12 @@ def _key(problem: Mapping[str, ca.MX], options: Mapping[str, Any], functions: Se
     digest.update(ca.Function("nlp_key", inputs, outputs).serialize().encode())
     for f in functions:
         digest.update(f.serialize().encode())
-    settings = [str(getattr(ca, "__version__", "")), *COMPILER_FLAGS, *(f"{k}={options.get(k)}" for k in _CODE_OPTIONS)]
-    digest.update("\n".join(settings).encode())
+    for option in _CODE_OPTIONS:
+        value = options.get(option)
+        digest.update(
+            f"{option}=".encode() + (value.serialize() if isinstance(value, ca.Function) else str(value)).encode()
+        )
+    digest.update("\n".join([str(getattr(ca, "__version__", "")), *COMPILER_FLAGS]).encode())
     return digest.hexdigest()[:24]
 
 

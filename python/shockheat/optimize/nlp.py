@@ -47,6 +47,10 @@ class Nlp:
     evaluate: ca.Function
 
 
+#: The keys of :func:`squared_metrics`, in order.
+SQUARE_KEYS = ("heat", "weighted_acceleration_rms", "tyre_load_ratio", "travel_rms", "travel_peak")
+
+
 def squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
     """Heat [W] and the squares of the ride metrics (the peak travel as a row of squares)."""
     return {
@@ -56,6 +60,18 @@ def squared_metrics(metrics: Metrics, static_load: float) -> dict[str, ca.MX]:
         "travel_rms": metrics.dz_ms,
         "travel_peak": metrics.dz**2,
     }
+
+
+def squares_vector(squares: Mapping[str, ca.MX]) -> ca.MX:
+    """The squares of :func:`squared_metrics` as one column, in that order (the peak travel's
+    row last)."""
+    return ca.vertcat(*[ca.vec(squares[k]) for k in SQUARE_KEYS])
+
+
+def squares_from_vector(vector: ca.MX) -> dict[str, ca.MX]:
+    """The inverse of :func:`squares_vector`: the peak travel's squares as a row again."""
+    scalars = {k: vector[i] for i, k in enumerate(SQUARE_KEYS[:-1])}
+    return {**scalars, SQUARE_KEYS[-1]: vector[len(scalars) :].T}
 
 
 def design_problem(nlp: Nlp, limits: Sequence[str]) -> dict[str, ca.MX]:

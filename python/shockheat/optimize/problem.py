@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -34,12 +34,13 @@ from ..errors import InputError
 from ..model import QuarterCar
 from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
 from . import compiled_nlp
+from .lagrangian_hessian import lagrangian_hessian
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
 from .result import DesignResult, InfeasibleDesignError
 from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
-from .transcription import ShootingTranscription, check_rk4_step
+from .transcription import Metrics, ShootingTranscription, check_rk4_step
 from .variables import DesignVariable, design_variables, grid_points
 
 #: Relative violation of a limit above which a solver's point counts as infeasible.
@@ -193,20 +194,28 @@ class DamperDesign:
         return p0, x0
 
     @cached_property
+    def _shooting(self) -> ShootingTranscription:
+        return self.transcription(*self.base_point)
+
+    def _squares_of(self, metrics: Metrics) -> dict[str, ca.MX]:
+        """The squared metrics (:func:`~.nlp.squared_metrics`) with the vehicle's static tyre load."""
+        p0, names = self.base_point[0], self.scenario.model().parameter_names
+        return squared_metrics(metrics, (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")])
+
+    @cached_property
     def _nlp(self) -> Nlp:
         """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz`` and the
         initial state."""
-        p0, x0 = self.base_point
+        p0 = self.base_point[0]
         names = self.scenario.model().parameter_names
         v_scale = float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
         variables = self.design_variables
         theta = ca.MX.sym("theta", len(variables))
-        static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
-        shooting = self.transcription(p0, x0)
+        shooting = self._shooting
         start = ca.MX.sym("x0", shooting.x0.size)
         constants = ca.MX.sym("constants", shooting.constants.size)
         road = ca.MX.sym("road", *shooting.road.shape)
-        squares = squared_metrics(shooting.metrics(theta, start, road, constants), static_load)
+        squares = self._squares_of(shooting.metrics(theta, start, road, constants))
         record = ca.vertcat(start, constants, ca.vec(road))
         return Nlp(
             theta=theta,
@@ -291,11 +300,12 @@ class DamperDesign:
         """IPOPT's solver of the design NLP (and :attr:`Nlp.evaluate` beside it), compiled when
         :meth:`_compile_c`. Its parameters: the heat scale [W] (the warm start's heat), the
         inverse squares of the active limits, the record (:attr:`Nlp.record`)."""
-        problem = design_problem(self._nlp, tuple(self.limits.active()))
+        limits = tuple(self.limits.active())
+        problem = design_problem(self._nlp, limits)
         return compiled_nlp.solver(
             "damper_design",
             problem,
-            self._ipopt_options(),
+            self._solver_options(lambda nlp: design_problem(nlp, limits)),
             functions=(self._nlp.evaluate,),
             compile_c=self._compile_c(),
         )
@@ -340,8 +350,16 @@ class DamperDesign:
         """Whether the NLP's functions are compiled to C: :attr:`jit`, or by the record's length."""
         return bool(self.jit) if self.jit is not None else round(self.scenario.duration / self.step) >= JIT_STEPS
 
-    def _ipopt_options(self) -> dict[str, Any]:
-        return ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
+    def _solver_options(self, build: Callable[[Nlp], Mapping[str, ca.MX]]) -> dict[str, Any]:
+        """IPOPT's options for the NLP ``build(nlp)``: the exact Hessian, where it is used, by
+        forward sensitivities (:mod:`.lagrangian_hessian`: a third of the time of CasADi's AD)."""
+        options = ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
+        if self.hessian_method() == "exact":
+            squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
+            hessian = lagrangian_hessian(self._nlp, self._shooting, squares_of, build)
+            if hessian is not None:
+                options["hess_lag"] = hessian
+        return options
 
     def _worst_violation(self, values: dict[str, float]) -> str | None:
         """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
@@ -361,7 +379,8 @@ class DamperDesign:
         nlp = self._nlp
         limit = self.limits.active()[key]
         problem = least_problem(nlp, key)
-        solver = compiled_nlp.solver("least_" + key, problem, self._ipopt_options(), compile_c=self._compile_c()).solver
+        options = self._solver_options(lambda nlp: least_problem(nlp, key))
+        solver = compiled_nlp.solver("least_" + key, problem, options, compile_c=self._compile_c()).solver
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
         parameters = np.concatenate([[limit**-2], nlp.record_values])
         best, where = math.inf, nlp.theta0
