@@ -297,18 +297,25 @@ class DamperDesign:
 
     @cached_property
     def _design_nlp(self) -> compiled_nlp.CompiledNlp:
-        """IPOPT's solver of the design NLP (and :attr:`Nlp.evaluate` beside it), compiled when
-        :meth:`_compile_c`. Its parameters: the heat scale [W] (the warm start's heat), the
-        inverse squares of the active limits, the record (:attr:`Nlp.record`)."""
+        """IPOPT's solver of the design NLP (and :attr:`Nlp.evaluate` beside it). Its parameters:
+        the heat scale [W] (the warm start's heat), the inverse squares of the active limits,
+        the record (:attr:`Nlp.record`)."""
         limits = tuple(self.limits.active())
-        problem = design_problem(self._nlp, limits)
-        return compiled_nlp.solver(
-            "damper_design",
-            problem,
-            self._solver_options(lambda nlp: design_problem(nlp, limits)),
-            functions=(self._nlp.evaluate,),
-            compile_c=self._compile_c(),
-        )
+        return self._solver("damper_design", lambda nlp: design_problem(nlp, limits), (self._nlp.evaluate,))
+
+    def _solver(
+        self, name: str, build: Callable[[Nlp], Mapping[str, ca.MX]], functions: tuple[ca.Function, ...] = ()
+    ) -> compiled_nlp.CompiledNlp:
+        """IPOPT's solver of the NLP ``build(nlp)``, compiled when :meth:`_compile_c`; the exact
+        Hessian, where it is used, by forward sensitivities (:mod:`.lagrangian_hessian`: a third
+        of the time of CasADi's AD through the rollout, a fifth of the time to build)."""
+        options = ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
+        if self.hessian_method() == "exact":
+            squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
+            hessian = lagrangian_hessian(self._nlp, self._shooting, squares_of, build)
+            if hessian is not None:
+                options["hess_lag"] = hessian
+        return compiled_nlp.solver(name, build(self._nlp), options, functions, compile_c=self._compile_c())
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
@@ -350,17 +357,6 @@ class DamperDesign:
         """Whether the NLP's functions are compiled to C: :attr:`jit`, or by the record's length."""
         return bool(self.jit) if self.jit is not None else round(self.scenario.duration / self.step) >= JIT_STEPS
 
-    def _solver_options(self, build: Callable[[Nlp], Mapping[str, ca.MX]]) -> dict[str, Any]:
-        """IPOPT's options for the NLP ``build(nlp)``: the exact Hessian, where it is used, by
-        forward sensitivities (:mod:`.lagrangian_hessian`: a third of the time of CasADi's AD)."""
-        options = ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
-        if self.hessian_method() == "exact":
-            squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
-            hessian = lagrangian_hessian(self._nlp, self._shooting, squares_of, build)
-            if hessian is not None:
-                options["hess_lag"] = hessian
-        return options
-
     def _worst_violation(self, values: dict[str, float]) -> str | None:
         """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
         worst, name = FEASIBILITY_TOLERANCE, None
@@ -378,9 +374,7 @@ class DamperDesign:
         """
         nlp = self._nlp
         limit = self.limits.active()[key]
-        problem = least_problem(nlp, key)
-        options = self._solver_options(lambda nlp: least_problem(nlp, key))
-        solver = compiled_nlp.solver("least_" + key, problem, options, compile_c=self._compile_c()).solver
+        solver = self._solver("least_" + key, lambda n: least_problem(n, key)).solver
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
         parameters = np.concatenate([[limit**-2], nlp.record_values])
         best, where = math.inf, nlp.theta0
