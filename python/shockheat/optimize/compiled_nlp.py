@@ -21,7 +21,7 @@ import hashlib
 import os
 import tempfile
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -31,7 +31,7 @@ import casadi as ca
 from ..codegen import c_compiler, cache_directory
 from .c_units import ARITHMETIC_FLAGS, GLUE_FLAGS, LINK_FLAGS, build_library, split_source
 
-__all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "nlp_cache_directory", "solver"]
+__all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "LazyHessian", "nlp_cache_directory", "solver"]
 
 #: Flags of the C compiler, by translation unit (:mod:`.c_units`). Measured on the 10.24 s standard
 #: problem (5120 RK4 steps, exact Hessian; processor time of the compiler): all in one file at -O2
@@ -62,33 +62,55 @@ def nlp_cache_directory() -> Path:
     return cache_directory().parent / "nlp"
 
 
+@dataclass(frozen=True)
+class LazyHessian:
+    """IPOPT's ``hess_lag`` in place of CasADi's Hessian of the Lagrangian, built on demand
+    (``build``; ``None``: CasADi's after all); ``tag`` names what it is made of beyond the NLP's
+    own graph, for the name of the compiled library, so that a library found in the cache needs
+    no Hessian built."""
+
+    build: Callable[[], ca.Function | None]
+    tag: str
+
+
 def solver(
     name: str,
     problem: Mapping[str, ca.MX],
     options: Mapping[str, Any],
     functions: Sequence[ca.Function] = (),
     compile_c: bool = True,
+    hessian: LazyHessian | None = None,
 ) -> CompiledNlp:
     """``casadi.nlpsol(name, "ipopt", problem, options)`` and ``functions`` (same inputs as any
-    CasADi function), compiled to C when ``compile_c`` (from the cache when built before)."""
+    CasADi function), compiled to C when ``compile_c`` (from the cache when built before), with
+    the Hessian ``hessian`` where given."""
     if not compile_c:
-        return CompiledNlp(ca.nlpsol(name, "ipopt", dict(problem), dict(options)), _by_name(functions), False)
-    library = _cached_library(name, problem, options, functions)
+        plain = ca.nlpsol(name, "ipopt", dict(problem), {**options, **_hessian_option(hessian)})
+        return CompiledNlp(plain, _by_name(functions), False)
+    library = _cached_library(name, problem, options, functions, hessian)
     if library is None:
-        return solver(name, problem, options, functions, compile_c=False)
-    # the functions given as options are in the library, compiled: not passed again
-    steering = {k: v for k, v in options.items() if not isinstance(v, ca.Function)}
-    loaded = ca.nlpsol(name, "ipopt", str(library), steering)
+        return solver(name, problem, options, functions, compile_c=False, hessian=hessian)
+    loaded = ca.nlpsol(name, "ipopt", str(library), dict(options))
     return CompiledNlp(loaded, {f.name(): ca.external(f.name(), str(library)) for f in functions}, True)
+
+
+def _hessian_option(hessian: LazyHessian | None) -> dict[str, ca.Function]:
+    built = hessian.build() if hessian is not None else None
+    return {} if built is None else {"hess_lag": built}
 
 
 def _by_name(functions: Sequence[ca.Function]) -> dict[str, ca.Function]:
     return {f.name(): f for f in functions}
 
 
-def _key(problem: Mapping[str, ca.MX], options: Mapping[str, Any], functions: Sequence[ca.Function]) -> str:
+def _key(
+    problem: Mapping[str, ca.MX],
+    options: Mapping[str, Any],
+    functions: Sequence[ca.Function],
+    hessian: LazyHessian | None,
+) -> str:
     """A hash of everything the generated code depends on: the expression graphs, the options
-    that change the code, CasADi's version and the compiler's flags."""
+    that change the code, the Hessian's tag, CasADi's version and the compiler's flags."""
     inputs = [problem[k] for k in ("x", "p") if k in problem]
     outputs = [problem[k] for k in ("f", "g") if k in problem]
     digest = hashlib.sha256()
@@ -105,19 +127,23 @@ def _key(problem: Mapping[str, ca.MX], options: Mapping[str, Any], functions: Se
 
 
 def _cached_library(
-    name: str, problem: Mapping[str, ca.MX], options: Mapping[str, Any], functions: Sequence[ca.Function]
+    name: str,
+    problem: Mapping[str, ca.MX],
+    options: Mapping[str, Any],
+    functions: Sequence[ca.Function],
+    hessian: LazyHessian | None,
 ) -> Path | None:
     """The compiled library of the NLP in the cache, built when missing; ``None`` where it
     cannot be built (no compiler, the cache folder not writable, the compiler failed)."""
     directory = nlp_cache_directory()
-    target = directory / f"{name}-{_key(problem, options, functions)}.so"
+    target = directory / f"{name}-{_key(problem, options, functions, hessian)}.so"
     if target.exists():
         return target
     try:
         compiler = c_compiler()
         directory.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
-            plain = ca.nlpsol(name, "ipopt", dict(problem), dict(options))
+            plain = ca.nlpsol(name, "ipopt", dict(problem), {**options, **_hessian_option(hessian)})
             generator = ca.CodeGenerator(f"{name}.c")
             generator.add(plain.oracle())
             for internal in plain.get_function():

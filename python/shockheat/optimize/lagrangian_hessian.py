@@ -22,14 +22,16 @@ q''(X)[S_i, S_j]``. On the standard problem: about 10 ms a call, no reverse swee
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 from collections.abc import Callable, Mapping
+from pathlib import Path
 
 import casadi as ca
 
 from .nlp import Nlp, squares_from_vector, squares_vector
 from .transcription import ShootingTranscription
 
-__all__ = ["SECOND_ORDER_BASE", "lagrangian_hessian", "second_order_step"]
+__all__ = ["HESSIAN_TAG", "SECOND_ORDER_BASE", "lagrangian_hessian", "second_order_step"]
 
 #: Steps per level of the second-order rollout's tower of loops (``mapaccum``'s ``base``). The
 #: time to build the tower of this long step (4500 operations) depends on how the base divides
@@ -37,6 +39,17 @@ __all__ = ["SECOND_ORDER_BASE", "lagrangian_hessian", "second_order_step"]
 #: 0.33; 10: 0.07, 0.07, 0.08, 0.88; 12: 0.01, 0.16, 0.16, 0.18; 16: 0.03, 0.03, 0.55, 0.57;
 #: 32: 0.25, 0.24, 0.26, 0.28.
 SECOND_ORDER_BASE = 12
+
+
+#: What the Hessian is made of beyond the NLP's own graph, for the names of compiled libraries
+#: (:class:`~.compiled_nlp.LazyHessian`): a hash of the code that builds it (this module and the
+#: squares' layout of :mod:`.nlp`), which holds :data:`SECOND_ORDER_BASE`.
+HESSIAN_TAG = (
+    "forward-sensitivities-"
+    + hashlib.sha256(
+        b"".join(Path(__file__).with_name(f).read_bytes() for f in ("lagrangian_hessian.py", "nlp.py"))
+    ).hexdigest()[:16]
+)
 
 
 def _pairs(m: int) -> list[tuple[int, int]]:

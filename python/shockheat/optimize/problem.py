@@ -7,8 +7,8 @@ acceleration, the RMS dynamic tyre load and the suspension travel (:class:`Desig
 
 Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
-constraints scaled by their limits squared, the exact Hessian of the Lagrangian by CasADi's AD
-for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
+constraints scaled by their limits squared, the exact Hessian of the Lagrangian by second-order
+forward sensitivities of the rollout (:mod:`.lagrangian_hessian`) for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
 ``benchmarks/bench_optimize.py``). The record (initial state, road, ``sigma_dz``), the heat scale
 and the limits are parameters of the NLP, so its compiled functions serve every drive of one
 length, vehicle and set of decisions (:mod:`.compiled_nlp`). On an earlier prototype,
@@ -34,11 +34,11 @@ from ..errors import InputError
 from ..model import QuarterCar
 from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
 from . import compiled_nlp
-from .lagrangian_hessian import lagrangian_hessian
+from .lagrangian_hessian import HESSIAN_TAG, lagrangian_hessian
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
-from .result import DesignResult, InfeasibleDesignError
+from .result import DesignResult, InfeasibleDesignError, describe_point
 from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
 from .transcription import Metrics, ShootingTranscription, check_rk4_step
 from .variables import DesignVariable, design_variables, grid_points
@@ -62,7 +62,7 @@ class DamperDesign:
     rebound/compression switch (and, for a piecewise-linear damper, each knot) is smoothed inside
     the problem; ``max_iterations``, ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled
     problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
-    start (see :meth:`solve`); ``hessian``: ``"exact"`` (CasADi's AD through the rollout),
+    start (see :meth:`solve`); ``hessian``: ``"exact"`` (forward sensitivities of the rollout),
     ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
     :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``jit``: compile the NLP's functions to C (None:
     from :data:`~.solver_options.JIT_STEPS` RK4 steps on), once per problem shape into the cache of
@@ -194,7 +194,7 @@ class DamperDesign:
         return p0, x0
 
     @cached_property
-    def _shooting(self) -> ShootingTranscription:
+    def _shooting(self) -> ShootingTranscription:  # the optimiser's model of the drive
         return self.transcription(*self.base_point)
 
     def _squares_of(self, metrics: Metrics) -> dict[str, ca.MX]:
@@ -309,13 +309,12 @@ class DamperDesign:
         """IPOPT's solver of the NLP ``build(nlp)``, compiled when :meth:`_compile_c`; the exact
         Hessian, where it is used, by forward sensitivities (:mod:`.lagrangian_hessian`: a third
         of the time of CasADi's AD through the rollout, a fifth of the time to build)."""
-        options = ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
-        if self.hessian_method() == "exact":
-            squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
-            hessian = lagrangian_hessian(self._nlp, self._shooting, squares_of, build)
-            if hessian is not None:
-                options["hess_lag"] = hessian
-        return compiled_nlp.solver(name, build(self._nlp), options, functions, compile_c=self._compile_c())
+        exact = self.hessian_method() == "exact"
+        squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
+        forward = lambda: lagrangian_hessian(self._nlp, self._shooting, squares_of, build)  # noqa: E731
+        hessian = compiled_nlp.LazyHessian(forward, HESSIAN_TAG) if exact else None
+        options = ipopt_options(self.max_iterations, self.tolerance, exact)
+        return compiled_nlp.solver(name, build(self._nlp), options, functions, self._compile_c(), hessian)
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
@@ -347,7 +346,7 @@ class DamperDesign:
         key = max(limits, key=lambda k: min(v[k] for _, v in grid) / limits[k])
         best, at = self._least(key, grid)
         if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
-            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+            raise InfeasibleDesignError.unreachable(key, limits[key], best, self.design_variables, at)
 
     def hessian_method(self) -> str:
         """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
@@ -379,34 +378,22 @@ class DamperDesign:
         parameters = np.concatenate([[limit**-2], nlp.record_values])
         best, where = math.inf, nlp.theta0
         for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
-            level0 = (values[key] / limit) ** 2
-            x0 = np.append(theta, level0)
+            x0 = np.append(theta, (values[key] / limit) ** 2)  # the level: where the start is
             x = np.asarray(solver(x0=x0, p=parameters, lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
             value = self._values(x[:-1])[key]
             if value < best:
                 best, where = value, x[:-1]
         return best, where
 
-    def _describe_point(self, theta: np.ndarray) -> str:
-        return ", ".join(f"{v.name} = {theta[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(self.design_variables))
-
-    def _alone_message(self, key: str, best: float, theta: np.ndarray) -> str:
-        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
-        return (
-            f"no damper within the bounds meets {key} <= {limit:.4g} {unit}: the best reachable is "
-            f"{best:.4g} {unit} (at {self._describe_point(theta)})"
-        )
-
     def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
         """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
         best, at = self._least(key, [(start, self._values(start)), *self._grid()])
         limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
         if best > limit * (1 + FEASIBILITY_TOLERANCE):
-            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+            raise InfeasibleDesignError.unreachable(key, limit, best, self.design_variables, at)
         others = ", ".join(k for k in self.limits.active() if k != key)
+        where = describe_point(self.design_variables, at)
+        message = f"{key} <= {limit:.4g} {unit} is reachable alone (best {best:.4g} {unit} at {where})"
         raise InfeasibleDesignError(
-            f"the limits cannot be met together: {key} <= {limit:.4g} {unit} is reachable alone "
-            f"(best {best:.4g} {unit} at {self._describe_point(at)}) but not together with {others}",
-            key=key,
-            best=best,
+            f"the limits cannot be met together: {message} but not together with {others}", key=key, best=best
         )

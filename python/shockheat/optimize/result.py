@@ -7,6 +7,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import InputError
 from ..model.elements import slope_names
 from ..parameters import ParameterSet, write_parameter_set
@@ -25,6 +27,25 @@ class InfeasibleDesignError(InputError):
     def __init__(self, message: str, *, key: str, best: float) -> None:
         super().__init__(message, key=key)
         self.best = best
+
+    @classmethod
+    def unreachable(
+        cls, key: str, limit: float, best: float, variables: tuple[DesignVariable, ...], theta: np.ndarray
+    ) -> InfeasibleDesignError:
+        """No damper within the bounds meets ``key <= limit`` alone: the ``best`` value reached,
+        at the scaled decisions ``theta``."""
+        unit = CONSTRAINT_UNITS[key]
+        return cls(
+            f"no damper within the bounds meets {key} <= {limit:.4g} {unit}: the best reachable is "
+            f"{best:.4g} {unit} (at {describe_point(variables, theta)})",
+            key=key,
+            best=best,
+        )
+
+
+def describe_point(variables: tuple[DesignVariable, ...], theta: np.ndarray) -> str:
+    """The scaled decisions ``theta`` as ``name = value unit`` in SI."""
+    return ", ".join(f"{v.name} = {theta[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(variables))
 
 
 @dataclass(frozen=True)

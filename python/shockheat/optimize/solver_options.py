@@ -2,10 +2,16 @@
 NLP's functions are compiled to C (:mod:`.compiled_nlp`).
 
 The NLP is a single-shooting rollout of thousands of RK4 steps (:mod:`.transcription`); what an
-IPOPT iteration costs is the sweeps through it. The exact Hessian of the Lagrangian (CasADi's AD)
-costs one forward sweep per decision on top of the adjoint; the sweeps run in CasADi's virtual
-machine unless the functions are compiled (with the system C compiler, the one that builds
-run-time models too).
+IPOPT iteration costs is the sweeps through it: the gradient and the Jacobian one adjoint sweep
+(CasADi's AD), the exact Hessian of the Lagrangian one forward sweep of first and second-order
+sensitivities (:mod:`.lagrangian_hessian`). The sweeps run in CasADi's virtual machine unless the
+functions are compiled (with the system C compiler, the one that builds run-time models too).
+
+IPOPT's own options stay at their defaults but for the Hessian. Measured on the two slopes of
+eq. 3 (iterations on records of 1.28, 2.56, 5.12 and 10.24 s): the defaults 9, 10, 11, 15;
+``mu_init`` 1e-4 12, 15, 15, 7 (and on the 1.28 s and 10.24 s records other local optima);
+``mu_init`` 1e-2 16, 11, 13, 9; ``mu_strategy`` ``adaptive`` 10 on the 10.24 s record, at another
+local optimum too (0.006 % less heat, k_rebound 4308 N*s/m against 5329).
 """
 
 from __future__ import annotations
@@ -14,11 +20,11 @@ from typing import Any
 
 __all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method", "ipopt_options"]
 
-#: Most decisions for which ``hessian="auto"`` takes the exact Hessian (one forward sweep through
-#: the rollout per decision on top of the adjoint), beyond which IPOPT's limited-memory update:
+#: Most decisions for which ``hessian="auto"`` takes the exact Hessian (m(m + 1)/2 second-order
+#: sensitivities through the rollout for m decisions), beyond which IPOPT's limited-memory update:
 #: with the 2 slopes of eq. 3 exact second derivatives are cheap (limited-memory BFGS had not
 #: converged after 200 iterations on a prototype); with the 8 of the piecewise characteristic one
-#: exact Hessian cost 6x the gradient and Jacobian (10.24 s record) and limited-memory BFGS reached
+#: exact Hessian by CasADi's AD cost 6x the gradient and Jacobian (10.24 s record) and limited-memory BFGS reached
 #: the same optimum in 49 iterations (exact: 13) in 0.64 of the time.
 EXACT_HESSIAN_DECISIONS = 3
 HESSIANS = ("auto", "exact", "limited-memory")
