@@ -6,8 +6,8 @@ The standard problem: the consistent Zastava set on an ISO 8608 class B road (se
 the RMS dynamic tyre load <= 0.1 of the static load; and the piecewise-linear characteristic
 (4 rebound + 4 compression slopes) under the same limits.
 
-- IPOPT (exact Hessian by CasADi's AD through the RK4 rollout for 2 decisions, limited-memory for
-  8): solve time and iterations, and how they grow with the record length. ``cold``: the first
+- IPOPT (exact Hessian by second-order forward sensitivities of the RK4 rollout for 2 decisions,
+  limited-memory for 8): solve time and iterations, and how they grow with the record length. ``cold``: the first
   solve of a problem shape, which compiles the NLP's functions to C (an empty cache, made for this
   run); ``warm``: a new design of the same shape, the compiled library found in the cache.
 - Baseline 1, what an engineer does without shockheat: ``scipy.optimize.minimize(method="SLSQP")``
