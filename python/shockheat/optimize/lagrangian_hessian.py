@@ -9,14 +9,15 @@ The objectives and constraints of :func:`~.nlp.design_problem` and :func:`~.nlp.
 are affine in the drive's squared metrics ``q`` (:func:`~.nlp.squared_metrics`) with weights
 that depend on the parameters and multipliers only. The Hessian of the Lagrangian is then
 ``Σ_k w_k ∇²q_k`` in the decisions ``θ`` (zero in any other decision), ``w = ∂L/∂q``, and
-``∇²q`` follows from one forward rollout of each RK4 step ``z' = Φ(z, θ)`` carrying
-``S = dz/dθ`` and ``W_ij = d²z/dθ_i dθ_j`` (``i <= j``)::
+``∇²q`` follows from one forward rollout of each RK4 step ``x' = Φ(z)``, ``z = (x, θ)``, carrying
+``S = dx/dθ`` and ``W_ij = d²x/dθ_i dθ_j`` (``i <= j``)::
 
-    S'_j  = Φ_z s_j                          s_j = (S_j, e_j): the direction of θ_j in (z, θ)
+    S'_j  = Φ_z s_j                          s_j = (S_j, e_j): the direction of θ_j in z
     W'_ij = Φ_x W_ij + (Φ_z s_j)_z s_i       (exact to rounding: directional derivatives of Φ)
 
 and the chain rule through the metrics' map from the states, ``∇²q[i, j] = q'(X)[W_ij] +
-q''(X)[S_i, S_j]``. On the standard problem: about 10 ms a call, no reverse sweep.
+q''(X)[S_i, S_j]``. On the standard problem, compiled: 7 ms a call (4500 operations a step), no
+reverse sweep.
 """
 
 from __future__ import annotations
