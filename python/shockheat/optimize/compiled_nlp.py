@@ -19,11 +19,9 @@ from __future__ import annotations
 
 import hashlib
 import os
-import re
-import subprocess
 import tempfile
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -31,20 +29,19 @@ from typing import Any
 import casadi as ca
 
 from ..codegen import c_compiler, cache_directory
+from .c_units import ARITHMETIC_FLAGS, GLUE_FLAGS, LINK_FLAGS, build_library, split_source
 
-__all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "nlp_cache_directory", "solver"]
+__all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "LazyHessian", "nlp_cache_directory", "solver"]
 
-#: Flags of the C compiler. Measured on the 10.24 s standard problem (5120 RK4 steps, exact
-#: Hessian; processor time of the compiler): all at -O2 2.9 s, all at -O1 2.0 s, all at -O0 0.6 s
-#: but an IPOPT iteration three times slower; -O1 with the MX glue at -O0
-#: (:func:`_optimise_arithmetic_only`) 1.0-1.2 s, an iteration as fast as at -O2.
-COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
-#: The first line of the body of a function CasADi generates from an SX graph (the arithmetic:
-#: the RK4 step and its derivatives); MX functions (the loops over the steps, copies) start otherwise.
-_ARITHMETIC_BODY = re.compile(r"\)\s*\{\n  casadi_real a\d")
-_FUNCTION = re.compile(r"^(?:static int casadi_f\d+|CASADI_SYMBOL_EXPORT int \w+)\(const casadi_real\*\* arg", re.M)
-#: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT).
-_CODE_OPTIONS = ("ipopt.hessian_approximation",)
+#: Flags of the C compiler, by translation unit (:mod:`.c_units`). Measured on the 10.24 s standard
+#: problem (5120 RK4 steps, exact Hessian; processor time of the compiler): all in one file at -O2
+#: 2.9 s, at -O1 2.0 s, at -O0 0.6 s but an IPOPT iteration three times slower; the arithmetic at
+#: -O1 and the MX glue at -O0 1.0-1.5 s; the arithmetic at -Og, apart from the glue, 1.0-1.2 s,
+#: an iteration as fast as at -O2.
+COMPILER_FLAGS = (*ARITHMETIC_FLAGS, *GLUE_FLAGS, *LINK_FLAGS)
+#: Options of ``casadi.nlpsol`` that change the functions generated (the others only steer IPOPT):
+#: the Hessian's kind, and the functions given in place of CasADi's derivatives.
+_CODE_OPTIONS = ("ipopt.hessian_approximation", "hess_lag", "grad_f", "jac_g")
 
 
 class CompilationWarning(RuntimeWarning):
@@ -65,69 +62,99 @@ def nlp_cache_directory() -> Path:
     return cache_directory().parent / "nlp"
 
 
+@dataclass(frozen=True)
+class LazyHessian:
+    """IPOPT's ``hess_lag`` in place of CasADi's Hessian of the Lagrangian, built on demand
+    (``build``; ``None``: CasADi's after all); ``tag`` names what it is made of beyond the NLP's
+    own graph, for the name of the compiled library, so that a library found in the cache needs
+    no Hessian built."""
+
+    build: Callable[[], ca.Function | None]
+    tag: str
+
+
 def solver(
     name: str,
     problem: Mapping[str, ca.MX],
     options: Mapping[str, Any],
     functions: Sequence[ca.Function] = (),
     compile_c: bool = True,
+    hessian: LazyHessian | None = None,
 ) -> CompiledNlp:
     """``casadi.nlpsol(name, "ipopt", problem, options)`` and ``functions`` (same inputs as any
-    CasADi function), compiled to C when ``compile_c`` (from the cache when built before)."""
+    CasADi function), compiled to C when ``compile_c`` (from the cache when built before), with
+    the Hessian ``hessian`` where given."""
     if not compile_c:
-        return CompiledNlp(ca.nlpsol(name, "ipopt", dict(problem), dict(options)), _by_name(functions), False)
-    library = _cached_library(name, problem, options, functions)
+        plain = ca.nlpsol(name, "ipopt", dict(problem), {**options, **_hessian_option(hessian)})
+        return CompiledNlp(plain, _by_name(functions), False)
+    library = _cached_library(name, problem, options, functions, hessian)
     if library is None:
-        return solver(name, problem, options, functions, compile_c=False)
+        return solver(name, problem, options, functions, compile_c=False, hessian=hessian)
     loaded = ca.nlpsol(name, "ipopt", str(library), dict(options))
     return CompiledNlp(loaded, {f.name(): ca.external(f.name(), str(library)) for f in functions}, True)
+
+
+def _hessian_option(hessian: LazyHessian | None) -> dict[str, ca.Function]:
+    built = hessian.build() if hessian is not None else None
+    return {} if built is None else {"hess_lag": built}
 
 
 def _by_name(functions: Sequence[ca.Function]) -> dict[str, ca.Function]:
     return {f.name(): f for f in functions}
 
 
-def _key(problem: Mapping[str, ca.MX], options: Mapping[str, Any], functions: Sequence[ca.Function]) -> str:
+def _key(
+    problem: Mapping[str, ca.MX],
+    options: Mapping[str, Any],
+    functions: Sequence[ca.Function],
+    hessian: LazyHessian | None,
+) -> str:
     """A hash of everything the generated code depends on: the expression graphs, the options
-    that change the code, CasADi's version and the compiler's flags."""
+    that change the code, the Hessian's tag, CasADi's version and the compiler's flags."""
     inputs = [problem[k] for k in ("x", "p") if k in problem]
     outputs = [problem[k] for k in ("f", "g") if k in problem]
     digest = hashlib.sha256()
     digest.update(ca.Function("nlp_key", inputs, outputs).serialize().encode())
     for f in functions:
         digest.update(f.serialize().encode())
-    settings = [str(getattr(ca, "__version__", "")), *COMPILER_FLAGS, *(f"{k}={options.get(k)}" for k in _CODE_OPTIONS)]
-    digest.update("\n".join(settings).encode())
+    for option in _CODE_OPTIONS:
+        value = options.get(option)
+        digest.update(
+            f"{option}=".encode() + (value.serialize() if isinstance(value, ca.Function) else str(value)).encode()
+        )
+    digest.update("\n".join([str(getattr(ca, "__version__", "")), *COMPILER_FLAGS]).encode())
     return digest.hexdigest()[:24]
 
 
 def _cached_library(
-    name: str, problem: Mapping[str, ca.MX], options: Mapping[str, Any], functions: Sequence[ca.Function]
+    name: str,
+    problem: Mapping[str, ca.MX],
+    options: Mapping[str, Any],
+    functions: Sequence[ca.Function],
+    hessian: LazyHessian | None,
 ) -> Path | None:
     """The compiled library of the NLP in the cache, built when missing; ``None`` where it
     cannot be built (no compiler, the cache folder not writable, the compiler failed)."""
     directory = nlp_cache_directory()
-    target = directory / f"{name}-{_key(problem, options, functions)}.so"
+    target = directory / f"{name}-{_key(problem, options, functions, hessian)}.so"
     if target.exists():
         return target
     try:
         compiler = c_compiler()
         directory.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
-            plain = ca.nlpsol(name, "ipopt", dict(problem), dict(options))
+            plain = ca.nlpsol(name, "ipopt", dict(problem), {**options, **_hessian_option(hessian)})
             generator = ca.CodeGenerator(f"{name}.c")
             generator.add(plain.oracle())
             for internal in plain.get_function():
                 generator.add(plain.get_function(internal))
             for f in functions:
                 generator.add(f)
-            source = generator.generate(tmp + os.sep)
-            Path(source).write_text(_optimise_arithmetic_only(Path(source).read_text()))
+            source = Path(generator.generate(tmp + os.sep))
             built = Path(tmp) / "nlp.so"
-            command = [compiler, *COMPILER_FLAGS, "-o", str(built), source, "-lm"]
-            done = subprocess.run(command, capture_output=True, text=True)
-            if done.returncode != 0:
-                _warn(f"{' '.join(command[:-3])} failed: {done.stderr[-2000:]}")
+            failure = build_library(compiler, split_source(source.read_text(), name), Path(tmp), built)
+            if failure is not None:
+                _warn(failure)
                 return None
             os.replace(built, target)  # atomic: a concurrent process sees the whole file or none
     except (OSError, RuntimeError) as err:
@@ -138,29 +165,3 @@ def _cached_library(
 
 def _warn(reason: str) -> None:
     warnings.warn(f"the design NLP runs uncompiled, several times slower: {reason}", CompilationWarning, stacklevel=4)
-
-
-def _optimise_arithmetic_only(source: str) -> str:
-    """The generated C with every function but the arithmetic ones marked for no optimisation
-    (GCC's ``optimize`` pragma; other compilers ignore it and optimise all).
-
-    Most of the code is MX glue, the towers of loops over the rollout's steps and their
-    derivatives, which moves data and costs little at run time but most of the compile time:
-    measured on the standard problem, compiling it unoptimised takes a third off the compile
-    time and nothing measurable off an IPOPT iteration.
-    """
-    pieces, last = [], 0
-    starts = [m.start() for m in _FUNCTION.finditer(source)]
-    for start, end in zip(starts, [*starts[1:], len(source)]):
-        chunk = source[start:end]
-        close = chunk.find("\n}\n")
-        pieces.append(source[last:start])
-        if close < 0 or _ARITHMETIC_BODY.match(chunk, chunk.index(")")):
-            pieces.append(chunk)
-        else:
-            body = chunk[: close + 3]
-            pieces.append(f'#pragma GCC push_options\n#pragma GCC optimize ("O0")\n{body}#pragma GCC pop_options\n')
-            pieces.append(chunk[close + 3 :])
-        last = end
-    pieces.append(source[last:])
-    return "".join(pieces)

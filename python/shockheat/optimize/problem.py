@@ -7,8 +7,8 @@ acceleration, the RMS dynamic tyre load and the suspension travel (:class:`Desig
 
 Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
 decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
-constraints scaled by their limits squared, the exact Hessian of the Lagrangian by CasADi's AD
-for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
+constraints scaled by their limits squared, the exact Hessian of the Lagrangian by second-order
+forward sensitivities of the rollout (:mod:`.lagrangian_hessian`) for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
 ``benchmarks/bench_optimize.py``). The record (initial state, road, ``sigma_dz``), the heat scale
 and the limits are parameters of the NLP, so its compiled functions serve every drive of one
 length, vehicle and set of decisions (:mod:`.compiled_nlp`). On an earlier prototype,
@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -34,12 +34,13 @@ from ..errors import InputError
 from ..model import QuarterCar
 from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
 from . import compiled_nlp
+from .lagrangian_hessian import HESSIAN_TAG, lagrangian_hessian
 from .limits import CONSTRAINT_UNITS, DesignLimits
 from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
-from .result import DesignResult, InfeasibleDesignError
+from .result import DesignResult, InfeasibleDesignError, describe_point
 from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
-from .transcription import ShootingTranscription, check_rk4_step
+from .transcription import Metrics, ShootingTranscription, check_rk4_step
 from .variables import DesignVariable, design_variables, grid_points
 
 #: Relative violation of a limit above which a solver's point counts as infeasible.
@@ -61,7 +62,7 @@ class DamperDesign:
     rebound/compression switch (and, for a piecewise-linear damper, each knot) is smoothed inside
     the problem; ``max_iterations``, ``tolerance``: IPOPT's ``max_iter`` and ``tol`` (on the scaled
     problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
-    start (see :meth:`solve`); ``hessian``: ``"exact"`` (CasADi's AD through the rollout),
+    start (see :meth:`solve`); ``hessian``: ``"exact"`` (forward sensitivities of the rollout),
     ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
     :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``jit``: compile the NLP's functions to C (None:
     from :data:`~.solver_options.JIT_STEPS` RK4 steps on), once per problem shape into the cache of
@@ -193,20 +194,28 @@ class DamperDesign:
         return p0, x0
 
     @cached_property
+    def _shooting(self) -> ShootingTranscription:  # the optimiser's model of the drive
+        return self.transcription(*self.base_point)
+
+    def _squares_of(self, metrics: Metrics) -> dict[str, ca.MX]:
+        """The squared metrics (:func:`~.nlp.squared_metrics`) with the vehicle's static tyre load."""
+        p0, names = self.base_point[0], self.scenario.model().parameter_names
+        return squared_metrics(metrics, (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")])
+
+    @cached_property
     def _nlp(self) -> Nlp:
         """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz`` and the
         initial state."""
-        p0, x0 = self.base_point
+        p0 = self.base_point[0]
         names = self.scenario.model().parameter_names
         v_scale = float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
         variables = self.design_variables
         theta = ca.MX.sym("theta", len(variables))
-        static_load = (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")]
-        shooting = self.transcription(p0, x0)
+        shooting = self._shooting
         start = ca.MX.sym("x0", shooting.x0.size)
         constants = ca.MX.sym("constants", shooting.constants.size)
         road = ca.MX.sym("road", *shooting.road.shape)
-        squares = squared_metrics(shooting.metrics(theta, start, road, constants), static_load)
+        squares = self._squares_of(shooting.metrics(theta, start, road, constants))
         record = ca.vertcat(start, constants, ca.vec(road))
         return Nlp(
             theta=theta,
@@ -288,17 +297,24 @@ class DamperDesign:
 
     @cached_property
     def _design_nlp(self) -> compiled_nlp.CompiledNlp:
-        """IPOPT's solver of the design NLP (and :attr:`Nlp.evaluate` beside it), compiled when
-        :meth:`_compile_c`. Its parameters: the heat scale [W] (the warm start's heat), the
-        inverse squares of the active limits, the record (:attr:`Nlp.record`)."""
-        problem = design_problem(self._nlp, tuple(self.limits.active()))
-        return compiled_nlp.solver(
-            "damper_design",
-            problem,
-            self._ipopt_options(),
-            functions=(self._nlp.evaluate,),
-            compile_c=self._compile_c(),
-        )
+        """IPOPT's solver of the design NLP (and :attr:`Nlp.evaluate` beside it). Its parameters:
+        the heat scale [W] (the warm start's heat), the inverse squares of the active limits,
+        the record (:attr:`Nlp.record`)."""
+        limits = tuple(self.limits.active())
+        return self._solver("damper_design", lambda nlp: design_problem(nlp, limits), (self._nlp.evaluate,))
+
+    def _solver(
+        self, name: str, build: Callable[[Nlp], Mapping[str, ca.MX]], functions: tuple[ca.Function, ...] = ()
+    ) -> compiled_nlp.CompiledNlp:
+        """IPOPT's solver of the NLP ``build(nlp)``, compiled when :meth:`_compile_c`; the exact
+        Hessian, where it is used, by forward sensitivities (:mod:`.lagrangian_hessian`: a third
+        of the time of CasADi's AD through the rollout, a fifth of the time to build)."""
+        exact = self.hessian_method() == "exact"
+        squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
+        forward = lambda: lagrangian_hessian(self._nlp, self._shooting, squares_of, build)  # noqa: E731
+        hessian = compiled_nlp.LazyHessian(forward, HESSIAN_TAG) if exact else None
+        options = ipopt_options(self.max_iterations, self.tolerance, exact)
+        return compiled_nlp.solver(name, build(self._nlp), options, functions, self._compile_c(), hessian)
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
         nlp = self._nlp
@@ -330,7 +346,7 @@ class DamperDesign:
         key = max(limits, key=lambda k: min(v[k] for _, v in grid) / limits[k])
         best, at = self._least(key, grid)
         if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
-            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+            raise InfeasibleDesignError.unreachable(key, limits[key], best, self.design_variables, at)
 
     def hessian_method(self) -> str:
         """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
@@ -339,9 +355,6 @@ class DamperDesign:
     def _compile_c(self) -> bool:
         """Whether the NLP's functions are compiled to C: :attr:`jit`, or by the record's length."""
         return bool(self.jit) if self.jit is not None else round(self.scenario.duration / self.step) >= JIT_STEPS
-
-    def _ipopt_options(self) -> dict[str, Any]:
-        return ipopt_options(self.max_iterations, self.tolerance, self.hessian_method() == "exact")
 
     def _worst_violation(self, values: dict[str, float]) -> str | None:
         """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
@@ -360,40 +373,27 @@ class DamperDesign:
         """
         nlp = self._nlp
         limit = self.limits.active()[key]
-        problem = least_problem(nlp, key)
-        solver = compiled_nlp.solver("least_" + key, problem, self._ipopt_options(), compile_c=self._compile_c()).solver
+        solver = self._solver("least_" + key, lambda n: least_problem(n, key)).solver
         lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
         parameters = np.concatenate([[limit**-2], nlp.record_values])
         best, where = math.inf, nlp.theta0
         for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
-            level0 = (values[key] / limit) ** 2
-            x0 = np.append(theta, level0)
+            x0 = np.append(theta, (values[key] / limit) ** 2)  # the level: where the start is
             x = np.asarray(solver(x0=x0, p=parameters, lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
             value = self._values(x[:-1])[key]
             if value < best:
                 best, where = value, x[:-1]
         return best, where
 
-    def _describe_point(self, theta: np.ndarray) -> str:
-        return ", ".join(f"{v.name} = {theta[i] * v.scale:.4g} {v.unit}" for i, v in enumerate(self.design_variables))
-
-    def _alone_message(self, key: str, best: float, theta: np.ndarray) -> str:
-        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
-        return (
-            f"no damper within the bounds meets {key} <= {limit:.4g} {unit}: the best reachable is "
-            f"{best:.4g} {unit} (at {self._describe_point(theta)})"
-        )
-
     def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
         """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
         best, at = self._least(key, [(start, self._values(start)), *self._grid()])
         limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
         if best > limit * (1 + FEASIBILITY_TOLERANCE):
-            raise InfeasibleDesignError(self._alone_message(key, best, at), key=key, best=best)
+            raise InfeasibleDesignError.unreachable(key, limit, best, self.design_variables, at)
         others = ", ".join(k for k in self.limits.active() if k != key)
+        where = describe_point(self.design_variables, at)
+        message = f"{key} <= {limit:.4g} {unit} is reachable alone (best {best:.4g} {unit} at {where})"
         raise InfeasibleDesignError(
-            f"the limits cannot be met together: {key} <= {limit:.4g} {unit} is reachable alone "
-            f"(best {best:.4g} {unit} at {self._describe_point(at)}) but not together with {others}",
-            key=key,
-            best=best,
+            f"the limits cannot be met together: {message} but not together with {others}", key=key, best=best
         )
