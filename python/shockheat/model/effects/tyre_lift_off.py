@@ -17,7 +17,7 @@ class TyreLiftOff(Effect):
     Two steps, each weighed by ``lift_off`` [-] (1 on, 0 the base model exactly):
 
     1. where the tyre element has a separation point of its own
-       (:meth:`~shockheat.model.Element.force_without_tension`: the free-radius cubic, clipped at
+       (:meth:`~shockheat.model.Element.lift_off_correction`: the free-radius cubic, clipped at
        the free radius), its elastic force is replaced by that law;
     2. the contact force ``N = W - F_t`` (``W = (m1 + m2) g`` the static load, ``F_t`` the dynamic
        tyre force of eqs. 4-5 with what earlier effects added, positive when the tyre unloads)
@@ -62,15 +62,14 @@ class TyreLiftOff(Effect):
         tyre = ctx.elements.get("tyre")
         elastic = None
         if tyre is not None and ctx.element_context is not None:
-            elastic = tyre.force_without_tension(ctx.element_context, p["F_lift_width"])
-        F_t = before
-        if elastic is not None:
-            assert tyre is not None and ctx.element_context is not None
-            F_t = F_t + p["lift_off"] * (elastic - tyre.force(ctx.element_context))
+            elastic = tyre.lift_off_correction(ctx.element_context, p["F_lift_width"])
+        # the correction summed from its parts, not as a difference of tyre forces
+        correction = ca.SX(0) if elastic is None else p["lift_off"] * elastic
         load = (p["m1"] + p["m2"]) * p["g"]
-        F_t = F_t + p["lift_off"] * excess_over_smooth_max(load - F_t, p["F_lift_width"])
+        correction += p["lift_off"] * excess_over_smooth_max(load - (before + correction), p["F_lift_width"])
+        F_t = before + correction
         ctx.forces["F_t"] = F_t
-        ctx.outputs["F_lift"] = (F_t - before, "N")
+        ctx.outputs["F_lift"] = (correction, "N")
         ctx.outputs["F_contact"] = (load - F_t, "N")
         ctx.stored_energy.append(ctx.x["W_lift"])
 

@@ -51,11 +51,11 @@ class Element(ABC):
         a purely dissipative element)."""
         return ca.SX(0)
 
-    def force_without_tension(self, ctx: ElementContext, width: ca.SX) -> ca.SX | None:
-        """For a contact element (a tyre): its force [N] when the contact can only push and carries
-        nothing once separated, rounded over ``width`` [N] of contact force; None (the default)
-        where the law has no separation point of its own, and a lift-off can only clip the
-        contact force it gives."""
+    def lift_off_correction(self, ctx: ElementContext, width: ca.SX) -> ca.SX | None:
+        """For a contact element (a tyre): the change [N] of its force when the contact can only
+        push and carries nothing once separated, rounded over ``width`` [N] of contact force;
+        None (the default) where the law has no separation point of its own, and a lift-off can
+        only clip the contact force it gives."""
         return None
 
     def key(self) -> str:

@@ -100,20 +100,22 @@ class CubicTyre(Element):
     def energy(self, ctx: ElementContext) -> ca.SX:
         return tyre_energy(ctx.kinematics["D"], *self._coefficients(ctx), self.reference, ctx.static_load)
 
-    def force_without_tension(self, ctx: ElementContext, width: ca.SX) -> ca.SX | None:
+    def lift_off_correction(self, ctx: ElementContext, width: ca.SX) -> ca.SX | None:
         """The free-radius cubic on the compression ``δ = δ0 - D`` clipped at the free radius: the
         road carries ``F(smax(δ, 0))`` (width ``width / c3`` [m], the contact's stiffness at the
         free radius being c3), so the cubic's branch beyond ``c3/c4`` of clearance, which pushes a
-        lifted wheel away from the road, is gone with its tension. None for the equilibrium
-        reading, whose cubic has no free radius (its contact force falls monotonically as the
-        wheel rises for c4, c5 >= 0, and clipping it is the whole lift-off)."""
+        lifted wheel away from the road, is gone with its tension. The change of ``F_t``,
+        ``F(δ) - F(δ + e)`` with ``e = smax(δ, 0) - δ >= 0``, is summed as
+        ``-e (c3 + c4 (2δ + e) + c5 (3δ² + 3δe + e²))``, free of the cancellation of two forces of
+        the static load's size. None for the equilibrium reading, whose cubic has no free radius
+        (its contact force falls monotonically as the wheel rises for c4, c5 >= 0, and clipping
+        it is the whole lift-off)."""
         if self.reference != "free_radius":
             return None
         c3, c4, c5 = self._coefficients(ctx)
-        delta0 = static_tyre_compression(ctx.static_load, c3, c4, c5)
-        delta = delta0 - ctx.kinematics["D"]
-        compression = delta - excess_over_smooth_max(delta, width / c3)
-        return tyre_cubic(delta0, c3, c4, c5) - tyre_cubic(compression, c3, c4, c5)
+        delta = static_tyre_compression(ctx.static_load, c3, c4, c5) - ctx.kinematics["D"]
+        e = -excess_over_smooth_max(delta, width / c3)
+        return -e * (c3 + c4 * (2 * delta + e) + c5 * (3 * delta**2 + 3 * delta * e + e**2))
 
     def key(self) -> str:
         return f"CubicTyre({self.reference})"
