@@ -272,7 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--pair-seeds",
         type=int,
-        default=3,
+        default=5,
         help="seeds per pair of effects, and of clean records on each effect's own drive",
     )
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: one per core)")
