@@ -171,3 +171,15 @@ def test_observables_are_outputs_with_a_sensor_noise():
     sigma = {o.name: o.sigma for o in thermal.observables}
     assert sigma["a1"] == 0.15 and sigma["a2"] == 0.03 and sigma["dz"] == 1e-4
     assert sigma["F_sh"] == 4.0 and sigma["T_sh"] == 0.2
+
+
+def test_tyre_cubic_increment_is_the_cubics_difference():
+    # tyre_cubic is plain arithmetic, so on fractions it gives F(d + e) - F(d) exactly: the
+    # increment, summed without cancellation, must equal that difference to rounding. A change of
+    # tyre_cubic that the increment does not follow fails here.
+    from fractions import Fraction
+
+    for values in ((0.067, -0.003, 5000.0, 5e5, 5e5), (-0.02, 0.025, 2e5, -4e7, 8e8), (0.1, 1e-7, 1e3, 0.0, -3e9)):
+        d, e, c3, c4, c5 = (Fraction(v) for v in values)
+        exact = elements.tyre_cubic(d + e, c3, c4, c5) - elements.tyre_cubic(d, c3, c4, c5)
+        assert float(elements.tyre_cubic_increment(*values)) == pytest.approx(float(exact), rel=1e-13, abs=1e-300)

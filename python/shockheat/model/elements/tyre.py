@@ -19,6 +19,13 @@ def tyre_cubic(delta: ca.SX, c3: ca.SX, c4: ca.SX, c5: ca.SX) -> ca.SX:
     return c3 * delta + c4 * delta**2 + c5 * delta**3
 
 
+def tyre_cubic_increment(delta: ca.SX, e: ca.SX, c3: ca.SX, c4: ca.SX, c5: ca.SX) -> ca.SX:
+    """``tyre_cubic(delta + e) - tyre_cubic(delta)`` [N] (δ, e [m]), summed as
+    ``e (c3 + c4 (2δ + e) + c5 (3δ² + 3δe + e²))``: free of the cancellation of two forces of the
+    static load's size when e is small. Change it with :func:`tyre_cubic`."""
+    return e * (c3 + c4 * (2 * delta + e) + c5 * (3 * delta**2 + 3 * delta * e + e**2))
+
+
 def _tyre_cubic_antiderivative(delta: ca.SX, c3: ca.SX, c4: ca.SX, c5: ca.SX) -> ca.SX:
     return c3 * delta**2 / 2 + c4 * delta**3 / 3 + c5 * delta**4 / 4
 
@@ -105,9 +112,8 @@ class CubicTyre(Element):
         road carries ``F(smax(δ, 0))`` (width ``width / c3`` [m], the contact's stiffness at the
         free radius being c3), so the cubic's branch beyond ``c3/c4`` of clearance, which pushes a
         lifted wheel away from the road, is gone with its tension. The change of ``F_t``,
-        ``F(δ) - F(δ + e)`` with ``e = smax(δ, 0) - δ >= 0``, is summed as
-        ``-e (c3 + c4 (2δ + e) + c5 (3δ² + 3δe + e²))``, free of the cancellation of two forces of
-        the static load's size. None for the equilibrium reading, whose cubic has no free radius
+        ``F(δ) - F(δ + e)`` with ``e = smax(δ, 0) - δ >= 0``, is :func:`tyre_cubic_increment`,
+        free of the cancellation of two forces of the static load's size. None for the equilibrium reading, whose cubic has no free radius
         (its contact force falls monotonically as the wheel rises for c4, c5 >= 0, and clipping
         it is the whole lift-off)."""
         if self.reference != "free_radius":
@@ -115,7 +121,7 @@ class CubicTyre(Element):
         c3, c4, c5 = self._coefficients(ctx)
         delta = static_tyre_compression(ctx.static_load, c3, c4, c5) - ctx.kinematics["D"]
         e = -excess_over_smooth_max(delta, width / c3)
-        return -e * (c3 + c4 * (2 * delta + e) + c5 * (3 * delta**2 + 3 * delta * e + e**2))
+        return -tyre_cubic_increment(delta, e, c3, c4, c5)
 
     def key(self) -> str:
         return f"CubicTyre({self.reference})"
