@@ -34,11 +34,13 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SHOCKHEAT_MODE
 
 # ---- the extension ---------------------------------------------------------------------------
 python_add_library(_core MODULE WITH_SOABI
+  cpp/bindings/design.cpp
   cpp/bindings/module.cpp
   cpp/bindings/tables.cpp
   cpp/src/batch.cpp
   cpp/src/cvodes_callbacks.cpp
   cpp/src/cvodes_integrator.cpp
+  cpp/src/design_kernel.cpp
   cpp/src/generated_function.cpp
   cpp/src/harmonic_road.cpp
   cpp/src/json_lite.cpp

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "arrays.hpp"
+#include "design.hpp"
 #include "tables.hpp"
 
 #include "shockheat/errors.hpp"
@@ -350,4 +351,5 @@ PYBIND11_MODULE(_core, m) {
       "Simulate many requests across n_threads threads (0 = all cores); results in order.");
 
   shockheat::bindings::bind_tables(m);
+  shockheat::bindings::bind_design(m);
 }

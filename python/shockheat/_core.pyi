@@ -142,3 +142,31 @@ def parse_number_rows(text: str, start: int, n_columns: int, threads: int = 1) -
     plain rows of ``n_columns`` finite numbers ('\n' between rows, ',' between cells, no blank,
     comment or '\r'; trailing blanks and line ends ignored). Values as Python's float() reads
     the cells, to the bit."""
+
+class DesignKernel:
+    """A design kernel's functions ``{prefix}_{name}`` (shockheat.optimize.design_kernel) from a
+    shared library, and their rollout over a road record (the GIL released)."""
+
+    def __init__(self, library_path: str, prefix: str) -> None: ...
+    @property
+    def n_states(self) -> int: ...
+    @property
+    def n_parameters(self) -> int: ...
+    @property
+    def n_derived(self) -> int: ...
+    @property
+    def max_second_order(self) -> int: ...
+    def rollout(
+        self,
+        x0: ArrayLike,
+        q: ArrayLike,
+        road: ArrayLike,
+        directions: ArrayLike,
+        order: int,
+        rows: Sequence[int],
+    ) -> tuple[FloatArray, FloatArray]:
+        """From x0 over road (n_steps, 6) with parameters q along the rows of directions (m, nq):
+        order 0 the states, 1 with first-order, 2 with second-order sensitivities (m <= 3).
+        Returns the carried vector at the end (x, the m s_i, the pairs' w_ij) and its entries
+        ``rows`` after every step (n_steps, len(rows)). ValueError for a malformed request,
+        SolverError at the first non-finite value."""

@@ -26,21 +26,21 @@ LIMITS = DesignLimits(weighted_acceleration_rms=0.36, tyre_load_ratio=0.1, trave
 def design(variables: tuple[str, ...]) -> DamperDesign:
     road = road_from_name("iso-B", 10.0, DURATION, seed=1)
     drive = Scenario(vehicle="zastava1100-consistent", speed=10.0, road=road, duration=DURATION)
-    return DamperDesign(drive, variables=variables, limits=LIMITS, jit=False)
+    return DamperDesign(drive, variables=variables, limits=LIMITS, engine="casadi", jit=False)
 
 
 @pytest.mark.parametrize("variables", [("k_rebound", "k_compression"), ("k_rebound", "k_compression", "k4")])
 @pytest.mark.parametrize("kind", ["design", "least"])
 def test_the_forward_hessian_is_casadis_hessian(variables: tuple[str, ...], kind: str) -> None:
     problem = design(variables)
-    nlp, shooting = problem._nlp, problem._shooting
+    nlp, shooting = problem.nlp, problem.shooting
     limits = tuple(LIMITS.active())
 
     def build(n: object) -> dict[str, ca.MX]:
         assert isinstance(n, type(nlp))
         return design_problem(n, limits) if kind == "design" else least_problem(n, "travel_peak")
 
-    hessian = lagrangian_hessian(nlp, shooting, lambda s: problem._squares_of(shooting.metrics_of(s)), build)
+    hessian = lagrangian_hessian(nlp, shooting, lambda s: problem.squares_of(shooting.metrics_of(s)), build)
     assert hessian is not None
     nlp_problem = build(nlp)
     reference = ca.nlpsol("reference", "ipopt", nlp_problem, {"ipopt.print_level": 0, "print_time": False})
@@ -61,13 +61,13 @@ def test_the_forward_hessian_is_casadis_hessian(variables: tuple[str, ...], kind
 
 def test_an_nlp_not_affine_in_the_squares_is_left_to_casadi() -> None:
     problem = design(("k_rebound", "k_compression"))
-    nlp, shooting = problem._nlp, problem._shooting
+    nlp, shooting = problem.nlp, problem.shooting
 
     def squared_heat(n: object) -> dict[str, ca.MX]:
         assert isinstance(n, type(nlp))
         return {"x": n.theta, "p": n.record, "f": n.squares["heat"] ** 2, "g": ca.MX(0, 1)}
 
-    squares_of = lambda s: problem._squares_of(shooting.metrics_of(s))  # noqa: E731
+    squares_of = lambda s: problem.squares_of(shooting.metrics_of(s))  # noqa: E731
     assert lagrangian_hessian(nlp, shooting, squares_of, squared_heat) is None
     assert (
         lagrangian_hessian(dataclasses.replace(nlp), shooting, squares_of, lambda n: design_problem(n, ())) is not None

@@ -162,13 +162,16 @@ def test_the_hessian_option_is_checked() -> None:
     assert err.value.key == "hessian"
 
 
-def test_the_compiled_nlp_solves_to_the_same_design() -> None:
-    # jit=True compiles the NLP's functions to C (640 RK4 steps here: by default they are not);
-    # the same functions in other arithmetic order, so the same optimum to IPOPT's tolerance
+def test_the_engines_solve_to_the_same_design() -> None:
+    # the design kernel rolled out by the core (the default), the casadi engine's NLP compiled
+    # to C (jit=True; 640 RK4 steps here: by default not compiled) and the same NLP in CasADi's
+    # virtual machine: the same functions in other arithmetic order, so the same optimum to
+    # IPOPT's tolerance
     linear = DamperDesign(SCENARIO, limits=LIMITS)
-    compiled = dataclasses.replace(linear, jit=True).solve()
-    reference = linear.solve()
-    assert compiled.converged, compiled.status
-    assert compiled.objective == pytest.approx(reference.objective, rel=1e-6)
-    for name, value in reference.values.items():
-        assert compiled.values[name] == pytest.approx(value, rel=1e-4), name
+    reference = dataclasses.replace(linear, engine="casadi").solve()
+    for other in (linear, dataclasses.replace(linear, engine="casadi", jit=True)):
+        result = other.solve()
+        assert result.converged, result.status
+        assert result.objective == pytest.approx(reference.objective, rel=1e-6)
+        for name, value in reference.values.items():
+            assert result.values[name] == pytest.approx(value, rel=1e-4), name

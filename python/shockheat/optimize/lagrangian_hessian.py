@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
@@ -32,7 +33,15 @@ import casadi as ca
 from .nlp import Nlp, squares_from_vector, squares_vector
 from .transcription import ShootingTranscription
 
-__all__ = ["HESSIAN_TAG", "SECOND_ORDER_BASE", "lagrangian_hessian", "second_order_step"]
+__all__ = [
+    "HESSIAN_TAG",
+    "SECOND_ORDER_BASE",
+    "LagrangianWeights",
+    "hessian_function",
+    "lagrangian_hessian",
+    "lagrangian_weights",
+    "second_order_step",
+]
 
 #: Steps per level of the second-order rollout's tower of loops (``mapaccum``'s ``base``). The
 #: time to build the tower of this long step (4500 operations) depends on how the base divides
@@ -80,16 +89,59 @@ def second_order_step(shooting: ShootingTranscription) -> ca.Function:
     return ca.Function("rk4_second_order", [inputs, road], [ca.vertcat(stepped, *s_next, *w_next)], {"cse": True})
 
 
+@dataclass(frozen=True)
+class LagrangianWeights:
+    """The Lagrangian of an NLP affine in the squares ``q`` as ``Σ_k w_k q_k`` plus terms free
+    of the decisions' second derivatives: IPOPT's Hessian inputs ``x``, ``p``, ``lam_f``,
+    ``lam_g`` and the weights ``w = ∂L/∂q`` in terms of them."""
+
+    x: ca.MX
+    p: ca.MX
+    lam_f: ca.MX
+    lam_g: ca.MX
+    weights: ca.MX
+
+
+def lagrangian_weights(
+    nlp: Nlp, build: Callable[[Nlp], Mapping[str, ca.MX]], n_squares: int
+) -> LagrangianWeights | None:
+    """The weights of the squares (``n_squares`` long, :func:`~.nlp.squares_vector`) in the
+    Lagrangian of ``build(nlp)``; ``None`` when that NLP is not affine in the squares with
+    weights free of the decisions (then CasADi's AD is the way)."""
+    q = ca.MX.sym("q", n_squares)
+    problem = build(dataclasses.replace(nlp, squares=squares_from_vector(q)))
+    x, p, f, g = problem["x"], problem["p"], problem["f"], problem["g"]
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+    lagrangian = lam_f * f + ca.dot(lam_g, g)
+    weights = ca.gradient(lagrangian, q)
+    if ca.depends_on(weights, ca.vertcat(q, x)) or ca.depends_on(ca.gradient(lagrangian, x), x):
+        return None
+    return LagrangianWeights(x, p, lam_f, lam_g, weights)
+
+
+def hessian_function(lagrangian: LagrangianWeights, hessian: ca.MX) -> ca.Function:
+    """IPOPT's ``hess_lag``, ``nlp_hess_l: (x, p, lam_f, lam_g) -> triu(∇²L)``, from the Hessian
+    in the decisions ``θ`` (the first entries of ``x``; zero in any other decision)."""
+    x, m = lagrangian.x, hessian.size1()
+    full = ca.diagcat(hessian, ca.MX(x.numel() - m, x.numel() - m))
+    return ca.Function(
+        "nlp_hess_l",
+        [x, lagrangian.p, lagrangian.lam_f, lagrangian.lam_g],
+        [ca.triu(full)],
+        ["x", "p", "lam_f", "lam_g"],
+        ["triu_hess_gamma_x_x"],
+    )
+
+
 def lagrangian_hessian(
     nlp: Nlp,
     shooting: ShootingTranscription,
     squares_of: Callable[[ca.MX], Mapping[str, ca.MX]],
     build: Callable[[Nlp], Mapping[str, ca.MX]],
 ) -> ca.Function | None:
-    """IPOPT's ``hess_lag``, ``nlp_hess_l: (x, p, lam_f, lam_g) -> triu(∇²L)``, of the NLP
-    ``build(nlp)`` (such as :func:`~.nlp.design_problem`; its decisions ``x`` begin with
-    ``nlp.theta``) by forward sensitivities; ``None`` when that NLP is not affine in the squares
-    with weights free of the decisions (then CasADi's AD is the way).
+    """IPOPT's ``hess_lag`` (:func:`hessian_function`) of the NLP ``build(nlp)`` (such as
+    :func:`~.nlp.design_problem`; its decisions ``x`` begin with ``nlp.theta``) by forward
+    sensitivities; ``None`` when :func:`lagrangian_weights` finds no weights.
 
     ``squares_of``: the squares of :func:`~.nlp.squared_metrics` from the augmented states at
     the step ends (n x N); ``nlp.record``: the initial augmented state, the drive's constants and
@@ -98,20 +150,15 @@ def lagrangian_hessian(
     n, m, c, steps = shooting.x0.size, shooting.n_decisions, shooting.constants.size, shooting.n_steps
     states = ca.MX.sym("states", n * steps)
     q_of_states = squares_vector(squares_of(ca.reshape(states, n, steps)))
-    q = ca.MX.sym("q", q_of_states.numel())
-    problem = build(dataclasses.replace(nlp, squares=squares_from_vector(q)))
-    x, p, f, g = problem["x"], problem["p"], problem["f"], problem["g"]
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
-    lagrangian = lam_f * f + ca.dot(lam_g, g)
-    weights = ca.gradient(lagrangian, q)
-    if ca.depends_on(weights, ca.vertcat(q, x)) or ca.depends_on(ca.gradient(lagrangian, x), x):
+    lagrangian = lagrangian_weights(nlp, build, q_of_states.numel())
+    if lagrangian is None:
         return None
 
     # the weighted second derivatives of the squares in terms of the states and sensitivities
     pairs = _pairs(m)
     s_dirs = [ca.MX.sym(f"s{j}", n * steps) for j in range(m)]
     w_dirs = [ca.MX.sym(f"w{k}", n * steps) for k in range(len(pairs))]
-    weighted = ca.dot(weights, q_of_states)
+    weighted = ca.dot(lagrangian.weights, q_of_states)
     first = [ca.jtimes(weighted, states, s_dirs[j]) for j in range(m)]
     blocks = {
         (i, j): ca.jtimes(weighted, states, w_dirs[k]) + ca.jtimes(first[j], states, s_dirs[i])
@@ -134,11 +181,4 @@ def lagrangian_hessian(
     hessian = ca.substitute(
         hessian, ca.vertcat(states, *s_dirs, *w_dirs), ca.vertcat(ca.vec(trajectory[:n, :]), *blocks_of)
     )
-    full = ca.diagcat(hessian, ca.MX(x.numel() - m, x.numel() - m))
-    return ca.Function(
-        "nlp_hess_l",
-        [x, p, lam_f, lam_g],
-        [ca.triu(full)],
-        ["x", "p", "lam_f", "lam_g"],
-        ["triu_hess_gamma_x_x"],
-    )
+    return hessian_function(lagrangian, hessian)

@@ -33,20 +33,16 @@ from .. import Scenario, simulate
 from ..errors import InputError
 from ..model import QuarterCar
 from ..model.elements import DemicBelingardiDamper, PiecewiseLinearDamper
-from . import compiled_nlp
-from .lagrangian_hessian import HESSIAN_TAG, lagrangian_hessian
+from . import compiled_nlp, engines
+from .infeasibility import check_reachable, raise_infeasible, worst_violation
 from .limits import CONSTRAINT_UNITS, DesignLimits
-from .nlp import LocalSolution, Nlp, design_problem, least_problem, metric_values, squared_metrics
+from .nlp import LocalSolution, Nlp, design_problem, metric_values, squared_metrics
 from .piecewise import DEFAULT_KNOTS, fit_piecewise, piecewise_variables, piecewise_vehicle
-from .result import DesignResult, InfeasibleDesignError, describe_point
-from .solver_options import HESSIANS, JIT_STEPS, hessian_method, ipopt_options
-from .transcription import Metrics, ShootingTranscription, check_rk4_step
+from .result import DesignResult
+from .solver_options import ENGINES, HESSIANS, hessian_method
+from .transcription import AugmentedModel, Metrics, ShootingTranscription, check_rk4_step
 from .variables import DesignVariable, design_variables, grid_points
 
-#: Relative violation of a limit above which a solver's point counts as infeasible.
-FEASIBILITY_TOLERANCE = 1e-6
-#: Starts of the search for the least value of a limit that cannot be met.
-LEAST_STARTS = 3
 #: Model parameters that the warm start's run sets for each drive (``sigma_dz`` as iterated).
 DRIVE_PARAMETERS = ("sigma_dz",)
 
@@ -64,10 +60,16 @@ class DamperDesign:
     problem); ``grid_points``: points per variable group of the coarse grid that seeds a second
     start (see :meth:`solve`); ``hessian``: ``"exact"`` (forward sensitivities of the rollout),
     ``"limited-memory"`` (IPOPT's quasi-Newton update) or ``"auto"`` (exact up to
-    :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``jit``: compile the NLP's functions to C (None:
-    from :data:`~.solver_options.JIT_STEPS` RK4 steps on), once per problem shape into the cache of
-    :mod:`~shockheat.optimize.compiled_nlp`. :meth:`piecewise` designs the slopes of a piecewise-linear
-    characteristic instead of the coefficients of eq. 3.
+    :data:`~.solver_options.EXACT_HESSIAN_DECISIONS` decisions); ``engine``: ``"kernel"`` (the
+    core rolls out the design kernel, compiled once per model structure: :mod:`.design_kernel`;
+    a new problem compiles nothing) or ``"casadi"`` (the NLP as CasADi expressions through the
+    whole rollout; where the kernel cannot be compiled, or an exact Hessian is asked for more
+    than :data:`~.design_kernel.SECOND_ORDER_DIRECTIONS` decisions, the kernel engine runs this
+    one, the first with a :class:`~.compiled_nlp.CompilationWarning`); ``jit``: for the casadi
+    engine, compile the NLP's functions to C (None: from :data:`~.solver_options.JIT_STEPS` RK4
+    steps on), once per problem shape into the cache of :mod:`~shockheat.optimize.compiled_nlp`.
+    :meth:`piecewise` designs the slopes of a piecewise-linear characteristic instead of the
+    coefficients of eq. 3.
     """
 
     scenario: Scenario
@@ -79,6 +81,7 @@ class DamperDesign:
     tolerance: float = 1e-8
     grid_points: int = 5
     hessian: str = "auto"
+    engine: str = "kernel"
     jit: bool | None = None
 
     def __post_init__(self) -> None:
@@ -93,6 +96,8 @@ class DamperDesign:
                 raise InputError(f"{name} must be a number > 0, got {value!r}", key=name)
         if self.hessian not in HESSIANS:
             raise InputError(f"hessian must be one of {HESSIANS}, got {self.hessian!r}", key="hessian")
+        if self.engine not in ENGINES:
+            raise InputError(f"engine must be one of {ENGINES}, got {self.engine!r}", key="engine")
         if isinstance(self.grid_points, bool) or not isinstance(self.grid_points, int) or self.grid_points < 2:
             raise InputError(f"grid_points must be an integer >= 2, got {self.grid_points!r}", key="grid_points")
         n = self.scenario.duration / self.step
@@ -152,15 +157,25 @@ class DamperDesign:
         from the initial state ``x0`` [SI] (the damper's slopes do not move the rest point)."""
         model = self.optimiser_model()
         names = self.scenario.model().parameter_names
-        table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
-        n = round(self.scenario.duration / self.step)
-        zr, zr_dot = table.zr[: 2 * n + 1], table.zr_dot[: 2 * n + 1]
+        zr, zr_dot = self.road()
         return ShootingTranscription(
             model, x0, zr, zr_dot, self.step, self.dv_smooth,
             lambda theta, drive: self.parameter_expression(theta, p0, drive), len(self.design_variables),
             constants=np.array([p0[names.index(name)] for name in self.drive_parameters()]),
             blend_switch=isinstance(model.damper, DemicBelingardiDamper),
         )  # fmt: skip
+
+    def augmented_model(self) -> AugmentedModel:
+        """The optimiser's model with the Wk filter and the quadratures, its switch blended when
+        the damper is eq. 3's."""
+        model = self.optimiser_model()
+        return AugmentedModel(model, blend_switch=isinstance(model.damper, DemicBelingardiDamper))
+
+    def road(self) -> tuple[np.ndarray, np.ndarray]:
+        """The drive's road elevation [m] and velocity [m/s] at every half RK4 step."""
+        table = dataclasses.replace(self.scenario, road_step=self.step / 2).road_table()
+        n = round(self.scenario.duration / self.step)
+        return table.zr[: 2 * n + 1], table.zr_dot[: 2 * n + 1]
 
     def drive_parameters(self) -> tuple[str, ...]:
         """The model parameters the warm start's run sets for the drive (:data:`DRIVE_PARAMETERS`
@@ -194,39 +209,35 @@ class DamperDesign:
         return p0, x0
 
     @cached_property
-    def _shooting(self) -> ShootingTranscription:  # the optimiser's model of the drive
+    def shooting(self) -> ShootingTranscription:
+        """The optimiser's model of the drive as CasADi expressions (:meth:`transcription` at
+        :attr:`base_point`)."""
         return self.transcription(*self.base_point)
 
-    def _squares_of(self, metrics: Metrics) -> dict[str, ca.MX]:
-        """The squared metrics (:func:`~.nlp.squared_metrics`) with the vehicle's static tyre load."""
+    def static_load(self) -> float:
+        """The tyre's static load [N], ``(m1 + m2) g``."""
         p0, names = self.base_point[0], self.scenario.model().parameter_names
-        return squared_metrics(metrics, (p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")])
+        return float((p0[names.index("m1")] + p0[names.index("m2")]) * p0[names.index("g")])
+
+    def squares_of(self, metrics: Metrics) -> dict[str, ca.MX]:
+        """The squared metrics (:func:`~.nlp.squared_metrics`) with the vehicle's static tyre load."""
+        return squared_metrics(metrics, self.static_load())
+
+    def v_scale(self) -> float:
+        """The model's velocity scale ``v_scale`` [m/s] (1 where it has none)."""
+        p0, names = self.base_point[0], self.scenario.model().parameter_names
+        return float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
 
     @cached_property
-    def _nlp(self) -> Nlp:
-        """The NLP's pieces, built once: the warm start's simulation fixes ``sigma_dz`` and the
-        initial state."""
-        p0 = self.base_point[0]
-        names = self.scenario.model().parameter_names
-        v_scale = float(p0[names.index("v_scale")]) if "v_scale" in names else 1.0
-        variables = self.design_variables
-        theta = ca.MX.sym("theta", len(variables))
-        shooting = self._shooting
-        start = ca.MX.sym("x0", shooting.x0.size)
-        constants = ca.MX.sym("constants", shooting.constants.size)
-        road = ca.MX.sym("road", *shooting.road.shape)
-        squares = self._squares_of(shooting.metrics(theta, start, road, constants))
-        record = ca.vertcat(start, constants, ca.vec(road))
-        return Nlp(
-            theta=theta,
-            theta0=np.array([var.to_si(p0[names.index(var.name)], v_scale) / var.scale for var in variables]),
-            lower=np.array([var.lower / var.scale for var in variables]),
-            upper=np.array([var.upper / var.scale for var in variables]),
-            record=record,
-            record_values=np.concatenate([shooting.x0, shooting.constants, shooting.road.ravel(order="F")]),
-            squares=squares,
-            evaluate=ca.Function("evaluate", [theta, record], [ca.mmax(e) for e in squares.values()]),
-        )
+    def _engine(self) -> engines.Engine:
+        """What evaluates the NLP (:func:`~.engines.engine_for`)."""
+        return engines.engine_for(self)
+
+    @property
+    def nlp(self) -> Nlp:
+        """The NLP's pieces, built once by the engine: the warm start's simulation fixes
+        ``sigma_dz`` and the initial state."""
+        return self._engine.nlp
 
     def evaluate(self, values: Mapping[str, float]) -> dict[str, float]:
         """Heat [W] and ride metrics (units: :data:`CONSTRAINT_UNITS`) of the optimiser's model
@@ -235,15 +246,15 @@ class DamperDesign:
         if missing:
             raise InputError(f"no values for the design variables {missing}", key=missing[0])
         theta = np.array([values[v.name] / v.scale for v in self.design_variables])
-        return self._values(theta)
+        return self.values_at(theta)
 
-    def _values(self, theta: np.ndarray) -> dict[str, float]:
+    def values_at(self, theta: np.ndarray) -> dict[str, float]:
         """Heat [W] and ride metrics of the optimiser's model at the scaled decisions ``theta``."""
-        return metric_values(self._evaluate(), theta, self._nlp.record_values)
+        return metric_values(self._evaluate(), theta, self.nlp.record_values)
 
     def _evaluate(self) -> ca.Function:
         """:attr:`Nlp.evaluate`, compiled beside the solver when the NLP is (:meth:`_compile_c`)."""
-        return self._design_nlp.functions["evaluate"] if self._compile_c() else self._nlp.evaluate
+        return self._design_nlp.functions["evaluate"] if self._compile_c() else self.nlp.evaluate
 
     # ------------------------------------------------------------------ solving
     def solve(self) -> DesignResult:
@@ -257,24 +268,24 @@ class DamperDesign:
         Raises :class:`~shockheat.optimize.result.InfeasibleDesignError` when no damper within the
         bounds meets the limits, naming the binding limit and the best value reachable.
         """
-        nlp = self._nlp
-        initial = self._values(nlp.theta0)
+        nlp = self.nlp
+        initial = self.values_at(nlp.theta0)
         start = np.clip(nlp.theta0, nlp.lower, nlp.upper)
-        grid = [(start, self._values(start)), *self._grid()]  # the warm start is a candidate too
-        if not any(self._worst_violation(values) is None for _, values in grid):
-            self._check_reachable(grid)
+        grid = [(start, self.values_at(start)), *self._grid()]  # the warm start is a candidate too
+        if not any(worst_violation(self, values) is None for _, values in grid):
+            check_reachable(self, grid)
         best = self._local_solve(start, initial["heat"])
-        feasible = [(theta, v) for theta, v in grid if self._worst_violation(v) is None]
+        feasible = [(theta, v) for theta, v in grid if worst_violation(self, v) is None]
         if feasible:
             theta, values = min(feasible, key=lambda item: item[1]["heat"])
-            if values["heat"] < best.values["heat"] or self._worst_violation(best.values) is not None:
+            if values["heat"] < best.values["heat"] or worst_violation(self, best.values) is not None:
                 second = self._local_solve(theta, initial["heat"])
                 best = min(
-                    (best, second), key=lambda s: (self._worst_violation(s.values) is not None, s.values["heat"])
+                    (best, second), key=lambda s: (worst_violation(self, s.values) is not None, s.values["heat"])
                 )
-        violated = self._worst_violation(best.values)
+        violated = worst_violation(self, best.values)
         if violated is not None:
-            self._raise_infeasible(violated, best.theta)
+            raise_infeasible(self, violated, best.theta, self._grid())
         variables = self.design_variables
         return DesignResult(
             variables=variables,
@@ -301,23 +312,16 @@ class DamperDesign:
         the heat scale [W] (the warm start's heat), the inverse squares of the active limits,
         the record (:attr:`Nlp.record`)."""
         limits = tuple(self.limits.active())
-        return self._solver("damper_design", lambda nlp: design_problem(nlp, limits), (self._nlp.evaluate,))
+        return self.solver("damper_design", lambda nlp: design_problem(nlp, limits), (self.nlp.evaluate,))
 
-    def _solver(
+    def solver(
         self, name: str, build: Callable[[Nlp], Mapping[str, ca.MX]], functions: tuple[ca.Function, ...] = ()
     ) -> compiled_nlp.CompiledNlp:
-        """IPOPT's solver of the NLP ``build(nlp)``, compiled when :meth:`_compile_c`; the exact
-        Hessian, where it is used, by forward sensitivities (:mod:`.lagrangian_hessian`: a third
-        of the time of CasADi's AD through the rollout, a fifth of the time to build)."""
-        exact = self.hessian_method() == "exact"
-        squares_of = lambda states: self._squares_of(self._shooting.metrics_of(states))  # noqa: E731
-        forward = lambda: lagrangian_hessian(self._nlp, self._shooting, squares_of, build)  # noqa: E731
-        hessian = compiled_nlp.LazyHessian(forward, HESSIAN_TAG) if exact else None
-        options = ipopt_options(self.max_iterations, self.tolerance, exact)
-        return compiled_nlp.solver(name, build(self._nlp), options, functions, self._compile_c(), hessian)
+        """IPOPT's solver of the NLP ``build(nlp)`` on the engine (and ``functions`` beside it)."""
+        return self._engine.solver(name, build, functions)
 
     def _local_solve(self, start: np.ndarray, heat0: float) -> LocalSolution:
-        nlp = self._nlp
+        nlp = self.nlp
         solver = self._design_nlp.solver
         inverse_squares = [limit**-2 for limit in self.limits.active().values()]
         parameters = np.concatenate([[max(abs(heat0), 1e-3)], inverse_squares, nlp.record_values])
@@ -328,7 +332,7 @@ class DamperDesign:
         # onto the bounds: IPOPT relaxes them by 1e-8 (a slope bound at 0 comes back as -1e-5 N*s/m)
         theta = np.clip(np.asarray(sol["x"], dtype=float).ravel(), nlp.lower, nlp.upper)
         return LocalSolution(
-            theta, self._values(theta), str(stats["return_status"]), bool(stats["success"]),
+            theta, self.values_at(theta), str(stats["return_status"]), bool(stats["success"]),
             int(stats["iter_count"]), elapsed,
         )  # fmt: skip
 
@@ -337,63 +341,18 @@ class DamperDesign:
         group share the grid's value (from a zero lower bound, the grid starts at 1 % of the upper)."""
         scales = np.array([[v.scale] for v in self.design_variables])
         return [
-            (theta, self._values(theta)) for theta in (grid_points(self.design_variables, self.grid_points) / scales).T
+            (theta, self.values_at(theta))
+            for theta in (grid_points(self.design_variables, self.grid_points) / scales).T
         ]
-
-    def _check_reachable(self, grid: list[tuple[np.ndarray, dict[str, float]]]) -> None:
-        """No grid point is feasible: for the limit the grid misses most, find its least value."""
-        limits = self.limits.active()
-        key = max(limits, key=lambda k: min(v[k] for _, v in grid) / limits[k])
-        best, at = self._least(key, grid)
-        if best > limits[key] * (1 + FEASIBILITY_TOLERANCE):
-            raise InfeasibleDesignError.unreachable(key, limits[key], best, self.design_variables, at)
 
     def hessian_method(self) -> str:
         """The Hessian IPOPT uses: ``"exact"`` or ``"limited-memory"`` (:attr:`hessian` resolved)."""
         return hessian_method(self.hessian, len(self.design_variables))
 
+    def engine_used(self) -> str:
+        """The engine that runs the problem: ``"kernel"`` or ``"casadi"`` (:attr:`engine`)."""
+        return self._engine.name
+
     def _compile_c(self) -> bool:
-        """Whether the NLP's functions are compiled to C: :attr:`jit`, or by the record's length."""
-        return bool(self.jit) if self.jit is not None else round(self.scenario.duration / self.step) >= JIT_STEPS
-
-    def _worst_violation(self, values: dict[str, float]) -> str | None:
-        """The limit exceeded most (relatively), if any is exceeded beyond the tolerance."""
-        worst, name = FEASIBILITY_TOLERANCE, None
-        for key, limit in self.limits.active().items():
-            excess = values[key] / limit - 1.0
-            if excess > worst:
-                worst, name = excess, key
-        return name
-
-    def _least(self, key: str, grid: list[tuple[np.ndarray, dict[str, float]]]) -> tuple[float, np.ndarray]:
-        """Least value of the metric ``key`` (its unit) within the bounds alone, and where.
-
-        The metric is not convex in the slopes either: IPOPT starts from the :data:`LEAST_STARTS`
-        grid points where it is least, and the best of those local minima is taken.
-        """
-        nlp = self._nlp
-        limit = self.limits.active()[key]
-        solver = self._solver("least_" + key, lambda n: least_problem(n, key)).solver
-        lbx, ubx = np.append(nlp.lower, 0.0), np.append(nlp.upper, np.inf)
-        parameters = np.concatenate([[limit**-2], nlp.record_values])
-        best, where = math.inf, nlp.theta0
-        for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
-            x0 = np.append(theta, (values[key] / limit) ** 2)  # the level: where the start is
-            x = np.asarray(solver(x0=x0, p=parameters, lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
-            value = self._values(x[:-1])[key]
-            if value < best:
-                best, where = value, x[:-1]
-        return best, where
-
-    def _raise_infeasible(self, key: str, start: np.ndarray) -> None:
-        """The solver ended outside ``key``'s limit: say whether the limit is reachable at all."""
-        best, at = self._least(key, [(start, self._values(start)), *self._grid()])
-        limit, unit = self.limits.active()[key], CONSTRAINT_UNITS[key]
-        if best > limit * (1 + FEASIBILITY_TOLERANCE):
-            raise InfeasibleDesignError.unreachable(key, limit, best, self.design_variables, at)
-        others = ", ".join(k for k in self.limits.active() if k != key)
-        where = describe_point(self.design_variables, at)
-        message = f"{key} <= {limit:.4g} {unit} is reachable alone (best {best:.4g} {unit} at {where})"
-        raise InfeasibleDesignError(
-            f"the limits cannot be met together: {message} but not together with {others}", key=key, best=best
-        )
+        """Whether the NLP's functions are compiled to C (the casadi engine's ``jit``)."""
+        return isinstance(self._engine, engines.CasadiEngine) and self._engine.compile_c

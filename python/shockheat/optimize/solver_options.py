@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method", "ipopt_options"]
+__all__ = ["ENGINES", "EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method", "ipopt_options"]
 
 #: Most decisions for which ``hessian="auto"`` takes the exact Hessian (m(m + 1)/2 second-order
 #: sensitivities through the rollout for m decisions), beyond which IPOPT's limited-memory update:
@@ -28,6 +28,8 @@ __all__ = ["EXACT_HESSIAN_DECISIONS", "HESSIANS", "JIT_STEPS", "hessian_method",
 #: the same optimum in 49 iterations (exact: 13) in 0.64 of the time.
 EXACT_HESSIAN_DECISIONS = 3
 HESSIANS = ("auto", "exact", "limited-memory")
+#: What evaluates the design NLP (:class:`~.problem.DamperDesign`'s ``engine``).
+ENGINES = ("kernel", "casadi")
 #: RK4 steps of the rollout from which ``jit=None`` compiles the NLP's functions to C (the system
 #: C compiler, once per problem shape: :mod:`.compiled_nlp`) instead of running them in CasADi's
 #: virtual machine. Measured on the two slopes of eq. 3 (wall time of the whole solve): 1280

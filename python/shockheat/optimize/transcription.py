@@ -78,6 +78,13 @@ def check_rk4_step(step: float, values: Mapping[str, float], variables: Sequence
             )
 
 
+def road_columns(zr: FloatArray, zr_dot: FloatArray) -> FloatArray:
+    """The road of each RK4 step as a column (6 x N): (zr [m], zr_dot [m/s]) at the step's start,
+    middle and end, from samples at ``t = i h/2``, ``i = 0 .. 2N``."""
+    u = np.vstack([zr, zr_dot])
+    return np.vstack([u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]])
+
+
 @dataclass(frozen=True)
 class Metrics:
     """CasADi expressions of one drive's results in terms of the parameter vector.
@@ -92,6 +99,85 @@ class Metrics:
     ft_ms: ca.MX
     dz_ms: ca.MX
     dz: ca.MX
+
+
+class AugmentedModel:
+    """The quarter car as the design problems integrate it: its rhs with the switch of eq. 3
+    blended (``blend_switch``), the ISO 2631-1 Wk filter driven by the body acceleration, and the
+    quadratures of ``a_w²``, ``F_t²`` and ``dz²`` (:data:`QUADRATURES`), in that order.
+
+    ``model``: the quarter car (its :meth:`~shockheat.model.quarter_car.QuarterCar.symbolic`
+    form); ``blend_switch``: blend ``k_rebound``/``k_compression`` over ``dv_smooth`` [m/s]
+    (``False`` runs the model's rhs as it is).
+    """
+
+    def __init__(self, model: QuarterCar, blend_switch: bool = True) -> None:
+        self.model = model
+        self.blend_switch = bool(blend_switch)
+        self.symbolic = model.symbolic()
+        self.wk = wk_state_space()
+        #: Lengths: the model's states, then the filter's, then the quadratures.
+        self.n_model = self.symbolic.x.numel()
+        self.size = self.n_model + self.wk.order + len(QUADRATURES)
+
+    def state_index(self, name: str) -> int:
+        """Index of the model state ``name`` in the augmented state."""
+        return [q.name for q in self.symbolic.states].index(name)
+
+    @property
+    def quadrature_start(self) -> int:
+        """Index of the first quadrature (:data:`QUADRATURES`) in the augmented state."""
+        return self.n_model + self.wk.order
+
+    def initial(self, x0: FloatArray) -> FloatArray:
+        """The augmented initial state from the model's ``x0`` [SI] (filter at rest, quadratures 0)."""
+        return np.concatenate([np.asarray(x0, dtype=float), np.zeros(self.wk.order + len(QUADRATURES))])
+
+    def smoothed_model(self, dv_smooth: float | ca.SX) -> ca.Function:
+        """``(x, u, p) -> (xdot, a2, F_t, dz)`` with the switch blended over ``dv_smooth`` [m/s]
+        (a number, or a symbol that is then a free variable of the function's expressions)."""
+        s = self.symbolic
+        out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
+        free = [] if isinstance(dv_smooth, (int, float)) else [dv_smooth]
+        if not self.blend_switch:
+            return ca.Function("smoothed", [s.x, s.u, s.p, *free], [ca.substitute(out, s.t, ca.SX(0))])
+        names = [q.name for q in s.parameters]
+        i_r, i_c = names.index("k_rebound"), names.index("k_compression")
+        sigma = (1 + ca.tanh(s.output("dv") / dv_smooth)) / 2
+        k23 = sigma * s.p[i_r] + (1 - sigma) * s.p[i_c]
+        # both coefficients set to the blend: the switch of eq. 3 then picks k23 on either side
+        blended_p = ca.vertcat(*[k23 if i in (i_r, i_c) else s.p[i] for i in range(s.p.numel())])
+        blended = ca.substitute(ca.substitute(out, s.t, ca.SX(0)), s.p, blended_p)
+        return ca.Function("smoothed", [s.x, s.u, s.p, *free], [blended])
+
+    def rhs_function(self, dv_smooth: float | ca.SX) -> ca.Function:
+        """``(xa, u, p) -> xa_dot`` (and ``dv_smooth`` a fourth input when it is a symbol): the
+        augmented rhs at the augmented state ``xa``, road input ``u`` (zr [m], zr_dot [m/s]) and
+        model parameters ``p`` [SI]: model, Wk filter states, quadratures."""
+        nx, wk = self.n_model, self.wk
+        xa = ca.SX.sym("xa", self.size)
+        u = ca.SX.sym("u", 2)
+        p = ca.SX.sym("p", self.symbolic.p.numel())
+        free = [] if isinstance(dv_smooth, (int, float)) else [dv_smooth]
+        out = self.smoothed_model(dv_smooth)(xa[:nx], u, p, *free)
+        xdot, a2, f_t, dz = out[:nx], out[nx], out[nx + 1], out[nx + 2]
+        w = xa[nx : nx + wk.order]
+        w_dot = ca.mtimes(ca.DM(wk.A), w) + ca.DM(wk.B) * a2
+        aw = ca.mtimes(ca.DM(wk.C), w) + ca.DM(wk.D) * a2
+        return ca.Function("augmented", [xa, u, p, *free], [ca.vertcat(xdot, w_dot, aw**2, f_t**2, dz**2)])
+
+    def rk4_step(self, xa: ca.SX, road: ca.SX, p: ca.SX, h: float | ca.SX, dv_smooth: float | ca.SX) -> ca.SX:
+        """One classic RK4 step of :meth:`rhs_function` of length ``h`` [s] from ``xa``;
+        ``road``: (zr, zr_dot) at the step's start, middle and end (6 values)."""
+        f = self.rhs_function(dv_smooth)
+        free = [] if isinstance(dv_smooth, (int, float)) else [dv_smooth]
+        u0, um, u1 = road[0:2], road[2:4], road[4:6]
+        k1 = f(xa, u0, p, *free)
+        k2 = f(xa + h / 2 * k1, um, p, *free)
+        k3 = f(xa + h / 2 * k2, um, p, *free)
+        k4 = f(xa + h * k3, u1, p, *free)
+        step: ca.SX = xa + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return step
 
 
 class ShootingTranscription:
@@ -138,64 +224,27 @@ class ShootingTranscription:
         self.n_decisions = int(n_decisions)
         self.constants = np.zeros(0) if constants is None else np.asarray(constants, dtype=float).ravel()
         self.blend_switch = bool(blend_switch)
-        self._sym = model.symbolic()
-        self._nx = self._sym.x.numel()
-        self._wk = wk_state_space()
-        self.x0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self._wk.order + len(QUADRATURES))])
-        u = np.vstack([zr, zr_dot])
-        # columns: (zr, zr_dot) at the start, middle and end of each step
-        self.road = np.vstack([u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]])
+        self.augmented = AugmentedModel(model, blend_switch)
+        self.x0 = self.augmented.initial(x0)
+        self.road = road_columns(zr, zr_dot)
         self._rollout = self._build_rollout()
 
     # ----------------------------------------------------------------- building
     def smoothed_model(self) -> ca.Function:
         """``(x, u, p) -> (xdot, a2, F_t, dz)`` with the switch blended over ``dv_smooth``."""
-        s = self._sym
-        out = ca.vertcat(s.rhs, s.output("a2"), s.output("F_t"), s.output("dz"))
-        if not self.blend_switch:
-            return ca.Function("smoothed", [s.x, s.u, s.p], [ca.substitute(out, s.t, ca.SX(0))])
-        names = [q.name for q in s.parameters]
-        i_r, i_c = names.index("k_rebound"), names.index("k_compression")
-        sigma = (1 + ca.tanh(s.output("dv") / self.dv_smooth)) / 2
-        k23 = sigma * s.p[i_r] + (1 - sigma) * s.p[i_c]
-        # both coefficients set to the blend: the switch of eq. 3 then picks k23 on either side
-        blended_p = ca.vertcat(*[k23 if i in (i_r, i_c) else s.p[i] for i in range(s.p.numel())])
-        blended = ca.substitute(ca.substitute(out, s.t, ca.SX(0)), s.p, blended_p)
-        return ca.Function("smoothed", [s.x, s.u, s.p], [blended])
-
-    def _augmented(self) -> ca.Function:
-        """``(xa, u, p) -> xa_dot``: model, Wk filter states, quadratures."""
-        nx, nw = self._nx, self._wk.order
-        xa = ca.SX.sym("xa", nx + nw + len(QUADRATURES))
-        u = ca.SX.sym("u", 2)
-        p = ca.SX.sym("p", self._sym.p.numel())
-        out = self.smoothed_model()(xa[:nx], u, p)
-        xdot, a2, f_t, dz = out[:nx], out[nx], out[nx + 1], out[nx + 2]
-        w = xa[nx : nx + nw]
-        wk = self._wk
-        w_dot = ca.mtimes(ca.DM(wk.A), w) + ca.DM(wk.B) * a2
-        aw = ca.mtimes(ca.DM(wk.C), w) + ca.DM(wk.D) * a2
-        rhs = ca.vertcat(xdot, w_dot, aw**2, f_t**2, dz**2)
-        return ca.Function("augmented", [xa, u, p], [rhs])
+        return self.augmented.smoothed_model(self.dv_smooth)
 
     @cached_property
     def step_function(self) -> ca.Function:
         """One RK4 step ``(carried, road) -> carried``: ``carried`` the augmented state (model,
         Wk filter, quadratures) followed by the decisions and the drive's :attr:`constants`,
         ``road`` the (zr, zr_dot) at the step's start, middle and end (a column of :attr:`road`)."""
-        f = self._augmented()
         n, m = self.x0.size, self.n_decisions
         carried = ca.SX.sym("carried", n + m + self.constants.size)
         xa, decisions = carried[:n], carried[n:]
         road = ca.SX.sym("road", 6)
         p = self._parameters(decisions[:m], decisions[m:])
-        h = self.step
-        u0, um, u1 = road[0:2], road[2:4], road[4:6]
-        k1 = f(xa, u0, p)
-        k2 = f(xa + h / 2 * k1, um, p)
-        k3 = f(xa + h / 2 * k2, um, p)
-        k4 = f(xa + h * k3, u1, p)
-        x_next = xa + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x_next = self.augmented.rk4_step(xa, road, p, self.step, self.dv_smooth)
         return ca.Function("rk4", [carried, road], [ca.vertcat(x_next, decisions)])
 
     def _build_rollout(self) -> ca.Function:
@@ -216,10 +265,10 @@ class ShootingTranscription:
     def metrics_of(self, states: ca.MX) -> Metrics:
         """The drive's metrics from augmented states at the ends of steps (columns; the last at the
         record's end): heat and mean squares from the last column, the travel from every column."""
-        names = [q.name for q in self._sym.states]
+        aug = self.augmented
         final = states[:, -1]
-        base = self._nx + self._wk.order
+        base = aug.quadrature_start
         T = self.duration
-        dz = states[names.index("z2"), :] - states[names.index("z1"), :]
-        heat = (final[names.index("A")] - self.x0[names.index("A")]) / T
+        dz = states[aug.state_index("z2"), :] - states[aug.state_index("z1"), :]
+        heat = (final[aug.state_index("A")] - self.x0[aug.state_index("A")]) / T
         return Metrics(heat, final[base] / T, final[base + 1] / T, final[base + 2] / T, dz)

@@ -1,0 +1,50 @@
+// The design kernel (python/shockheat/optimize/design_kernel.py): one RK4 step of the augmented
+// quarter car with every parameter an input, and its first and second-order forward
+// sensitivities along directions in the parameters; rolled out here over a road record.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shockheat/generated_function.hpp"
+
+namespace shockheat {
+
+// The kernel's functions {prefix}_{name} resolved from a shared library; the library stays
+// loaded while the kernel lives.
+class DesignKernel {
+ public:
+  // dlopen(library_path) and resolve derived, derived_first, derived_second, step, first and
+  // second1..second3. Throws ModelError naming the path and the symbol.
+  DesignKernel(const std::string& library_path, const std::string& prefix);
+
+  int n_states() const { return n_; }      // the augmented state x
+  int n_parameters() const { return nq_; }  // q = (p; h; dv_smooth)
+  int n_derived() const { return nd_; }     // d = derived(q)
+  int max_second_order() const { return static_cast<int>(second_.size()); }
+
+  // The carried vector's layout: x (n), then the m first-order sensitivities s_i (n each), then
+  // for order 2 the m(m+1)/2 second-order ones w_ij (i <= j in order, n each).
+  struct Rollout {
+    std::vector<double> final;   // the carried vector at the record's end
+    std::vector<double> traced;  // (n_steps, rows.size()) row-major: the rows after every step
+  };
+
+  // From x0 over n_steps road columns (road: n_steps x 6 row-major, (zr, zr_dot) at each step's
+  // start, middle and end) with parameters q, along m directions (m x nq row-major): order 0
+  // the states alone, 1 with first-order, 2 with second-order sensitivities (m <= 3). `rows`
+  // index the carried vector. Throws SolverError at the first non-finite value.
+  Rollout rollout(const std::vector<double>& x0, const std::vector<double>& q, const double* road,
+                  long n_steps, const std::vector<double>& directions, int m, int order,
+                  const std::vector<long>& rows) const;
+
+ private:
+  std::shared_ptr<void> library_;
+  std::string where_;
+  int n_ = 0, nq_ = 0, nd_ = 0;
+  GeneratedFunction derived_, derived_first_, derived_second_, step_, first_;
+  std::vector<GeneratedFunction> second_;  // second_[m - 1]: m directions
+};
+
+}  // namespace shockheat

@@ -1,0 +1,167 @@
+#include "shockheat/design_kernel.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "shockheat/errors.hpp"
+
+namespace shockheat {
+
+namespace {
+
+int length_of(const Shape& s) { return static_cast<int>(s.rows * s.cols); }
+
+void check(int status, const GeneratedFunction& fn, long step) {
+  if (status != 0) {
+    std::ostringstream msg;
+    msg << "generated function '" << fn.name() << "' returned an error at step " << step;
+    throw SolverError(msg.str(), std::nan(""), solver_flag::function_error);
+  }
+}
+
+}  // namespace
+
+DesignKernel::DesignKernel(const std::string& library_path, const std::string& prefix)
+    : where_("library '" + library_path + "'") {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(library_path, ec))
+    throw ModelError("design kernel library '" + library_path + "' not found");
+  void* handle = dlopen(library_path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* err = dlerror();
+    throw ModelError("cannot load design kernel library '" + library_path +
+                     "': " + (err != nullptr ? err : "dlopen failed"));
+  }
+  library_ = std::shared_ptr<void>(handle, [](void* h) { dlclose(h); });
+  SymbolLookup lookup = [handle](const std::string& symbol) -> void* {
+    dlerror();
+    return dlsym(handle, symbol.c_str());
+  };
+  const std::string step = prefix + "_step";
+  n_ = length_of(GeneratedFunction::input_shape(step, lookup, where_, 0));
+  nq_ = length_of(GeneratedFunction::input_shape(step, lookup, where_, 1));
+  nd_ = length_of(GeneratedFunction::input_shape(step, lookup, where_, 2));
+  const Shape x{n_, 1}, q{nq_, 1}, d{nd_, 1}, road{6, 1}, z{nq_ + nd_, 1};
+  derived_ = GeneratedFunction(prefix + "_derived", lookup, where_, {q}, {d});
+  derived_first_ = GeneratedFunction(prefix + "_derived_first", lookup, where_, {q, q}, {d});
+  derived_second_ = GeneratedFunction(prefix + "_derived_second", lookup, where_, {q, q, q}, {d});
+  step_ = GeneratedFunction(step, lookup, where_, {x, q, d, road}, {x});
+  first_ = GeneratedFunction(prefix + "_first", lookup, where_, {x, q, d, road, x, z}, {{2 * n_, 1}});
+  for (int m = 1;; ++m) {
+    const std::string name = prefix + "_second" + std::to_string(m);
+    if (lookup(name) == nullptr) break;
+    const int pairs = m * (m + 1) / 2;
+    second_.emplace_back(name, lookup, where_,
+                         std::vector<Shape>{x, q, d, road, {n_ * m, 1}, {(nq_ + nd_) * m, 1},
+                                            {n_ * pairs, 1}, {nd_ * pairs, 1}},
+                         std::vector<Shape>{{n_ * (1 + m + pairs), 1}});
+  }
+}
+
+DesignKernel::Rollout DesignKernel::rollout(const std::vector<double>& x0,
+                                            const std::vector<double>& q, const double* road,
+                                            long n_steps, const std::vector<double>& directions,
+                                            int m, int order, const std::vector<long>& rows) const {
+  if (static_cast<int>(x0.size()) != n_)
+    throw RequestError("x0 must have " + std::to_string(n_) + " values");
+  if (static_cast<int>(q.size()) != nq_)
+    throw RequestError("q must have " + std::to_string(nq_) + " values");
+  if (order < 0 || order > 2) throw RequestError("order must be 0, 1 or 2");
+  if (order == 0) m = 0;
+  if (m < 0 || static_cast<int>(directions.size()) < m * nq_)
+    throw RequestError("directions must be (m, " + std::to_string(nq_) + ")");
+  if (order == 2 && (m < 1 || m > max_second_order()))
+    throw RequestError("second-order sensitivities take 1 to " +
+                       std::to_string(max_second_order()) + " directions, got " +
+                       std::to_string(m));
+  const int pairs = order == 2 ? m * (m + 1) / 2 : 0;
+  const std::size_t carried = static_cast<std::size_t>(n_) * (1 + (order >= 1 ? m : 0) + pairs);
+  for (long r : rows)
+    if (r < 0 || static_cast<std::size_t>(r) >= carried)
+      throw RequestError("row " + std::to_string(r) + " is outside the carried vector (" +
+                         std::to_string(carried) + " values)");
+
+  std::size_t a = 0, r = 0, iw = 0, w = 0;
+  auto fit = [&](const GeneratedFunction& f) {
+    a = std::max(a, f.sz_arg());
+    r = std::max(r, f.sz_res());
+    iw = std::max(iw, f.sz_iw());
+    w = std::max(w, f.sz_w());
+  };
+  for (const auto* f : {&derived_, &derived_first_, &derived_second_, &step_, &first_}) fit(*f);
+  for (const auto& f : second_) fit(f);
+  Workspace ws(a, r, iw, w);
+
+  // d = D(q); the directions in z = (q, d): dz_i = (dq_i, D'(q)[dq_i]); ddd_ij = D''(q)[dq_i, dq_j]
+  std::vector<double> d(static_cast<std::size_t>(nd_));
+  {
+    const double* arg[1] = {q.data()};
+    double* res[1] = {d.data()};
+    check(derived_(arg, res, ws), derived_, 0);
+  }
+  const std::size_t nz = static_cast<std::size_t>(nq_ + nd_);
+  std::vector<double> dz(nz * static_cast<std::size_t>(m)), ddd(static_cast<std::size_t>(nd_) * pairs);
+  for (int i = 0; i < m; ++i) {
+    const double* dq = directions.data() + static_cast<std::size_t>(i) * nq_;
+    std::copy(dq, dq + nq_, dz.begin() + static_cast<long>(i * nz));
+    const double* arg[2] = {q.data(), dq};
+    double* res[1] = {dz.data() + i * nz + nq_};
+    check(derived_first_(arg, res, ws), derived_first_, 0);
+  }
+  for (int i = 0, k = 0; i < m && order == 2; ++i)
+    for (int j = i; j < m; ++j, ++k) {
+      const double* arg[3] = {q.data(), directions.data() + static_cast<std::size_t>(i) * nq_,
+                              directions.data() + static_cast<std::size_t>(j) * nq_};
+      double* res[1] = {ddd.data() + static_cast<std::size_t>(k) * nd_};
+      check(derived_second_(arg, res, ws), derived_second_, 0);
+    }
+
+  Rollout out;
+  out.traced.resize(static_cast<std::size_t>(n_steps) * rows.size());
+  std::vector<double> now(carried, 0.0), next(carried, 0.0), pair(2 * static_cast<std::size_t>(n_));
+  std::copy(x0.begin(), x0.end(), now.begin());
+  const std::size_t n = static_cast<std::size_t>(n_);
+  for (long k = 0; k < n_steps; ++k) {
+    const double* u = road + 6 * k;
+    if (order == 2) {
+      const GeneratedFunction& f = second_[static_cast<std::size_t>(m - 1)];
+      const double* arg[8] = {now.data(), q.data(), d.data(), u, now.data() + n, dz.data(),
+                              now.data() + n * (1 + m), ddd.data()};
+      double* res[1] = {next.data()};
+      check(f(arg, res, ws), f, k);
+    } else if (m == 0) {
+      const double* arg[4] = {now.data(), q.data(), d.data(), u};
+      double* res[1] = {next.data()};
+      check(step_(arg, res, ws), step_, k);
+    } else {
+      for (int i = 0; i < m; ++i) {
+        const double* arg[6] = {now.data(), q.data(), d.data(), u, now.data() + n * (1 + i),
+                                dz.data() + i * nz};
+        double* res[1] = {pair.data()};
+        check(first_(arg, res, ws), first_, k);
+        if (i == 0) std::copy(pair.begin(), pair.begin() + n_, next.begin());
+        std::copy(pair.begin() + n_, pair.end(), next.begin() + static_cast<long>(n * (1 + i)));
+      }
+    }
+    if (!std::all_of(next.begin(), next.end(), [](double v) { return std::isfinite(v); })) {
+      const bool state = !std::all_of(next.begin(), next.begin() + n_,
+                                      [](double v) { return std::isfinite(v); });
+      std::ostringstream msg;
+      msg << "the design rollout's " << (state ? "state" : "sensitivity")
+          << " became non-finite at step " << k + 1 << " of " << n_steps
+          << " (the damper or the step makes RK4 unstable, or the model diverges)";
+      throw SolverError(msg.str(), std::nan(""), solver_flag::nonfinite);
+    }
+    now.swap(next);
+    double* traced = out.traced.data() + static_cast<std::size_t>(k) * rows.size();
+    for (std::size_t i = 0; i < rows.size(); ++i) traced[i] = now[static_cast<std::size_t>(rows[i])];
+  }
+  out.final = std::move(now);
+  return out;
+}
+
+}  // namespace shockheat
