@@ -29,8 +29,25 @@ if(NOT _rc EQUAL 0)
 endif()
 include("${_gen_dir}/sources.cmake")  # sets SHOCKHEAT_BUILTIN_SOURCES (names relative to the dir)
 list(TRANSFORM SHOCKHEAT_BUILTIN_SOURCES PREPEND "${_gen_dir}/")
+
+# ---- built-in design kernels (python/shockheat/optimize/design_kernel.py): one per built-in model
+set(SHOCKHEAT_KERNEL_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/optimize/generate_builtin_kernels.py"
+    CACHE FILEPATH "Python script writing the built-in design kernels (run as: python SCRIPT --out DIR)")
+execute_process(
+  COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python"
+          "${Python_EXECUTABLE}" "${SHOCKHEAT_KERNEL_GENERATOR}" --out "${_gen_dir}"
+  RESULT_VARIABLE _rc)
+if(NOT _rc EQUAL 0)
+  message(FATAL_ERROR "design kernel generator ${SHOCKHEAT_KERNEL_GENERATOR} failed (${_rc})")
+endif()
+include("${_gen_dir}/kernel_sources.cmake")  # sets SHOCKHEAT_KERNEL_SOURCES
+list(TRANSFORM SHOCKHEAT_KERNEL_SOURCES PREPEND "${_gen_dir}/")
+# -O1: measured on the 10.24 s standard design (5120 RK4 steps), a second-order rollout takes
+# 9.6 ms at -O1, 9.3 ms at -O2 and 10.9 ms at -Og, for 5.1 s, 8.9 s and 3.6 s of compile time.
+set_source_files_properties(${SHOCKHEAT_KERNEL_SOURCES} PROPERTIES COMPILE_OPTIONS "-O1")
 file(GLOB_RECURSE _model_py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/*.py")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SHOCKHEAT_MODEL_GENERATOR}" ${_model_py})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SHOCKHEAT_MODEL_GENERATOR}"
+             "${SHOCKHEAT_KERNEL_GENERATOR}" ${_model_py})
 
 # ---- the extension ---------------------------------------------------------------------------
 python_add_library(_core MODULE WITH_SOABI
@@ -51,7 +68,8 @@ python_add_library(_core MODULE WITH_SOABI
   cpp/src/road_table.cpp
   cpp/src/simulation.cpp
   cpp/src/small_vector.cpp
-  "${_gen_dir}/builtin_models.cpp" ${SHOCKHEAT_BUILTIN_SOURCES})
+  "${_gen_dir}/builtin_models.cpp" ${SHOCKHEAT_BUILTIN_SOURCES}
+  "${_gen_dir}/builtin_kernels.cpp" ${SHOCKHEAT_KERNEL_SOURCES})
 target_include_directories(_core PRIVATE cpp/include "${_gen_dir}")
 # Generated C: keep its symbols out of the module's dynamic symbol table (no clash with a
 # run-time library of the same model) and build it as CasADi expects (no fast-math).

@@ -32,9 +32,19 @@ Array matrix(const Array& a, long cols, const char* what) {
 void bind_design(py::module_& m) {
   py::class_<DesignKernel, std::shared_ptr<DesignKernel>>(
       m, "DesignKernel",
-      "A design kernel's functions {prefix}_{name} from a shared library, and their rollout.")
-      .def(py::init<const std::string&, const std::string&>(), py::arg("library_path"),
-           py::arg("prefix"))
+      "A design kernel's functions {prefix}_{name} from a shared library or built in, and their\n"
+      "rollout.")
+      .def(py::init([](const std::string& library_path, const std::string& prefix) {
+             return std::const_pointer_cast<DesignKernel>(DesignKernel::load_library(library_path, prefix));
+           }),
+           py::arg("library_path"), py::arg("prefix"), "dlopen a kernel library.")
+      .def_static(
+          "builtin",
+          [](const std::string& prefix) {
+            return std::const_pointer_cast<DesignKernel>(DesignKernel::builtin(prefix));
+          },
+          py::arg("prefix"), "A kernel compiled into the extension.")
+      .def_static("builtin_names", &DesignKernel::builtin_names, "Prefixes of the built-in kernels.")
       .def_property_readonly("n_states", &DesignKernel::n_states, "length of the augmented state")
       .def_property_readonly("n_parameters", &DesignKernel::n_parameters,
                              "length of q = (p; h; dv_smooth)")

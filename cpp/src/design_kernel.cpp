@@ -6,7 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <unordered_map>
 
+#include "shockheat/builtin_kernels.hpp"
 #include "shockheat/errors.hpp"
 
 namespace shockheat {
@@ -25,8 +27,8 @@ void check(int status, const GeneratedFunction& fn, long step) {
 
 }  // namespace
 
-DesignKernel::DesignKernel(const std::string& library_path, const std::string& prefix)
-    : where_("library '" + library_path + "'") {
+std::shared_ptr<const DesignKernel> DesignKernel::load_library(const std::string& library_path,
+                                                               const std::string& prefix) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(library_path, ec))
     throw ModelError("design kernel library '" + library_path + "' not found");
@@ -36,11 +38,48 @@ DesignKernel::DesignKernel(const std::string& library_path, const std::string& p
     throw ModelError("cannot load design kernel library '" + library_path +
                      "': " + (err != nullptr ? err : "dlopen failed"));
   }
-  library_ = std::shared_ptr<void>(handle, [](void* h) { dlclose(h); });
+  std::shared_ptr<void> library(handle, [](void* h) { dlclose(h); });
   SymbolLookup lookup = [handle](const std::string& symbol) -> void* {
     dlerror();
     return dlsym(handle, symbol.c_str());
   };
+  return std::make_shared<const DesignKernel>(Private{}, prefix, lookup,
+                                              "library '" + library_path + "'", std::move(library));
+}
+
+namespace {
+
+const std::unordered_map<std::string, void*>& builtin_table() {
+  static const std::unordered_map<std::string, void*> table = [] {
+    std::unordered_map<std::string, void*> t;
+    for (const auto& s : builtin_kernel_symbols()) t.emplace(s.name, s.address);
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+std::vector<std::string> DesignKernel::builtin_names() { return builtin_kernel_names(); }
+
+std::shared_ptr<const DesignKernel> DesignKernel::builtin(const std::string& prefix) {
+  const auto& names = builtin_kernel_names();
+  if (std::find(names.begin(), names.end(), prefix) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw ModelError("no built-in design kernel '" + prefix + "' (built-in: " + known + ")");
+  }
+  SymbolLookup lookup = [](const std::string& symbol) -> void* {
+    auto it = builtin_table().find(symbol);
+    return it == builtin_table().end() ? nullptr : it->second;
+  };
+  return std::make_shared<const DesignKernel>(Private{}, prefix, lookup, "the built-in kernels",
+                                              nullptr);
+}
+
+DesignKernel::DesignKernel(Private, const std::string& prefix, const SymbolLookup& lookup,
+                           const std::string& where, std::shared_ptr<void> keep_alive)
+    : keep_alive_(std::move(keep_alive)), where_(where) {
   const std::string step = prefix + "_step";
   n_ = length_of(GeneratedFunction::input_shape(step, lookup, where_, 0));
   nq_ = length_of(GeneratedFunction::input_shape(step, lookup, where_, 1));

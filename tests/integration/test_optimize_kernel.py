@@ -90,29 +90,37 @@ def test_the_kernels_rollout_is_the_casadi_engines_rollout(design: DamperDesign)
     np.testing.assert_allclose(traced / scale, reference / scale, rtol=0, atol=1e-13)
 
 
-def test_one_kernel_serves_every_drive_vehicle_and_decision_set(
+def test_a_design_of_a_built_in_model_compiles_nothing(
+    design: DamperDesign, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("SHOCKHEAT_CACHE", str(tmp_path))
+    # the paper's structural variants carry their kernels in the extension
+    assert DesignKernel(design.augmented_model()).prefix in _core.DesignKernel.builtin_names()
+    result = dataclasses.replace(design).solve()
+    assert design.engine_used() == "kernel"
+    assert not list(tmp_path.rglob("*.so"))
+    # against the casadi engine: the same optimum to IPOPT's tolerance
+    reference = dataclasses.replace(design, engine="casadi").solve()
+    assert result.objective == pytest.approx(reference.objective, rel=1e-6)
+    for name, value in reference.values.items():
+        assert result.values[name] == pytest.approx(value, rel=1e-4), name
+
+
+def test_one_compiled_kernel_serves_every_drive_of_a_model_structure(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("SHOCKHEAT_CACHE", str(tmp_path))
-    first = DamperDesign(drive(1), limits=LIMITS).solve()
-    built = sorted((tmp_path / "models").glob("dk_*.so"))
+    # the piecewise-linear damper is no built-in structure: its kernel is compiled once
+    assert DamperDesign.piecewise(drive(1), limits=LIMITS).solve().converged
+    built = sorted(tmp_path.glob("models/dk_*.so"))
     assert len(built) == 1
-    # another road, record length, vehicle mileage, limits and decisions: nothing compiled
-    longer = dataclasses.replace(
-        drive(2), duration=2 * DURATION, road=road_from_name("iso-B", 10.0, 2 * DURATION, seed=2)
-    )
-    worn = dataclasses.replace(longer, mileage_km=100_000.0)
-    other = DamperDesign(
-        worn, variables=("k_rebound",), limits=dataclasses.replace(LIMITS, weighted_acceleration_rms=0.5)
-    )
-    assert other.solve().converged
-    assert sorted((tmp_path / "models").glob("dk_*.so")) == built
+    # another road, record length, mileage and limits: nothing compiled
+    road = road_from_name("iso-B", 10.0, 2 * DURATION, seed=2)
+    worn = dataclasses.replace(drive(2), duration=2 * DURATION, road=road, mileage_km=100_000.0)
+    limits = dataclasses.replace(LIMITS, weighted_acceleration_rms=0.45, travel_peak=None)
+    assert DamperDesign.piecewise(worn, limits=limits).solve().converged
+    assert sorted(tmp_path.glob("models/dk_*.so")) == built
     assert not list(tmp_path.glob("nlp/*.so"))  # nor any NLP of the casadi engine
-    # against the casadi engine on the first drive
-    reference = DamperDesign(drive(1), limits=LIMITS, engine="casadi").solve()
-    assert first.objective == pytest.approx(reference.objective, rel=1e-6)
-    for name, value in reference.values.items():
-        assert first.values[name] == pytest.approx(value, rel=1e-4), name
 
 
 def test_a_kernel_that_cannot_be_compiled_leaves_the_casadi_engine(
@@ -121,7 +129,7 @@ def test_a_kernel_that_cannot_be_compiled_leaves_the_casadi_engine(
     blocked = tmp_path / "a-file"
     blocked.write_text("not a folder")
     monkeypatch.setenv("SHOCKHEAT_CACHE", str(blocked))
-    design = DamperDesign(drive(1), limits=LIMITS, jit=False)
+    design = DamperDesign.piecewise(drive(1), limits=LIMITS, jit=False)
     with pytest.warns(CompilationWarning, match="design kernel could not be compiled"):
         assert design.engine_used() == "casadi"
     assert design.solve().converged

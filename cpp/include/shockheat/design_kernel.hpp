@@ -11,13 +11,22 @@
 
 namespace shockheat {
 
-// The kernel's functions {prefix}_{name} resolved from a shared library; the library stays
-// loaded while the kernel lives.
+// The kernel's functions {prefix}_{name}: derived, derived_first, derived_second, step, first
+// and second1, second2, ... resolved through a symbol lookup; whatever holds the code (a
+// dlopen'd library) stays alive while the kernel lives.
 class DesignKernel {
+  struct Private {};  // only the factories below construct a DesignKernel
+
  public:
-  // dlopen(library_path) and resolve derived, derived_first, derived_second, step, first and
-  // second1..second3. Throws ModelError naming the path and the symbol.
-  DesignKernel(const std::string& library_path, const std::string& prefix);
+  DesignKernel(Private, const std::string& prefix, const SymbolLookup& lookup,
+               const std::string& where, std::shared_ptr<void> keep_alive);
+
+  // dlopen(library_path) + dlsym. Throws ModelError naming the path and the symbol.
+  static std::shared_ptr<const DesignKernel> load_library(const std::string& library_path,
+                                                          const std::string& prefix);
+  // A kernel compiled into the extension (builtin_kernels.hpp). Throws ModelError listing them.
+  static std::shared_ptr<const DesignKernel> builtin(const std::string& prefix);
+  static std::vector<std::string> builtin_names();
 
   int n_states() const { return n_; }      // the augmented state x
   int n_parameters() const { return nq_; }  // q = (p; h; dv_smooth)
@@ -40,7 +49,7 @@ class DesignKernel {
                   const std::vector<long>& rows) const;
 
  private:
-  std::shared_ptr<void> library_;
+  std::shared_ptr<void> keep_alive_;
   std::string where_;
   int n_ = 0, nq_ = 0, nd_ = 0;
   GeneratedFunction derived_, derived_first_, derived_second_, step_, first_;

@@ -7,7 +7,9 @@ the quadratures). Generated from the symbolic model with *every* parameter an in
 code depends on the model's structure alone, not on the vehicle's values, the record, its length,
 the decisions or the limits: it is compiled once per structure (into the cache of run-time
 compiled models, beside them) and :class:`shockheat._core.DesignKernel` rolls it out, with the
-GIL released, from a C++ loop. A new design problem then compiles nothing.
+GIL released, from a C++ loop. A new design problem then compiles nothing; the kernels of the
+built-in models (the paper's structural variants) are compiled into the extension when it is
+built (``generate_builtin_kernels.py``), so their designs need no C compiler at all.
 
 The kernel's parameter vector is ``q = (p; h; dv_smooth)``: the model's parameters [SI], the
 RK4 step [s] and the switch's smoothing velocity [m/s]. Every subexpression of the step that
@@ -40,14 +42,17 @@ import tempfile
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import casadi as ca
 
-from .. import _core
 from ..codegen import c_compiler, cache_directory
 from ..codegen.contract import content_hash
 from .c_units import build_library, split_source
 from .transcription import AugmentedModel
+
+if TYPE_CHECKING:  # the extension is not built yet when generate_builtin_kernels.py runs
+    from .. import _core
 
 __all__ = [
     "KERNEL_FUNCTIONS",
@@ -197,5 +202,10 @@ class DesignKernel:
         return target
 
     def core(self) -> _core.DesignKernel:
-        """The core's loop over the compiled kernel (:meth:`library`)."""
+        """The core's loop over the kernel: built into the extension for the built-in models
+        (``generate_builtin_kernels.py``), else compiled once into the cache (:meth:`library`)."""
+        from .. import _core
+
+        if self.prefix in _core.DesignKernel.builtin_names():
+            return _core.DesignKernel.builtin(self.prefix)
         return _core.DesignKernel(str(self.library()), self.prefix)

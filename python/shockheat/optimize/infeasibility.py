@@ -75,6 +75,7 @@ def least_value(design: DamperDesign, key: str, grid: Grid) -> tuple[float, np.n
     for theta, values in sorted(grid, key=lambda item: item[1][key])[:LEAST_STARTS]:
         x0 = np.append(theta, (values[key] / limit) ** 2)  # the level: where the start is
         x = np.asarray(solver(x0=x0, p=parameters, lbx=lbx, ubx=ubx, ubg=0)["x"], dtype=float).ravel()
+        x = np.clip(x, lbx, ubx)  # onto the bounds: IPOPT relaxes them by 1e-8
         value = design.values_at(x[:-1])[key]
         if value < best:
             best, where = value, x[:-1]

@@ -22,14 +22,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
 
-from .. import _core
 from .nlp import SQUARE_KEYS
 from .transcription import AugmentedModel
+
+if TYPE_CHECKING:
+    from .. import _core
 
 __all__ = ["KernelDrive", "SquaresFunction", "SquaresHessian"]
 
