@@ -7,9 +7,14 @@ the RMS dynamic tyre load <= 0.1 of the static load; and the piecewise-linear ch
 (4 rebound + 4 compression slopes) under the same limits.
 
 - IPOPT (exact Hessian by second-order forward sensitivities of the RK4 rollout for 2 decisions,
-  limited-memory for 8): solve time and iterations, and how they grow with the record length. ``cold``: the first
-  solve of a problem shape, which compiles the NLP's functions to C (an empty cache, made for this
-  run); ``warm``: a new design of the same shape, the compiled library found in the cache.
+  limited-memory for 8): solve time and iterations, and how they grow with the record length, on
+  both engines of :class:`~shockheat.optimize.DamperDesign`. The kernel engine (the default): the
+  core rolls out the design kernel, built into the extension for the paper's vehicles and
+  compiled once per model structure into the cache for others (the piecewise damper's: in its
+  first cold solve here); the casadi engine: the NLP as CasADi expressions, compiled to C once
+  per problem shape. ``cold``: the first solve of a problem in this process, from an empty NLP
+  cache made for it (the run-time compiled vehicle models and kernels shared); ``warm``: a new
+  design of the same problem (the casadi engine's compiled library found in the cache).
 - Baseline 1, what an engineer does without shockheat: ``scipy.optimize.minimize(method="SLSQP")``
   with finite-difference gradients over their own model in NumPy (``tests/oracle_numpy.py``, the
   independent transcription of the paper's equations that ``bench_fit.py`` uses; the piecewise
@@ -22,7 +27,7 @@ the RMS dynamic tyre load <= 0.1 of the static load; and the piecewise-linear ch
 
 Each baseline starts where IPOPT does and runs until its best feasible heat comes within
 :data:`SAME_OBJECTIVE` of IPOPT's optimum evaluated by the baseline's own simulator, or until
-its budget (:data:`BUDGET_FACTOR` times IPOPT's cold time, at least :data:`MIN_BUDGET`) is spent;
+its budget (:data:`BUDGET_FACTOR` times IPOPT's slowest cold time, at least :data:`MIN_BUDGET`) is spent;
 the time ratio baseline / IPOPT is printed, as a lower bound ("more than") when the budget ran
 out, in wall time and in processor time (this process's and the C compiler's: on a machine shared
 with other jobs the wall time grows with their load, the processor time stays what the work costs).
@@ -52,7 +57,7 @@ from scipy.optimize import minimize
 from shockheat import Scenario, simulate
 from shockheat.analysis.comfort import ride_metrics, weighted_rms
 from shockheat.optimize import DamperDesign, DesignLimits, DesignResult, verify_design
-from shockheat.optimize.solver_options import JIT_STEPS
+from shockheat.optimize.solver_options import ENGINES, JIT_STEPS
 from shockheat.road import HarmonicRoad
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
@@ -198,7 +203,8 @@ def timed_solve(problem: DamperDesign) -> tuple[DesignResult, Elapsed]:
 
 def cold_and_warm(problem: DamperDesign, root: Path) -> tuple[DesignResult, Elapsed, Elapsed]:
     """The design solved cold (an empty NLP cache of its own; the run-time compiled vehicle models
-    shared) and warm (a new design of the same shape: the compiled library from that cache)."""
+    and kernels shared) and warm (a new design of the same problem: on the casadi engine the
+    compiled library from that cache)."""
     cache = Path(tempfile.mkdtemp(prefix="cache-", dir=root))
     (cache / "models").symlink_to(root / "models", target_is_directory=True)
     os.environ["SHOCKHEAT_CACHE"] = str(cache)
@@ -208,19 +214,22 @@ def cold_and_warm(problem: DamperDesign, root: Path) -> tuple[DesignResult, Elap
 
 
 def ipopt_growth(root: Path) -> None:
-    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s; cold: the first solve (compiled "
-          "from 2500 steps, into an empty cache), warm: a new design of the same shape; wall [processor] s")  # fmt: skip
-    print(f"{'record [s]':>10} {'steps':>6} {'compiled':>8} {'iterations':>10} {'IPOPT':>13} {'cold':>13} "
-          f"{'warm':>13} {'heat [W]':>17}")  # fmt: skip
-    for duration in (2.56, 5.12, 10.24):
-        limits = limits_for(scenario(duration))
-        problem = DamperDesign(scenario(duration), limits=limits)
-        warm, cold_time, warm_time = cold_and_warm(problem, root)
-        steps = round(duration / problem.step)
-        cells = [f"{t.wall:5.2f} [{t.cpu:5.2f}]" for t in (cold_time, warm_time)]
-        print(f"{duration:10.2f} {steps:6d} {str(steps >= JIT_STEPS):>8} {warm.iterations:10d} "
-              f"{warm.solve_time:13.2f} {cells[0]:>13} {cells[1]:>13} "
-              f"{warm.initial_objective:7.4f} -> {warm.objective:7.4f}")  # fmt: skip
+    print("IPOPT, exact Hessian, RK4 2 ms, switch smoothed over 5 mm/s; cold: the first solve (the casadi "
+          "engine compiled from 2500 steps, into an empty cache), warm: a new design of the same problem; "
+          "wall [processor] s")  # fmt: skip
+    print(f"{'engine':>7} {'record [s]':>10} {'steps':>6} {'compiled':>8} {'iterations':>10} {'IPOPT':>13} "
+          f"{'cold':>13} {'warm':>13} {'heat [W]':>17}")  # fmt: skip
+    for engine in ENGINES:
+        for duration in (2.56, 5.12, 10.24):
+            limits = limits_for(scenario(duration))
+            problem = DamperDesign(scenario(duration), limits=limits, engine=engine)
+            warm, cold_time, warm_time = cold_and_warm(problem, root)
+            steps = round(duration / problem.step)
+            compiled = engine == "casadi" and steps >= JIT_STEPS
+            cells = [f"{t.wall:5.2f} [{t.cpu:5.2f}]" for t in (cold_time, warm_time)]
+            print(f"{engine:>7} {duration:10.2f} {steps:6d} {str(compiled):>8} {warm.iterations:10d} "
+                  f"{warm.solve_time:13.2f} {cells[0]:>13} {cells[1]:>13} "
+                  f"{warm.initial_objective:7.4f} -> {warm.objective:7.4f}")  # fmt: skip
 
 
 class _Stop(Exception):
@@ -234,7 +243,8 @@ def slsqp_baseline(label: str, design: DesignResult, problem: DamperDesign, metr
     best feasible heat when the budget (wall time) ran out or SLSQP stopped."""
     variables = problem.design_variables
     target = metrics(dict(design.values))
-    budget = max(BUDGET_FACTOR * ipopt_times["cold"].wall, MIN_BUDGET)
+    slowest = max(t.wall for kind, t in ipopt_times.items() if kind.endswith("cold"))
+    budget = max(BUDGET_FACTOR * slowest, MIN_BUDGET)
     cache: dict[tuple[float, ...], dict[str, float]] = {}
     best, reached = math.inf, None
     watch = Stopwatch()
@@ -296,14 +306,18 @@ def slsqp_baseline(label: str, design: DesignResult, problem: DamperDesign, metr
 
 def compare(name: str, problem: DamperDesign, extra_core: dict[str, float], limits: DesignLimits,
             root: Path) -> DesignResult:  # fmt: skip
-    """IPOPT cold and warm on ``problem``, then both SLSQP baselines."""
-    design, cold, warm = cold_and_warm(problem, root)
-    print(f"\n{name}, IPOPT (Hessian: {problem.hessian_method()}):\n" + design.summary())
-    print(f"  solved in {cold} cold, {warm} warm (best local solve {design.iterations} iterations, "
-          f"{design.solve_time:.2f} s)")  # fmt: skip
-    verdict = "met" if cold.wall <= TARGET_SECONDS else "MISSED"
-    print(f"  cold solve {cold.wall:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
-    times = {"cold": cold, "warm": warm}
+    """IPOPT cold and warm on ``problem`` on both engines, then both SLSQP baselines against each."""
+    times: dict[str, Elapsed] = {}
+    for engine in ENGINES:
+        solved, cold, warm = cold_and_warm(dataclasses.replace(problem, engine=engine), root)
+        if engine == ENGINES[0]:
+            design = solved
+            print(f"\n{name}, IPOPT (Hessian: {problem.hessian_method()}):\n" + design.summary())
+        print(f"  {engine} engine: solved in {cold} cold, {warm} warm (best local solve {solved.iterations} "
+              f"iterations, {solved.solve_time:.2f} s; heat {solved.objective:.6g} W)")  # fmt: skip
+        verdict = "met" if cold.wall <= TARGET_SECONDS else "MISSED"
+        print(f"    cold solve {cold.wall:.2f} s: target <= {TARGET_SECONDS:g} s {verdict}")
+        times |= {f"{engine} cold": cold, f"{engine} warm": warm}
     slsqp_baseline("the NumPy model (solve_ivp)", design, problem, on_numpy(problem), limits, times)
     core = on_core(problem.scenario)
     slsqp_baseline("the C++ core", design, problem, lambda v: core({**extra_core, **v}), limits, times)
