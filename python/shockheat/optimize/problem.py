@@ -5,13 +5,16 @@ M. Milovanović, Journal of Applied Engineering Science, Vol. 11, No. 1, article
 drive of a :class:`~shockheat.Scenario`, subject to limits on the ISO 2631-1 weighted RMS body
 acceleration, the RMS dynamic tyre load and the suspension travel (:class:`DesignLimits`).
 
-Transcription: single shooting (:class:`~shockheat.optimize.transcription.ShootingTranscription`),
-decision variables scaled to O(1), objective scaled by the warm start's heat, mean-square
-constraints scaled by their limits squared, the exact Hessian of the Lagrangian by second-order
-forward sensitivities of the rollout (:mod:`.lagrangian_hessian`) for a few decisions, IPOPT's limited-memory update for more (:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`;
-``benchmarks/bench_optimize.py``). The record (initial state, road, ``sigma_dz``), the heat scale
-and the limits are parameters of the NLP, so its compiled functions serve every drive of one
-length, vehicle and set of decisions (:mod:`.compiled_nlp`). On an earlier prototype,
+Transcription: single shooting of the augmented model by RK4
+(:class:`~shockheat.optimize.transcription.AugmentedModel`), decision variables scaled to O(1),
+objective scaled by the warm start's heat, mean-square constraints scaled by their limits
+squared, the exact Hessian of the Lagrangian by second-order forward sensitivities of the rollout
+for a few decisions, IPOPT's limited-memory update for more
+(:data:`~.solver_options.EXACT_HESSIAN_DECISIONS`; ``benchmarks/bench_optimize.py``). What
+evaluates the NLP is an engine (:mod:`.engines`): by default the core's rollout of the design
+kernel (:mod:`.design_kernel`), compiled once per model structure (built into the extension for
+the paper's vehicles), so that no problem compiles code of its own; or the NLP as CasADi
+expressions, compiled per problem shape (:mod:`.compiled_nlp`). On an earlier prototype,
 full-horizon multiple shooting (1024 intervals x 4 states) ran 500 iterations in 560 s without
 converging.
 """

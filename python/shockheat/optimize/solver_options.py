@@ -1,11 +1,14 @@
 """IPOPT's options for the damper-design NLPs: which Hessian, and from which record length the
-NLP's functions are compiled to C (:mod:`.compiled_nlp`).
+casadi engine compiles the NLP's functions to C (:mod:`.compiled_nlp`).
 
 The NLP is a single-shooting rollout of thousands of RK4 steps (:mod:`.transcription`); what an
-IPOPT iteration costs is the sweeps through it: the gradient and the Jacobian one adjoint sweep
-(CasADi's AD), the exact Hessian of the Lagrangian one forward sweep of first and second-order
-sensitivities (:mod:`.lagrangian_hessian`). The sweeps run in CasADi's virtual machine unless the
-functions are compiled (with the system C compiler, the one that builds run-time models too).
+IPOPT iteration costs is the sweeps through it. On the kernel engine (:mod:`.engines`) one
+rollout of the design kernel with second-order forward sensitivities gives the squares'
+Jacobian and Hessian at a point, and trial points take a rollout of the states alone. On the
+casadi engine the gradient and the Jacobian are one adjoint sweep (CasADi's AD), the exact
+Hessian of the Lagrangian one forward sweep of first and second-order sensitivities
+(:mod:`.lagrangian_hessian`), run in CasADi's virtual machine unless the functions are compiled
+(with the system C compiler, the one that builds run-time models too).
 
 IPOPT's own options stay at their defaults but for the Hessian. Measured on the two slopes of
 eq. 3 (iterations on records of 1.28, 2.56, 5.12 and 10.24 s): the defaults 9, 10, 11, 15;
@@ -30,7 +33,7 @@ EXACT_HESSIAN_DECISIONS = 3
 HESSIANS = ("auto", "exact", "limited-memory")
 #: What evaluates the design NLP (:class:`~.problem.DamperDesign`'s ``engine``).
 ENGINES = ("kernel", "casadi")
-#: RK4 steps of the rollout from which ``jit=None`` compiles the NLP's functions to C (the system
+#: RK4 steps of the rollout from which ``jit=None`` compiles the casadi engine's NLP functions to C (the system
 #: C compiler, once per problem shape: :mod:`.compiled_nlp`) instead of running them in CasADi's
 #: virtual machine. Measured on the two slopes of eq. 3 (wall time of the whole solve): 1280
 #: steps 1.5 s uncompiled, 2.5 s compiled the first time, 0.27 s with the library cached; 2560
