@@ -89,7 +89,16 @@ DesignKernel::DesignKernel(Private, const std::string& prefix, const SymbolLooku
   derived_first_ = GeneratedFunction(prefix + "_derived_first", lookup, where_, {q, q}, {d});
   derived_second_ = GeneratedFunction(prefix + "_derived_second", lookup, where_, {q, q, q}, {d});
   step_ = GeneratedFunction(step, lookup, where_, {x, q, d, road}, {x});
-  first_ = GeneratedFunction(prefix + "_first", lookup, where_, {x, q, d, road, x, z}, {{2 * n_, 1}});
+  for (int b = 1;; b *= 2) {  // first1, first2, first4, ... as far as they go
+    const std::string name = prefix + "_first" + std::to_string(b);
+    if (lookup(name) == nullptr) break;
+    first_.emplace_back(b, GeneratedFunction(name, lookup, where_,
+                                             {x, q, d, road, {n_ * b, 1}, {(nq_ + nd_) * b, 1}},
+                                             {{n_ * (1 + b), 1}}));
+  }
+  if (first_.empty())
+    throw ModelError("design kernel symbol '" + prefix + "_first1' not found in " + where_);
+  std::reverse(first_.begin(), first_.end());  // the largest block first
   for (int m = 1;; ++m) {
     const std::string name = prefix + "_second" + std::to_string(m);
     if (lookup(name) == nullptr) break;
@@ -131,7 +140,8 @@ DesignKernel::Rollout DesignKernel::rollout(const std::vector<double>& x0,
     iw = std::max(iw, f.sz_iw());
     w = std::max(w, f.sz_w());
   };
-  for (const auto* f : {&derived_, &derived_first_, &derived_second_, &step_, &first_}) fit(*f);
+  for (const auto* f : {&derived_, &derived_first_, &derived_second_, &step_}) fit(*f);
+  for (const auto& entry : first_) fit(entry.second);
   for (const auto& f : second_) fit(f);
   Workspace ws(a, r, iw, w);
 
@@ -161,7 +171,7 @@ DesignKernel::Rollout DesignKernel::rollout(const std::vector<double>& x0,
 
   Rollout out;
   out.traced.resize(static_cast<std::size_t>(n_steps) * rows.size());
-  std::vector<double> now(carried, 0.0), next(carried, 0.0), pair(2 * static_cast<std::size_t>(n_));
+  std::vector<double> now(carried, 0.0), next(carried, 0.0), block;
   std::copy(x0.begin(), x0.end(), now.begin());
   const std::size_t n = static_cast<std::size_t>(n_);
   for (long k = 0; k < n_steps; ++k) {
@@ -177,13 +187,18 @@ DesignKernel::Rollout DesignKernel::rollout(const std::vector<double>& x0,
       double* res[1] = {next.data()};
       check(step_(arg, res, ws), step_, k);
     } else {
-      for (int i = 0; i < m; ++i) {
+      // the directions in blocks, the largest that fits first; each block's output (x'; S')
+      for (int i = 0; i < m;) {
+        const auto& [b, f] = *std::find_if(first_.begin(), first_.end(),
+                                           [&](const auto& entry) { return entry.first <= m - i; });
+        block.resize(n * (1 + static_cast<std::size_t>(b)));
         const double* arg[6] = {now.data(), q.data(), d.data(), u, now.data() + n * (1 + i),
                                 dz.data() + i * nz};
-        double* res[1] = {pair.data()};
-        check(first_(arg, res, ws), first_, k);
-        if (i == 0) std::copy(pair.begin(), pair.begin() + n_, next.begin());
-        std::copy(pair.begin() + n_, pair.end(), next.begin() + static_cast<long>(n * (1 + i)));
+        double* res[1] = {block.data()};
+        check(f(arg, res, ws), f, k);
+        if (i == 0) std::copy(block.begin(), block.begin() + n_, next.begin());
+        std::copy(block.begin() + n_, block.end(), next.begin() + static_cast<long>(n * (1 + i)));
+        i += b;
       }
     }
     if (!std::all_of(next.begin(), next.end(), [](double v) { return std::isfinite(v); })) {

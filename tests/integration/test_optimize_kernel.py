@@ -74,6 +74,18 @@ def test_the_kernels_squares_and_derivatives_are_casadis(variables: tuple[str, .
     np.testing.assert_allclose(kernel.weighted_hessian(theta, weights), expected, rtol=1e-8, atol=atol)
 
 
+@pytest.mark.parametrize("count", [8, 7])
+def test_the_kernels_blocks_of_directions_give_casadis_jacobian(count: int) -> None:
+    # the piecewise damper's slopes: 8 directions in two blocks of 4; 7 in blocks of 4, 2 and 1
+    piecewise = DamperDesign.piecewise(drive(1), limits=LIMITS)
+    design = dataclasses.replace(piecewise, variables=piecewise.design_variables[:count])
+    _, jac, _ = casadi_squares(design)
+    theta = np.clip(design.nlp.theta0, 0.2, None) * np.linspace(0.7, 1.3, count)
+    expected = np.asarray(jac(theta))
+    atol = 1e-12 * float(np.abs(expected).max())
+    np.testing.assert_allclose(design._engine.drive.jacobian(theta, 1), expected, rtol=1e-9, atol=atol)
+
+
 def test_the_kernels_rollout_is_the_casadi_engines_rollout(design: DamperDesign) -> None:
     # every state after every step, the kernel (q and d as inputs) against the casadi engine's
     # step (the vehicle's values folded in): the same arithmetic, to rounding

@@ -5,14 +5,15 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shockheat/generated_function.hpp"
 
 namespace shockheat {
 
-// The kernel's functions {prefix}_{name}: derived, derived_first, derived_second, step, first
-// and second1, second2, ... resolved through a symbol lookup; whatever holds the code (a
+// The kernel's functions {prefix}_{name}: derived, derived_first, derived_second, step, first1,
+// first2, first4, ... and second1, second2, ... resolved through a symbol lookup; whatever holds the code (a
 // dlopen'd library) stays alive while the kernel lives.
 class DesignKernel {
   struct Private {};  // only the factories below construct a DesignKernel
@@ -52,8 +53,9 @@ class DesignKernel {
   std::shared_ptr<void> keep_alive_;
   std::string where_;
   int n_ = 0, nq_ = 0, nd_ = 0;
-  GeneratedFunction derived_, derived_first_, derived_second_, step_, first_;
-  std::vector<GeneratedFunction> second_;  // second_[m - 1]: m directions
+  GeneratedFunction derived_, derived_first_, derived_second_, step_;
+  std::vector<std::pair<int, GeneratedFunction>> first_;  // (block size, first{b}), largest first
+  std::vector<GeneratedFunction> second_;                 // second_[m - 1]: m directions
 };
 
 }  // namespace shockheat

@@ -29,7 +29,8 @@ them). Its functions, named ``{prefix}_{name}`` (:data:`KERNEL_FUNCTIONS`):
 - ``derived(q) -> d``, ``derived_first(q, dq) -> dd``, ``derived_second(q, dq_i, dq_j) -> ddd``;
 - ``step(x, q, d, road) -> x'``, ``road`` the (zr [m], zr_dot [m/s]) at the step's start,
   middle and end;
-- ``first(x, q, d, road, s, dz) -> (x'; s')``, one direction ``dz = (dq; dd)``;
+- ``first{b}(x, q, d, road, S, DZ) -> (x'; vec S')`` for ``b`` directions ``dz = (dq; dd)``
+  (:data:`FIRST_ORDER_BLOCKS`);
 - ``second{m}(x, q, d, road, S, DZ, W, DDD) -> (x'; vec S'; vec W')`` for ``m`` directions
   (:data:`SECOND_ORDER_DIRECTIONS`), ``W`` the pairs ``i <= j`` in order, ``DDD`` their ``ddd``.
 """
@@ -55,6 +56,7 @@ if TYPE_CHECKING:  # the extension is not built yet when generate_builtin_kernel
     from .. import _core
 
 __all__ = [
+    "FIRST_ORDER_BLOCKS",
     "KERNEL_FUNCTIONS",
     "KERNEL_PARAMETERS",
     "SECOND_ORDER_DIRECTIONS",
@@ -66,6 +68,9 @@ __all__ = [
 #: :data:`~.solver_options.EXACT_HESSIAN_DECISIONS`); one fused function per count, since the
 #: pairs share the step's and the first-order terms.
 SECOND_ORDER_DIRECTIONS = (1, 2, 3)
+#: Direction counts with a fused first-order function: a rollout along m directions takes them
+#: in blocks of these sizes, the largest first (the step's own terms shared within a block).
+FIRST_ORDER_BLOCKS = (4, 2, 1)
 #: The kernel's parameters beyond the model's, appended in this order: the RK4 step [s] and the
 #: switch's smoothing velocity [m/s].
 KERNEL_PARAMETERS = ("rk4_step", "dv_smooth")
@@ -75,7 +80,7 @@ KERNEL_FUNCTIONS = (
     "derived_first",
     "derived_second",
     "step",
-    "first",
+    *(f"first{b}" for b in FIRST_ORDER_BLOCKS),
     *(f"second{m}" for m in SECOND_ORDER_DIRECTIONS),
 )
 
@@ -143,11 +148,20 @@ class DesignKernel:
             ca.Function(named("derived_second"), [q, dq, dq2], [ca.jtimes(dd, q, dq2)], ["q", "dq", "dq2"], ["ddd"]),
             ca.Function(named("step"), [x, q, d, road], [reduced], ["x", "q", "d", "road"], ["x_next"]),
         ]
-        s, dz = ca.SX.sym("s", n), ca.SX.sym("dz", nz)
-        first = ca.vertcat(reduced, ca.jtimes(reduced, z, ca.vertcat(s, dz)))
-        out.append(
-            ca.Function(named("first"), [x, q, d, road, s, dz], [first], ["x", "q", "d", "road", "s", "dz"], ["next"])
-        )
+        for b in FIRST_ORDER_BLOCKS:
+            S, DZ = ca.SX.sym("S", n, b), ca.SX.sym("DZ", nz, b)
+            directions = ca.vertcat(S, DZ)
+            s_next = [ca.jtimes(reduced, z, directions[:, j]) for j in range(b)]
+            out.append(
+                ca.Function(
+                    named(f"first{b}"),
+                    [x, q, d, road, ca.vec(S), ca.vec(DZ)],
+                    [ca.vertcat(reduced, *s_next)],
+                    ["x", "q", "d", "road", "S", "DZ"],
+                    ["next"],
+                    {"cse": True},
+                )
+            )
         for m in SECOND_ORDER_DIRECTIONS:
             pairs = _pairs(m)
             S, DZ = ca.SX.sym("S", n, m), ca.SX.sym("DZ", nz, m)
