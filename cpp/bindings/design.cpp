@@ -34,10 +34,12 @@ void bind_design(py::module_& m) {
       m, "DesignKernel",
       "A design kernel's functions {prefix}_{name} from a shared library or built in, and their\n"
       "rollout.")
-      .def(py::init([](const std::string& library_path, const std::string& prefix) {
-             return std::const_pointer_cast<DesignKernel>(DesignKernel::load_library(library_path, prefix));
+      .def(py::init([](const std::vector<std::string>& library_paths, const std::string& prefix) {
+             return std::const_pointer_cast<DesignKernel>(
+                 DesignKernel::load_libraries(library_paths, prefix));
            }),
-           py::arg("library_path"), py::arg("prefix"), "dlopen a kernel library.")
+           py::arg("library_paths"), py::arg("prefix"),
+           "dlopen the kernel's libraries (its first-order part, and its second-order part).")
       .def_static(
           "builtin",
           [](const std::string& prefix) {

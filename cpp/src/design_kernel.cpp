@@ -27,24 +27,31 @@ void check(int status, const GeneratedFunction& fn, long step) {
 
 }  // namespace
 
-std::shared_ptr<const DesignKernel> DesignKernel::load_library(const std::string& library_path,
-                                                               const std::string& prefix) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(library_path, ec))
-    throw ModelError("design kernel library '" + library_path + "' not found");
-  void* handle = dlopen(library_path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (handle == nullptr) {
-    const char* err = dlerror();
-    throw ModelError("cannot load design kernel library '" + library_path +
-                     "': " + (err != nullptr ? err : "dlopen failed"));
+std::shared_ptr<const DesignKernel> DesignKernel::load_libraries(
+    const std::vector<std::string>& library_paths, const std::string& prefix) {
+  auto handles = std::make_shared<std::vector<std::shared_ptr<void>>>();
+  std::string where;
+  for (const auto& path : library_paths) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      throw ModelError("design kernel library '" + path + "' not found");
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* err = dlerror();
+      throw ModelError("cannot load design kernel library '" + path +
+                       "': " + (err != nullptr ? err : "dlopen failed"));
+    }
+    handles->emplace_back(handle, [](void* h) { dlclose(h); });
+    where += (where.empty() ? "library '" : ", '") + path + "'";
   }
-  std::shared_ptr<void> library(handle, [](void* h) { dlclose(h); });
-  SymbolLookup lookup = [handle](const std::string& symbol) -> void* {
-    dlerror();
-    return dlsym(handle, symbol.c_str());
+  SymbolLookup lookup = [handles](const std::string& symbol) -> void* {
+    for (const auto& handle : *handles) {
+      dlerror();
+      if (void* address = dlsym(handle.get(), symbol.c_str())) return address;
+    }
+    return nullptr;
   };
-  return std::make_shared<const DesignKernel>(Private{}, prefix, lookup,
-                                              "library '" + library_path + "'", std::move(library));
+  return std::make_shared<const DesignKernel>(Private{}, prefix, lookup, where, handles);
 }
 
 namespace {
@@ -87,7 +94,6 @@ DesignKernel::DesignKernel(Private, const std::string& prefix, const SymbolLooku
   const Shape x{n_, 1}, q{nq_, 1}, d{nd_, 1}, road{6, 1}, z{nq_ + nd_, 1};
   derived_ = GeneratedFunction(prefix + "_derived", lookup, where_, {q}, {d});
   derived_first_ = GeneratedFunction(prefix + "_derived_first", lookup, where_, {q, q}, {d});
-  derived_second_ = GeneratedFunction(prefix + "_derived_second", lookup, where_, {q, q, q}, {d});
   step_ = GeneratedFunction(step, lookup, where_, {x, q, d, road}, {x});
   for (int b = 1;; b *= 2) {  // first1, first2, first4, ... as far as they go
     const std::string name = prefix + "_first" + std::to_string(b);
@@ -99,7 +105,10 @@ DesignKernel::DesignKernel(Private, const std::string& prefix, const SymbolLooku
   if (first_.empty())
     throw ModelError("design kernel symbol '" + prefix + "_first1' not found in " + where_);
   std::reverse(first_.begin(), first_.end());  // the largest block first
-  for (int m = 1;; ++m) {
+  // the second-order part: optional (a library of the first-order part alone)
+  if (lookup(prefix + "_derived_second") != nullptr)
+    derived_second_ = GeneratedFunction(prefix + "_derived_second", lookup, where_, {q, q, q}, {d});
+  for (int m = 1; lookup(prefix + "_derived_second") != nullptr; ++m) {
     const std::string name = prefix + "_second" + std::to_string(m);
     if (lookup(name) == nullptr) break;
     const int pairs = m * (m + 1) / 2;
@@ -122,6 +131,9 @@ DesignKernel::Rollout DesignKernel::rollout(const std::vector<double>& x0,
   if (order == 0) m = 0;
   if (m < 0 || static_cast<int>(directions.size()) < m * nq_)
     throw RequestError("directions must be (m, " + std::to_string(nq_) + ")");
+  if (order == 2 && second_.empty())
+    throw RequestError("the design kernel was loaded without its second-order functions (" +
+                       where_ + ")");
   if (order == 2 && (m < 1 || m > max_second_order()))
     throw RequestError("second-order sensitivities take 1 to " +
                        std::to_string(max_second_order()) + " directions, got " +
@@ -140,7 +152,8 @@ DesignKernel::Rollout DesignKernel::rollout(const std::vector<double>& x0,
     iw = std::max(iw, f.sz_iw());
     w = std::max(w, f.sz_w());
   };
-  for (const auto* f : {&derived_, &derived_first_, &derived_second_, &step_}) fit(*f);
+  for (const auto* f : {&derived_, &derived_first_, &step_}) fit(*f);
+  if (!second_.empty()) fit(derived_second_);
   for (const auto& entry : first_) fit(entry.second);
   for (const auto& f : second_) fit(f);
   Workspace ws(a, r, iw, w);

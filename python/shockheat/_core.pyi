@@ -144,10 +144,11 @@ def parse_number_rows(text: str, start: int, n_columns: int, threads: int = 1) -
     the cells, to the bit."""
 
 class DesignKernel:
-    """A design kernel's functions ``{prefix}_{name}`` (shockheat.optimize.design_kernel) from a
-    shared library, and their rollout over a road record (the GIL released)."""
+    """A design kernel's functions ``{prefix}_{name}`` (shockheat.optimize.design_kernel) from
+    shared libraries (its first-order part, and its second-order part where given) or built in,
+    and their rollout over a road record (the GIL released)."""
 
-    def __init__(self, library_path: str, prefix: str) -> None: ...
+    def __init__(self, library_paths: Sequence[str], prefix: str) -> None: ...
     @staticmethod
     def builtin(prefix: str) -> DesignKernel: ...
     @staticmethod

@@ -123,9 +123,14 @@ def test_one_compiled_kernel_serves_every_drive_of_a_model_structure(
 ) -> None:
     monkeypatch.setenv("SHOCKHEAT_CACHE", str(tmp_path))
     # the piecewise-linear damper is no built-in structure: its kernel is compiled once
-    assert DamperDesign.piecewise(drive(1), limits=LIMITS).solve().converged
+    piecewise = DamperDesign.piecewise(drive(1), limits=LIMITS)
+    assert piecewise.solve().converged
     built = sorted(tmp_path.glob("models/dk_*.so"))
-    assert len(built) == 1
+    # its 8 slopes take the limited-memory Hessian: the first-order part alone is built
+    assert [p.name for p in built] == [f"{DesignKernel(piecewise.augmented_model()).prefix}_first.so"]
+    first_only = piecewise._engine.drive
+    with pytest.raises(ValueError, match="without its second-order functions"):
+        first_only.kernel.rollout(first_only.x0, first_only.q_base, first_only.road, first_only.directions[:1], 2, [])
     # another road, record length, mileage and limits: nothing compiled
     road = road_from_name("iso-B", 10.0, 2 * DURATION, seed=2)
     worn = dataclasses.replace(drive(2), duration=2 * DURATION, road=road, mileage_km=100_000.0)
@@ -159,7 +164,7 @@ def test_the_kernels_rollout_refuses_bad_requests(design: DamperDesign) -> None:
     with pytest.raises(ValueError, match="outside the carried vector"):
         core.rollout(kernel.x0, q, kernel.road, kernel.directions, 0, [kernel.x0.size])
     with pytest.raises(_core.ModelError, match="not found"):
-        _core.DesignKernel(str(Path(design._engine.drive.augmented.model.__class__.__name__) / "missing.so"), "dk")
+        _core.DesignKernel(["/nonexistent/dk_missing_first.so"], "dk_missing")
     # an RK4 step far beyond the damper's stability: a non-finite state, named, not a NaN result
     unstable = q.copy()
     unstable[-2] = 0.5

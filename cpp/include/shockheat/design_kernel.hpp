@@ -22,9 +22,10 @@ class DesignKernel {
   DesignKernel(Private, const std::string& prefix, const SymbolLookup& lookup,
                const std::string& where, std::shared_ptr<void> keep_alive);
 
-  // dlopen(library_path) + dlsym. Throws ModelError naming the path and the symbol.
-  static std::shared_ptr<const DesignKernel> load_library(const std::string& library_path,
-                                                          const std::string& prefix);
+  // dlopen every path + dlsym across them (the first-order part, and the second-order part
+  // where given). Throws ModelError naming the path and the symbol.
+  static std::shared_ptr<const DesignKernel> load_libraries(
+      const std::vector<std::string>& library_paths, const std::string& prefix);
   // A kernel compiled into the extension (builtin_kernels.hpp). Throws ModelError listing them.
   static std::shared_ptr<const DesignKernel> builtin(const std::string& prefix);
   static std::vector<std::string> builtin_names();
@@ -32,6 +33,7 @@ class DesignKernel {
   int n_states() const { return n_; }      // the augmented state x
   int n_parameters() const { return nq_; }  // q = (p; h; dv_smooth)
   int n_derived() const { return nd_; }     // d = derived(q)
+  // Most directions of a second-order rollout (0: loaded without the second-order part).
   int max_second_order() const { return static_cast<int>(second_.size()); }
 
   // The carried vector's layout: x (n), then the m first-order sensitivities s_i (n each), then

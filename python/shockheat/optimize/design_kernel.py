@@ -58,6 +58,7 @@ if TYPE_CHECKING:  # the extension is not built yet when generate_builtin_kernel
 __all__ = [
     "FIRST_ORDER_BLOCKS",
     "KERNEL_FUNCTIONS",
+    "KERNEL_PARTS",
     "KERNEL_PARAMETERS",
     "SECOND_ORDER_DIRECTIONS",
     "DesignKernel",
@@ -74,6 +75,9 @@ FIRST_ORDER_BLOCKS = (4, 2, 1)
 #: The kernel's parameters beyond the model's, appended in this order: the RK4 step [s] and the
 #: switch's smoothing velocity [m/s].
 KERNEL_PARAMETERS = ("rk4_step", "dv_smooth")
+#: The kernel's parts, compiled apart where it is not built in: the first-order functions, and
+#: the second-order ones (70 % of the code), built only for a design with the exact Hessian.
+KERNEL_PARTS = ("first", "second")
 #: The kernel's functions (names after the prefix).
 KERNEL_FUNCTIONS = (
     "derived",
@@ -122,8 +126,9 @@ class DesignKernel:
             digest.update(Path(__file__).with_name(module).read_bytes())
         return f"dk_{digest.hexdigest()[:16]}"
 
-    def functions(self) -> list[ca.Function]:
-        """The kernel's CasADi functions (:data:`KERNEL_FUNCTIONS`, module docstring)."""
+    def functions(self, part: str | None = None) -> list[ca.Function]:
+        """The kernel's CasADi functions (:data:`KERNEL_FUNCTIONS`, module docstring): those of
+        ``part`` (:data:`KERNEL_PARTS`), or all."""
         aug, n = self.augmented, self.n_states
         np_ = aug.symbolic.p.numel()
         x = ca.SX.sym("x", n)
@@ -145,7 +150,6 @@ class DesignKernel:
         out = [
             ca.Function(named("derived"), [q], [derived], ["q"], ["d"]),
             ca.Function(named("derived_first"), [q, dq], [dd], ["q", "dq"], ["dd"]),
-            ca.Function(named("derived_second"), [q, dq, dq2], [ca.jtimes(dd, q, dq2)], ["q", "dq", "dq2"], ["ddd"]),
             ca.Function(named("step"), [x, q, d, road], [reduced], ["x", "q", "d", "road"], ["x_next"]),
         ]
         for b in FIRST_ORDER_BLOCKS:
@@ -162,6 +166,11 @@ class DesignKernel:
                     {"cse": True},
                 )
             )
+        if part == "first":
+            return out
+        second = [
+            ca.Function(named("derived_second"), [q, dq, dq2], [ca.jtimes(dd, q, dq2)], ["q", "dq", "dq2"], ["ddd"])
+        ]
         for m in SECOND_ORDER_DIRECTIONS:
             pairs = _pairs(m)
             S, DZ = ca.SX.sym("S", n, m), ca.SX.sym("DZ", nz, m)
@@ -174,7 +183,7 @@ class DesignKernel:
                 + ca.jtimes(s_next[j], z, directions[:, i])
                 for k, (i, j) in enumerate(pairs)
             ]
-            out.append(
+            second.append(
                 ca.Function(
                     named(f"second{m}"),
                     [x, q, d, road, ca.vec(S), ca.vec(DZ), ca.vec(W), ca.vec(DDD)],
@@ -184,42 +193,45 @@ class DesignKernel:
                     {"cse": True},
                 )
             )
-        return out
+        return second if part == "second" else out + second
 
-    def library(self) -> Path:
-        """The kernel compiled into a shared library in the cache (built when missing, in
-        concurrent translation units: :mod:`.c_units`). Raises :class:`KernelUnavailable` where
-        it cannot be built."""
+    def library(self, part: str) -> Path:
+        """The functions of ``part`` (:data:`KERNEL_PARTS`) compiled into a shared library in the
+        cache (built when missing, in concurrent translation units: :mod:`.c_units`). Raises
+        :class:`KernelUnavailable` where it cannot be built."""
         directory = cache_directory()
-        target = directory / f"{self.prefix}.so"
+        name = f"{self.prefix}_{part}"
+        target = directory / f"{name}.so"
         if target.exists():
             return target
         try:
             compiler = c_compiler()
             directory.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
-                generator = ca.CodeGenerator(f"{self.prefix}.c")
-                for f in self.functions():
+                generator = ca.CodeGenerator(f"{name}.c")
+                for f in self.functions(part):
                     generator.add(f)
                 source = Path(generator.generate(tmp + os.sep))
                 built = Path(tmp) / "kernel.so"
-                failure = build_library(compiler, split_source(source.read_text(), self.prefix), Path(tmp), built)
+                failure = build_library(compiler, split_source(source.read_text(), name), Path(tmp), built)
                 if failure is not None:
                     raise KernelUnavailable(failure)
                 os.replace(built, target)  # atomic: a concurrent process sees the whole file or none
+        except KernelUnavailable:
+            raise
         except (OSError, RuntimeError) as err:
-            if isinstance(err, KernelUnavailable):
-                raise
             raise KernelUnavailable(
                 f"{err} (the cache folder {directory}: SHOCKHEAT_CACHE or ~/.cache/shockheat)"
             ) from err
         return target
 
-    def core(self) -> _core.DesignKernel:
+    def core(self, second_order: bool = True) -> _core.DesignKernel:
         """The core's loop over the kernel: built into the extension for the built-in models
-        (``generate_builtin_kernels.py``), else compiled once into the cache (:meth:`library`)."""
+        (``generate_builtin_kernels.py``), else compiled once into the cache (:meth:`library`),
+        its second-order part only when ``second_order``."""
         from .. import _core
 
         if self.prefix in _core.DesignKernel.builtin_names():
             return _core.DesignKernel.builtin(self.prefix)
-        return _core.DesignKernel(str(self.library()), self.prefix)
+        parts = KERNEL_PARTS if second_order else KERNEL_PARTS[:1]
+        return _core.DesignKernel([str(self.library(part)) for part in parts], self.prefix)

@@ -137,7 +137,7 @@ class KernelEngine(Engine):
             q_base[j] = 0.0
         road = np.ascontiguousarray(road_columns(*design.road()).T)
         return KernelDrive(
-            DesignKernel(augmented).core(), augmented, augmented.initial(x0), q_base, directions, road,
+            DesignKernel(augmented).core(second_order=self.exact), augmented, augmented.initial(x0), q_base, directions, road,
             design.scenario.duration, design.static_load(),
         )  # fmt: skip
 
