@@ -20,26 +20,24 @@ set(SHOCKHEAT_MODEL_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/code
     CACHE FILEPATH "Python script writing the built-in models (run as: python SCRIPT --out DIR)")
 set(_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/generated")
 file(REMOVE_RECURSE "${_gen_dir}")
-execute_process(
-  COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python"
-          "${Python_EXECUTABLE}" "${SHOCKHEAT_MODEL_GENERATOR}" --out "${_gen_dir}"
-  RESULT_VARIABLE _rc)
-if(NOT _rc EQUAL 0)
-  message(FATAL_ERROR "model generator ${SHOCKHEAT_MODEL_GENERATOR} failed (${_rc})")
-endif()
+# Runs a generator script by path with the source tree's package on PYTHONPATH.
+function(shockheat_generate what script)
+  execute_process(
+    COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python"
+            "${Python_EXECUTABLE}" "${script}" --out "${_gen_dir}"
+    RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "${what} generator ${script} failed (${_rc})")
+  endif()
+endfunction()
+shockheat_generate("model" "${SHOCKHEAT_MODEL_GENERATOR}")
 include("${_gen_dir}/sources.cmake")  # sets SHOCKHEAT_BUILTIN_SOURCES (names relative to the dir)
 list(TRANSFORM SHOCKHEAT_BUILTIN_SOURCES PREPEND "${_gen_dir}/")
 
 # ---- built-in design kernels (python/shockheat/optimize/design_kernel.py): one per built-in model
 set(SHOCKHEAT_KERNEL_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/python/shockheat/optimize/generate_builtin_kernels.py"
     CACHE FILEPATH "Python script writing the built-in design kernels (run as: python SCRIPT --out DIR)")
-execute_process(
-  COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/python"
-          "${Python_EXECUTABLE}" "${SHOCKHEAT_KERNEL_GENERATOR}" --out "${_gen_dir}"
-  RESULT_VARIABLE _rc)
-if(NOT _rc EQUAL 0)
-  message(FATAL_ERROR "design kernel generator ${SHOCKHEAT_KERNEL_GENERATOR} failed (${_rc})")
-endif()
+shockheat_generate("design kernel" "${SHOCKHEAT_KERNEL_GENERATOR}")
 include("${_gen_dir}/kernel_sources.cmake")  # sets SHOCKHEAT_KERNEL_SOURCES
 list(TRANSFORM SHOCKHEAT_KERNEL_SOURCES PREPEND "${_gen_dir}/")
 # -O1: measured on the 10.24 s standard design (5120 RK4 steps), a second-order rollout takes

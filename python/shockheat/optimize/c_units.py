@@ -9,24 +9,33 @@ compiled at :data:`ARITHMETIC_FLAGS`, and the rest into :data:`GLUE_UNITS` more 
 :data:`GLUE_FLAGS`; :func:`build_library` compiles the units in concurrent processes and links
 them into one shared library. Functions called across units are given external linkage with
 hidden visibility, so that only CasADi's exported entry points are seen outside the library.
+:func:`cached_library` builds such a library of CasADi functions into a cache folder, once.
 """
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
-from collections.abc import Sequence
+import tempfile
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import casadi as ca
+
+from ..codegen import c_compiler
+
 __all__ = [
     "ARITHMETIC_FLAGS",
+    "LibraryBuildError",
     "ARITHMETIC_UNITS",
     "GLUE_FLAGS",
     "GLUE_UNITS",
     "LINK_FLAGS",
     "TranslationUnit",
     "build_library",
+    "cached_library",
     "split_source",
 ]
 
@@ -169,3 +178,37 @@ def build_library(compiler: str, units: Sequence[TranslationUnit], folder: Path,
     if done.returncode != 0:
         return f"{' '.join(command[:3])} failed: {done.stderr[-2000:]}"
     return None
+
+
+class LibraryBuildError(RuntimeError):
+    """A library could not be built into the cache: no C compiler, a cache folder that cannot be
+    written, or the compiler's complaint (the message says which)."""
+
+
+def cached_library(target: Path, name: str, functions: Callable[[], Sequence[ca.Function]]) -> Path:
+    """``target`` (a shared library in a cache folder), built when missing from the C that CasADi
+    generates for ``functions()`` (called only then) as ``{name}.c``, its units compiled side by side
+    (:func:`split_source`, :func:`build_library`) in a temporary folder beside it and renamed into
+    place, so that a concurrent process sees the whole file or none. Raises
+    :class:`LibraryBuildError` where it cannot be built."""
+    if target.exists():
+        return target
+    directory = target.parent
+    try:
+        compiler = c_compiler()
+        directory.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
+            generator = ca.CodeGenerator(f"{name}.c")
+            for f in functions():
+                generator.add(f)
+            source = Path(generator.generate(tmp + os.sep))
+            built = Path(tmp) / "library.so"
+            failure = build_library(compiler, split_source(source.read_text(), name), Path(tmp), built)
+            if failure is not None:
+                raise LibraryBuildError(failure)
+            os.replace(built, target)
+    except LibraryBuildError:
+        raise
+    except (OSError, RuntimeError) as err:
+        raise LibraryBuildError(f"{err} (the cache folder {directory}: SHOCKHEAT_CACHE or ~/.cache/shockheat)") from err
+    return target

@@ -18,8 +18,6 @@ saying why.
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -28,8 +26,8 @@ from typing import Any
 
 import casadi as ca
 
-from ..codegen import c_compiler, cache_directory
-from .c_units import ARITHMETIC_FLAGS, GLUE_FLAGS, LINK_FLAGS, build_library, split_source
+from ..codegen import cache_directory
+from .c_units import ARITHMETIC_FLAGS, GLUE_FLAGS, LINK_FLAGS, LibraryBuildError, cached_library
 
 __all__ = ["COMPILER_FLAGS", "CompilationWarning", "CompiledNlp", "LazyHessian", "nlp_cache_directory", "solver"]
 
@@ -135,32 +133,17 @@ def _cached_library(
 ) -> Path | None:
     """The compiled library of the NLP in the cache, built when missing; ``None`` where it
     cannot be built (no compiler, the cache folder not writable, the compiler failed)."""
-    directory = nlp_cache_directory()
-    target = directory / f"{name}-{_key(problem, options, functions, hessian)}.so"
-    if target.exists():
-        return target
+    target = nlp_cache_directory() / f"{name}-{_key(problem, options, functions, hessian)}.so"
+
+    def generated() -> list[ca.Function]:
+        plain = ca.nlpsol(name, "ipopt", dict(problem), {**options, **_hessian_option(hessian)})
+        return [plain.oracle(), *(plain.get_function(f) for f in plain.get_function()), *functions]
+
     try:
-        compiler = c_compiler()
-        directory.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
-            plain = ca.nlpsol(name, "ipopt", dict(problem), {**options, **_hessian_option(hessian)})
-            generator = ca.CodeGenerator(f"{name}.c")
-            generator.add(plain.oracle())
-            for internal in plain.get_function():
-                generator.add(plain.get_function(internal))
-            for f in functions:
-                generator.add(f)
-            source = Path(generator.generate(tmp + os.sep))
-            built = Path(tmp) / "nlp.so"
-            failure = build_library(compiler, split_source(source.read_text(), name), Path(tmp), built)
-            if failure is not None:
-                _warn(failure)
-                return None
-            os.replace(built, target)  # atomic: a concurrent process sees the whole file or none
-    except (OSError, RuntimeError) as err:
-        _warn(f"{err} (the cache folder {directory}: SHOCKHEAT_CACHE or ~/.cache/shockheat/nlp)")
+        return cached_library(target, name, generated)
+    except LibraryBuildError as err:
+        _warn(str(err))
         return None
-    return target
 
 
 def _warn(reason: str) -> None:

@@ -38,8 +38,6 @@ them). Its functions, named ``{prefix}_{name}`` (:data:`KERNEL_FUNCTIONS`):
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -47,9 +45,9 @@ from typing import TYPE_CHECKING
 
 import casadi as ca
 
-from ..codegen import c_compiler, cache_directory
+from ..codegen import cache_directory
 from ..codegen.contract import content_hash
-from .c_units import build_library, split_source
+from .c_units import LibraryBuildError, cached_library
 from .transcription import AugmentedModel
 
 if TYPE_CHECKING:  # the extension is not built yet when generate_builtin_kernels.py runs
@@ -199,31 +197,11 @@ class DesignKernel:
         """The functions of ``part`` (:data:`KERNEL_PARTS`) compiled into a shared library in the
         cache (built when missing, in concurrent translation units: :mod:`.c_units`). Raises
         :class:`KernelUnavailable` where it cannot be built."""
-        directory = cache_directory()
-        name = f"{self.prefix}_{part}"
-        target = directory / f"{name}.so"
-        if target.exists():
-            return target
         try:
-            compiler = c_compiler()
-            directory.mkdir(parents=True, exist_ok=True)
-            with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
-                generator = ca.CodeGenerator(f"{name}.c")
-                for f in self.functions(part):
-                    generator.add(f)
-                source = Path(generator.generate(tmp + os.sep))
-                built = Path(tmp) / "kernel.so"
-                failure = build_library(compiler, split_source(source.read_text(), name), Path(tmp), built)
-                if failure is not None:
-                    raise KernelUnavailable(failure)
-                os.replace(built, target)  # atomic: a concurrent process sees the whole file or none
-        except KernelUnavailable:
-            raise
-        except (OSError, RuntimeError) as err:
-            raise KernelUnavailable(
-                f"{err} (the cache folder {directory}: SHOCKHEAT_CACHE or ~/.cache/shockheat)"
-            ) from err
-        return target
+            name = f"{self.prefix}_{part}"
+            return cached_library(cache_directory() / f"{name}.so", name, lambda: self.functions(part))
+        except LibraryBuildError as err:
+            raise KernelUnavailable(str(err)) from err
 
     def core(self, second_order: bool = True) -> _core.DesignKernel:
         """The core's loop over the kernel: built into the extension for the built-in models
