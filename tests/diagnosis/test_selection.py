@@ -149,16 +149,19 @@ def test_agreement_ratio_and_its_test() -> None:
     located[800:1200] = True
     noise = np.random.default_rng(0).standard_normal(n)
     before = noise + np.where(located, 2.0, 0.0)
-    ratio, p = agreement([before], [noise], [located])
-    assert ratio == float("inf") and p > 0.5  # all the fall where the failure is: agrees
+    ratio, p, p_inside = agreement([before], [noise], [located])
+    assert ratio == float("inf") and p > 0.5 and p_inside < 1e-6  # all the fall where the failure is: agrees
     both = noise + np.where(located, 2.0, 0.5)  # falls of 4 per sample inside, 0.25 outside
-    ratio, p = agreement([both], [noise], [located])
+    ratio, p, _ = agreement([both], [noise], [located])
     assert ratio is not None and ratio > 4.0 and p > 0.5
-    mostly = noise + np.where(located, 0.3, 0.6)  # the fall mostly elsewhere: disagrees
-    ratio, p = agreement([mostly], [noise], [located])
-    assert ratio is not None and ratio < 1.0 and p < 0.01
-    assert agreement([noise + np.where(~located, 0.5, 0.0)], [noise], [located]) == (None, 1.0)  # none fell inside
-    assert agreement([before], [noise], [np.zeros(n, dtype=bool)]) == (None, 1.0)  # nothing located
+    # the fall mostly elsewhere: disagrees, yet removes part of the located failure (a mean fall
+    # of 0.5² = 0.25 per sample inside, 1 outside; the standard error inside 2 * 0.5 / sqrt(400)
+    # = 0.05 for independent samples: z = 5)
+    mostly = noise + np.where(located, 0.5, 1.0)
+    ratio, p, p_inside = agreement([mostly], [noise], [located])
+    assert ratio is not None and ratio < 1.0 and p < 0.01 and p_inside < 0.01
+    assert agreement([noise + np.where(~located, 0.5, 0.0)], [noise], [located]) == (None, 1.0, 1.0)  # none inside
+    assert agreement([before], [noise], [np.zeros(n, dtype=bool)]) == (None, 1.0, 1.0)  # nothing located
 
 
 def test_an_even_fall_is_no_disagreement() -> None:

@@ -46,7 +46,9 @@ def acceptance_tests(
     excludes = {s.name: not (larger.ci95[s.name][0] <= s.off <= larger.ci95[s.name][1]) for s in table
                 if s.name in larger.ci95}  # fmt: skip
     aligned = _aligned(larger, located)
-    ratio, p_disagree = agreement(smaller.residuals, larger.residuals, located) if aligned else (None, 1.0)
+    ratio, p_disagree, p_inside = (
+        agreement(smaller.residuals, larger.residuals, located) if aligned else (None, 1.0, 1.0)
+    )
     # a fall smaller where the failure is than elsewhere is a disagreement only while the located
     # failure remains (its held-out samples there exceed the noise): a candidate that leaves noise
     # alone there has explained it, wherever else it also helped (a blow-off knee lowers the
@@ -81,6 +83,7 @@ def acceptance_tests(
         "heldout": {"z": z, "p_value": p_held, "nrmse_before": smaller.combined_nrmse("held"),
                     "nrmse_after": larger.combined_nrmse("held")},
         "ci_excludes_off": excludes, "agreement_ratio": ratio, "agreement_p_value": p_disagree,
+        "located_fall_p_value": p_inside,
         "located_excess_p_value": p_left, "explains_the_whole_failure": whole, "passed": passed,
     }  # fmt: skip
 

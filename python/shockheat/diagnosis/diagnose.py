@@ -78,6 +78,7 @@ from .steps import (
     SMALL_STEP,
     Candidate,
     free_values,
+    part_of_the_failure,
     polished,
     refit,
     restarts,
@@ -206,12 +207,16 @@ def diagnose(
             say(f"round {round_number}: refitting with {c.effect} (score p = {c.score.p_value:.2g})")
             refit(c, records, current, len(promising), located)
         accepted = [c for c in promising if c.accepted]
+        second: list[Candidate] = []
         if not accepted:
             second = restarts(screened, current)
             for c in second:
                 say(f"round {round_number}: the model still fails; refitting with {c.effect} from its default")
                 refit(c, records, current, len(second), located)
             accepted = [c for c in second if c.accepted]
+        if not accepted and (part := part_of_the_failure([*promising, *second], current)) is not None:
+            say(f"round {round_number}: {part.effect} removes part of a failure of several effects")
+            accepted = [part]
         clock["refits"] += time.perf_counter() - tic
         if not accepted:
             break

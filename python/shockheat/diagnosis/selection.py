@@ -151,16 +151,18 @@ def heldout_improvement(before: Sequence[FloatArray], after: Sequence[FloatArray
 
 def agreement(
     before: Sequence[FloatArray], after: Sequence[FloatArray], located: Sequence[NDArray[np.bool_]]
-) -> tuple[float | None, float]:
+) -> tuple[float | None, float, float]:
     """Whether a candidate's fall of the squared error lies where the failure was located.
 
     ``located`` marks, per series, the samples of the located failure (flagged windows and marked
-    state bins). Returns ``(ratio, p)``: the fall per sample inside the located samples over the
-    fall per sample outside them (about 1 for a fall spread evenly, above 1 when the candidate
-    removes error where the failure is, ``inf`` when nothing falls outside), and the one-sided
-    p-value of "the fall inside is smaller than outside" (a Welch z of the two mean falls with
-    their effective sample sizes): the candidate disagrees with the location only when that is
-    significant. ``(None, 1)`` (no evidence either way) when the located samples are under
+    state bins). Returns ``(ratio, p, p_inside)``: the fall per sample inside the located samples
+    over the fall per sample outside them (about 1 for a fall spread evenly, above 1 when the
+    candidate removes error where the failure is, ``inf`` when nothing falls outside); the
+    one-sided p-value of "the fall inside is smaller than outside" (a Welch z of the two mean
+    falls with their effective sample sizes): the candidate disagrees with the location only when
+    that is significant; and the one-sided p-value of "nothing falls inside" (the mean fall inside
+    over its standard error), small when the candidate removes part of the located failure.
+    ``(None, 1, 1)`` (no evidence either way) when the located samples are under
     :data:`AGREEMENT_MIN_SHARE` or over ``1 -`` that of the record, or nothing fell inside.
     """
     inside: list[FloatArray] = []
@@ -174,14 +176,15 @@ def agreement(
     fall_in = float(sum(x.sum() for x in inside))
     fall_out = float(sum(x.sum() for x in outside))
     if not (AGREEMENT_MIN_SHARE <= share <= 1.0 - AGREEMENT_MIN_SHARE) or fall_in <= 0.0:
-        return None, 1.0
+        return None, 1.0, 1.0
     mean_in, mean_out = fall_in / n_in, fall_out / n_out
     ratio = float("inf") if fall_out <= 0.0 else mean_in / mean_out
     var_in = float(np.var(np.concatenate(inside))) / max(effective_sample_size(inside), 1.0)
     var_out = float(np.var(np.concatenate(outside))) / max(effective_sample_size(outside), 1.0)
     spread = np.sqrt(var_in + var_out)
     z = (mean_in - mean_out) / spread if spread > 0 else 0.0
-    return ratio, float(stats.norm.cdf(z))
+    z_inside = mean_in / np.sqrt(var_in) if var_in > 0 else 0.0
+    return ratio, float(stats.norm.cdf(z)), float(stats.norm.sf(z_inside))
 
 
 def _runs(x: FloatArray, mask: NDArray[np.bool_]) -> list[FloatArray]:

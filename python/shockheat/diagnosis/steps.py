@@ -187,6 +187,38 @@ def screen(records: Records, current: ModelFit, remaining: Sequence[str], round_
     return out
 
 
+def fails_materially(current: ModelFit) -> bool:
+    """Whether ``current`` still fails materially: its held-out residual exceeds the noise
+    (:func:`excess_over_noise` at p < :data:`ALPHA`) and its combined held-out NRMSE is more than
+    :data:`MATERIAL_EXCESS` times the noise floor."""
+    material = current.combined_nrmse("held") > MATERIAL_EXCESS * noise_floor_nrmse(current)
+    return material and excess_over_noise(current)[1] < ALPHA
+
+
+def part_of_the_failure(refitted: Sequence[Candidate], current: ModelFit) -> Candidate | None:
+    """The last resort of a round in which no candidate was accepted: where several effects are
+    missing, the failure located at the baseline is their sum, and a true one may remove less of
+    it than of the rest of the record (a blow-off knee lowers the error everywhere, a damped tyre
+    mostly at the wheel hop the comparison flagged), so that each fails the agreement test alone.
+    While ``current`` still fails materially (:func:`fails_materially`; a record at the noise gets
+    none, so this adds no false alarm there), the candidate of least ΔBIC among those that passed
+    every test but the agreement and remove a significant part of the located failure (its fall
+    there, p < :data:`ALPHA`) is accepted, marked so; the next round looks for the rest, and the
+    backward check drops it should it turn out not to be needed."""
+    if not fails_materially(current):
+        return None
+    partial = [
+        c for c in refitted
+        if c.fit is not None and c.failed == ["agreement"] and c.tests.get("located_fall_p_value", 1.0) < ALPHA
+    ]  # fmt: skip
+    if not partial:
+        return None
+    best = min(partial, key=lambda c: float(c.tests["delta_bic"]))
+    best.accepted, best.failed = True, []
+    best.tests["accepted_as"] = "part of a failure of several effects (every test but the agreement passed)"
+    return best
+
+
 def restarts(screened: Sequence[Candidate], current: ModelFit) -> list[Candidate]:
     """The second chance of a round in which no screened candidate was accepted: while
     ``current`` still fails materially (its held-out residual exceeds the noise,
@@ -196,8 +228,7 @@ def restarts(screened: Sequence[Candidate], current: ModelFit) -> list[Candidate
     parameters have absorbed part of an effect (a series compliance taken up by a stiffer tyre),
     the slope at ``off`` can point away from the effect that a refit from its realistic size
     finds at once. Records at the noise get none, so the restarts add no false alarm there."""
-    material = current.combined_nrmse("held") > MATERIAL_EXCESS * noise_floor_nrmse(current)
-    if not material or excess_over_noise(current)[1] >= ALPHA:
+    if not fails_materially(current):
         return []
     out = [c for c in screened if not c.refitted]
     for c in out:
