@@ -36,6 +36,12 @@ The steps, every decision a test at the false-alarm probability α = :data:`ALPH
    residual significantly above the noise and its NRMSE more than 10 % above the floor), every
    candidate not yet refitted is refitted from its declared default magnitude (the score test
    is local: base parameters that absorbed part of an effect can turn its slope at off away).
+   When still none is accepted and the model still fails materially, the failure may be that of
+   several missing effects, each of which removes less of the located failure than of the rest
+   and so fails the agreement alone: the candidate of least ΔBIC that passed every other test and
+   removes a significant part of the located failure (its fall there, p < α) is accepted, marked
+   so (:func:`~shockheat.diagnosis.steps.part_of_the_failure`), and the next round looks for the
+   rest; the backward check below drops it should it turn out not to be needed.
    A candidate that passes is confirmed against the smaller model refitted from its solution
    with the effect at off (where that fits better, the optimizer had stopped short, and the fall
    the base parameters reach alone is not credited to the effect).
