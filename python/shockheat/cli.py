@@ -20,10 +20,12 @@ from .cli_options import (
     SET_HELP,
     SIGNAL_HELP,
     DefaultsHelpFormatter,
+    add_channel_option,
     add_integrator_options,
     nonnegative_int,
     parameter_setting,
     positive_float,
+    read_mapped,
     report_user_errors,
     signal_setting,
 )
@@ -185,7 +187,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         check_output_file(args.json, "--json", suffixes=(".json",), what="JSON report")
     if args.report:
         check_output_file(args.report, "--report", suffixes=(".html", ".htm"), what="HTML report")
-    comparison = compare(args.data, vehicle=args.vehicle, effects=tuple(args.effect), kind=args.kind,
+    comparison = compare(read_mapped([args.data], args.channel)[0], vehicle=args.vehicle, effects=tuple(args.effect), kind=args.kind,
                          settle=args.settle, nonuniform="resample" if args.resample else "error",
                          default_inputs=args.default_inputs)  # fmt: skip
     table = summary_table(comparison)
@@ -343,7 +345,8 @@ def build_parser() -> argparse.ArgumentParser:
     optimize.set_defaults(func=_cmd_optimize)
 
     cmp = add_command("compare", "compare the model with a measured file and locate where it fails")
-    cmp.add_argument("data", help="measurement CSV (name [unit] columns, optional JSON sidecar)")
+    cmp.add_argument("data", help="measurement file (a table of columns with their units, optional JSON "
+                     "sidecar; see --channel)")  # fmt: skip
     cmp.add_argument("--vehicle", help="parameter-set name or TOML path (default: the sidecar's, else "
                      "zastava1100-consistent)")  # fmt: skip
     cmp.add_argument("--effect", action="append", default=[], help="add an effect by name (repeatable)")
@@ -354,6 +357,7 @@ def build_parser() -> argparse.ArgumentParser:
                      "(cubic spline) instead of refusing it")  # fmt: skip
     cmp.add_argument("--default-inputs", action="store_true", help="run an effect's command input (e.g. "
                      "I_valve) at its declared default when the file has no channel of its name")  # fmt: skip
+    add_channel_option(cmp)
     cmp.add_argument("--out", help="folder for the figures (one PNG per view) and summary.txt")
     cmp.add_argument("--json", help="JSON file of every number")
     cmp.add_argument("--report", help="self-contained HTML report (.html): the verdict in plain words, the "

@@ -12,9 +12,13 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
-from .errors import ShockheatError
+from .errors import InputError, ShockheatError
+
+if TYPE_CHECKING:
+    from .io.measurement import Measurement
 
 __all__ = [
     "EXIT_INTERRUPTED",
@@ -27,6 +31,10 @@ __all__ = [
     "positive_float",
     "report_user_errors",
     "signal_setting",
+    "CHANNEL_HELP",
+    "add_channel_option",
+    "channel_setting",
+    "read_mapped",
 ]
 
 #: Exit status of a user's mistake (argparse's own convention for a bad option).
@@ -153,3 +161,51 @@ def add_integrator_options(parser: argparse.ArgumentParser) -> None:
         metavar="STEPS",
         help="CVODES step budget per simulated second [1/s]",
     )
+
+
+CHANNEL_HELP = (
+    "which column of the measurement file is the channel CHANNEL (repeatable): COLUMN is the column's name "
+    "as written, its whole header cell or its 1-based number; ':UNIT' states the unit of a column whose header "
+    "has none (or overrides it), e.g. --channel t=Time --channel dz=Displacement --channel F_sh=force_N:kN; "
+    "over the sidecar's \"channels\"; unmapped, the header's names decide (t or time is the time)"
+)
+
+
+def channel_setting(text: str) -> tuple[str, str]:
+    """``CHANNEL=COLUMN[:UNIT]`` of ``--channel`` as (channel, column text); argparse reports a
+    malformed one."""
+    channel, sep, column = text.partition("=")
+    channel, column = channel.strip(), column.strip()
+    if not sep or not column:
+        raise argparse.ArgumentTypeError(
+            f"expected CHANNEL=COLUMN (the file's column name or 1-based number, optionally :UNIT), got {text!r}"
+        )
+    if not channel.isidentifier():
+        raise argparse.ArgumentTypeError(f"channel {channel!r} is not a name (letters, digits, _), in {text!r}")
+    return channel, column
+
+
+def add_channel_option(parser: argparse.ArgumentParser) -> None:
+    """``--channel CHANNEL=COLUMN[:UNIT]`` of a command that reads measurement files."""
+    parser.add_argument(
+        "--channel", action="append", default=[], type=channel_setting, metavar="CHANNEL=COLUMN", help=CHANNEL_HELP
+    )
+
+
+def read_mapped(paths: Sequence[str], settings: Sequence[tuple[str, str]]) -> list[str | Measurement]:
+    """The measurement files ``paths`` as a command passes them on: the paths themselves without
+    ``--channel`` settings, else each file read with the channels mapped. A channel given twice
+    raises :class:`~shockheat.errors.InputError` naming ``--channel``."""
+    if not settings:
+        return list(paths)
+    from .io.measurement import read_measurement
+
+    mapping: dict[str, str] = {}
+    for channel, column in settings:
+        if channel in mapping:
+            raise InputError(
+                f"channel {channel} is mapped twice ({channel}={mapping[channel]} and {channel}={column})",
+                source="--channel", key=channel,
+            )  # fmt: skip
+        mapping[channel] = column
+    return [read_measurement(path, channels=mapping) for path in paths]

@@ -34,6 +34,7 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import InputError, MeasurementFileError
 from ..io import Measurement, read_measurement
+from ..io.channels import missing_channel_message
 from ..io.table import format_number
 from ..model.observables import OBSERVABLES
 from ..road.excitation import UNIFORM_TOLERANCE
@@ -52,6 +53,14 @@ INPUTS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 PREDICTED: dict[str, tuple[str, ...]] = {
     "vehicle": tuple(o.name for o in OBSERVABLES if o.name != "zr"),
     "damper_dyno": ("F_sh", "T_sh"),
+}
+#: What the channels a message may ask for hold, in words.
+_MEANING = {
+    "zr": "the road's displacement under the tyre",
+    "dz": "the damper's stroke",
+    "F_sh": "the damper force",
+    "a1": "the wheel's acceleration",
+    "a2": "the body's acceleration",
 }
 
 
@@ -116,20 +125,22 @@ def load_experiment(
     required, optional = INPUTS[chosen]
     for name in required:
         if name not in measurement.channels:
-            raise MeasurementFileError(
-                f"a {chosen} comparison is driven by the measured {name!r}; the file has "
-                f"{', '.join(measurement.channels) or 'no channels'}",
-                source=source,
-                key=name,
-            )
+            message = f"a {chosen} comparison is driven by the measured {name!r}"
+            if measurement.columns:
+                message = missing_channel_message(message, name, _MEANING[name], measurement.columns)
+            else:
+                message += f"; the measurement has {', '.join(measurement.channels) or 'no channels'}"
+            raise MeasurementFileError(message, source=source, key=name)
     inputs = required + tuple(n for n in optional if n in measurement.channels)
     candidates = tuple(n for n in PREDICTED[chosen] if n in measurement.channels and n not in inputs)
     if not candidates:
-        raise MeasurementFileError(
-            f"no channel the {chosen} model can be compared on: it predicts {', '.join(PREDICTED[chosen])}, "
-            f"the file has {', '.join(measurement.channels)}",
-            source=source,
-        )
+        message = f"no channel the {chosen} model can be compared on: it predicts {', '.join(PREDICTED[chosen])}"
+        if measurement.columns:
+            first = "a2" if chosen == "vehicle" else "F_sh"  # the most common sensor of each kind
+            message = missing_channel_message(message, first, _MEANING[first], measurement.columns)
+        else:
+            message += f", the measurement has {', '.join(measurement.channels)}"
+        raise MeasurementFileError(message, source=source)
     for name in (*inputs, *candidates):
         values = measurement.channels[name]
         if not np.all(np.isfinite(values)):

@@ -16,7 +16,7 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
-from ..cli_options import DefaultsHelpFormatter, nonnegative_int, positive_float
+from ..cli_options import DefaultsHelpFormatter, add_channel_option, nonnegative_int, positive_float, read_mapped
 from ..io.output import check_output_directory
 
 SYNTH_HELP = "write a synthetic record with hidden effects (the truth in the sidecar's 'truth'), to test diagnose on"
@@ -73,6 +73,7 @@ def add_diagnose_parser(subparsers: Any) -> None:
     dia.add_argument("--effect", action="append", default=None,
                      help="a candidate effect (repeatable; default: every registered effect of the kind)")  # fmt: skip
     dia.add_argument("--kind", choices=("vehicle", "damper_dyno"), help="test kind (default: the sidecar's)")
+    add_channel_option(dia)
     dia.add_argument("--json", required=True, help="JSON file of the verdict, the candidates and every statistic")
     dia.add_argument("--report", help="self-contained HTML report: the verdict, the ranked candidates, the figures")
     dia.add_argument("--out", help="folder for the figures and summary.txt")
@@ -93,9 +94,10 @@ def run_diagnose(args: argparse.Namespace) -> int:
         check_output_directory(args.out, "--out")
     if args.report:
         check_output_file(args.report, "--report", suffixes=(".html", ".htm"), what="HTML report")
-    load_records(args.data, args.kind)  # every file read and checked before the work
+    data = read_mapped(args.data, args.channel)
+    load_records(data, args.kind)  # every file read and checked before the work
     free = [n.strip() for n in args.free.split(",") if n.strip()] if args.free else None
-    result = diagnose(args.data, args.vehicle, free, kind=args.kind, candidates=args.effect,
+    result = diagnose(data, args.vehicle, free, kind=args.kind, candidates=args.effect,
                       progress=lambda message: print(f"diagnose: {message}", file=sys.stderr, flush=True))  # fmt: skip
     text = summary(result)
     print(text, end="")
@@ -160,7 +162,7 @@ def run_sequence(args: argparse.Namespace, free: list[str]) -> int:
 
     if args.effect:
         raise InputError("--add refits from the base model; give the effects as --add, not --effect", key="--effect")
-    sequence = model_sequence(args.data, args.add, free, vehicle=args.vehicle, kind=args.kind,
+    sequence = model_sequence(read_mapped(args.data, args.channel), args.add, free, vehicle=args.vehicle, kind=args.kind,
                               progress=lambda message: print(f"fit: {message}", file=sys.stderr, flush=True))  # fmt: skip
     print(f"{'model':<40} {'train NRMSE':>12} {'held-out NRMSE':>15}")
     for label, fit in zip(sequence.labels(), sequence.fits):

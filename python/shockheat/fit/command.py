@@ -17,6 +17,7 @@ import warnings
 from pathlib import Path
 from typing import Any, TextIO
 
+from ..cli_options import add_channel_option, read_mapped
 from ..errors import InputError
 
 DESCRIPTION = (
@@ -57,8 +58,8 @@ def add_parser(subparsers: Any, set_help: str, parameter_setting: Any) -> argpar
     fit: argparse.ArgumentParser = subparsers.add_parser(
         "fit", help=DESCRIPTION.replace("%", "%%"), description=DESCRIPTION
     )
-    fit.add_argument("data", nargs="+", help="measurement CSV files sharing the parameters (name [unit] columns, "
-                     "optional JSON sidecar)")  # fmt: skip
+    fit.add_argument("data", nargs="+", help="measurement files sharing the parameters (tables of columns with "
+                     "their units, optional JSON sidecars; see --channel)")  # fmt: skip
     fit.add_argument("--free", action="append", required=True, type=_names, metavar="NAMES",
                      help="comma-separated model parameters to fit (repeatable), e.g. m2,c1,k_rebound")  # fmt: skip
     fit.add_argument("--vehicle", help="parameter-set name or TOML path (default: each file's sidecar's, else "
@@ -71,6 +72,7 @@ def add_parser(subparsers: Any, set_help: str, parameter_setting: Any) -> argpar
                      "10 body time constants for a vehicle, 0 for a dyno)")  # fmt: skip
     fit.add_argument("--resample", action="store_true", help="put non-uniform sampling on the median step")
     fit.add_argument("--max-evaluations", type=int, default=100, help="most residual evaluations of the solver")
+    add_channel_option(fit)
     fit.add_argument("--out", help="folder: fitted.toml, fit.json, parameters.md, overlay PNGs per file and channel")
     fit.add_argument("--json", help="JSON file of the result")
     fit.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
@@ -95,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
     if args.max_evaluations < 1:
         raise InputError(f"must be an integer >= 1, got {args.max_evaluations}", source="--max-evaluations")
     free = [n for group in args.free for n in group]
-    problem = FitProblem(args.data, free, vehicle=args.vehicle, effects=tuple(args.effect), fixed=dict(args.set),
+    problem = FitProblem(read_mapped(args.data, args.channel), free, vehicle=args.vehicle, effects=tuple(args.effect), fixed=dict(args.set),
                          settle=args.settle, kind=args.kind, nonuniform="resample" if args.resample else "error")  # fmt: skip
     bar = FitProgressLine(enabled=args.progress)
     with warnings.catch_warnings(record=True) as caught:

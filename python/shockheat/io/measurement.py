@@ -23,19 +23,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import MeasurementFileError
+from .channels import CHANNELS, FileColumn, assign_channels
 from .output import atomic_files
 from .table import format_number, read_numeric_table
-from .units import UNITS, parse_header_cell
+from .units import UNITS
 
 __all__ = ["CHANNELS", "SIDECAR_SCHEMA", "Measurement", "read_measurement", "write_measurement"]
 
 FloatArray = NDArray[np.float64]
 
-#: Channels of the format with their SI unit (other channels are allowed, in any known unit).
-CHANNELS: dict[str, str] = {
-    "zr": "m", "z1": "m", "z2": "m", "a1": "m/s^2", "a2": "m/s^2", "dz": "m", "dv": "m/s",
-    "F_sh": "N", "F_t": "N", "T_sh": "K",
-}  # fmt: skip
 
 #: Sidecar keys with the JSON type of their value: speed_m_s [m/s], mileage_km [km],
 #: ambient_degC [degC], vehicle (parameter-set name), kind ("vehicle" or "damper_dyno"),
@@ -45,7 +41,8 @@ CHANNELS: dict[str, str] = {
 #: shockheat_version. ``noise`` maps channel names to the standard deviation of their sensor
 #: noise in the channel's SI unit (a sensor's data sheet; ``shockheat fit`` weights by it).
 #: A synthetic file states the model that made it under ``truth`` (any JSON object; nothing that
-#: analyses a file reads it).
+#: analyses a file reads it). ``channels`` maps channel names to the file's columns (name as written,
+#: or 1-based number, optionally ``:UNIT``; :mod:`shockheat.io.channels`).
 SIDECAR_SCHEMA: dict[str, type] = {
     "speed_m_s": float,
     "mileage_km": float,
@@ -63,19 +60,23 @@ SIDECAR_SCHEMA: dict[str, type] = {
     "shockheat_version": str,
     "noise": dict,
     "truth": object,
+    "channels": Mapping,
 }
 _KINDS = ("vehicle", "damper_dyno")
 
 
 @dataclass
 class Measurement:
-    """A measurement in SI: time ``t`` [s], channels by name, their SI units, the sidecar data."""
+    """A measurement in SI: time ``t`` [s], channels by name, their SI units (an auxiliary
+    channel in a unit the format does not know: as written, unconverted; ``""`` with none), the
+    sidecar data, and the file's ``columns`` (what each became; empty when not read from a file)."""
 
     path: Path | None
     t: FloatArray
     channels: dict[str, FloatArray]
     units: dict[str, str]
     metadata: dict[str, Any] = field(default_factory=dict)
+    columns: tuple[FileColumn, ...] = ()
 
     def __getitem__(self, name: str) -> FloatArray:
         if name == "t":
@@ -134,6 +135,16 @@ def _finite_number(value: object) -> bool:
 
 def _sidecar_value(key: str, value: object, want: type, source: str) -> Any:
     """``value`` of sidecar key ``key`` checked against its JSON type ``want``."""
+    if want is Mapping:
+        if not isinstance(value, Mapping) or not all(
+            isinstance(k, str) and k.isidentifier() and isinstance(v, (str, int)) and not isinstance(v, bool)
+            for k, v in value.items()
+        ):
+            raise MeasurementFileError(
+                f"{key} must map channel names to the file's column names or 1-based numbers, got {value!r}",
+                source=source, key=key,
+            )  # fmt: skip
+        return {k: str(v) for k, v in value.items()}
     if want is object:
         if not isinstance(value, Mapping):
             raise MeasurementFileError(f"{key} must be a JSON object, got {value!r}", source=source, key=key)
@@ -176,51 +187,59 @@ def _read_sidecar(path: Path) -> dict[str, Any]:
     return validate_sidecar(content, str(sidecar))
 
 
-def read_measurement(path: str | os.PathLike[str]) -> Measurement:
-    """Read a measurement CSV (``.csv``, or gzip-compressed ``.csv.gz``) and its sidecar,
-    converting every channel to SI.
+def read_measurement(path: str | os.PathLike[str], channels: Mapping[str, str] | None = None) -> Measurement:
+    """Read a measurement file (``.csv``, or gzip-compressed ``.csv.gz``; any table dialect of
+    :mod:`shockheat.io.table`) and its sidecar, converting every channel to SI.
 
-    Raises :class:`~shockheat.errors.MeasurementFileError` naming file, line and column for: a
-    header cell not of the form ``name [unit]``, an unknown unit or one that does not fit the
-    channel, a duplicate column, a missing ``t`` column, a cell that is not a finite number, a
-    row with another number of cells, fewer than two samples, duplicate or decreasing times,
-    and a sidecar that is not a JSON object of known keys. A missing file raises
-    :class:`~shockheat.errors.MeasurementFileNotFoundError` (also a FileNotFoundError).
+    ``channels``: channel -> the file's column (name as written, whole header cell, or 1-based
+    number, optionally ``:UNIT``), over the sidecar's ``"channels"`` (see
+    :mod:`shockheat.io.channels`); without it the header's names decide, and the time is the
+    column named ``t`` or ``time``.
+
+    Raises :class:`~shockheat.errors.MeasurementFileError` naming file, line and column for: an
+    unknown unit or one that does not fit the channel, a channel of the format or a time column
+    without a unit, a duplicate channel, no time column, a mapping naming no column, a cell that
+    is not a finite number, a row with another number of cells, fewer than two samples,
+    duplicate or decreasing times, and a sidecar that is not a JSON object of known keys. A
+    missing file raises :class:`~shockheat.errors.MeasurementFileNotFoundError` (also a
+    FileNotFoundError).
     """
     path = Path(path)
     if path.suffix.lower() == ".json":
         raise MeasurementFileError("is a sidecar; pass the measurement CSV beside it", source=str(path))
     table = read_numeric_table(path, MeasurementFileError)
+    metadata = _read_sidecar(path)
+    sidecar = str(sidecar_path(path))
+    mapping = {k: str(v) for k, v in metadata.get("channels", {}).items()}
+    origins = {k: f"the sidecar {sidecar}'s channels.{k}" for k in mapping}
+    for name, column_text in (channels or {}).items():
+        mapping[name] = column_text
+        origins[name] = "--channel"
     source, line = table.source, table.header_line
-    names: list[str] = []
-    units: dict[str, str] = {}
     columns = np.ascontiguousarray(table.data.T)  # one copy: every column a contiguous row of it
-    for column, cell in enumerate(table.header, start=1):
-        parsed = parse_header_cell(cell)
-        if parsed is None:
-            raise MeasurementFileError(f"header {cell!r} is not 'name [unit]'", source=source, line=line, column=column)
-        name, unit = parsed
+    file_columns = assign_channels(table.header, mapping, source, line, origins)
+    units: dict[str, str] = {}
+    for column in file_columns:
+        name, unit, number = column.channel, column.unit, column.number
+        expected = "s" if name == "t" else CHANNELS.get(name)
+        if unit is None or (unit not in UNITS and expected is None):  # an auxiliary column as written
+            units[name] = unit or ""
+            continue
         if unit not in UNITS:
             raise MeasurementFileError(
-                f"unknown unit {unit!r} of {name}; known: {', '.join(UNITS)}", source=source, line=line, column=column
+                f"unknown unit {unit!r} of {name}; known: {', '.join(UNITS)}", source=source, line=line, column=number
             )
-        expected = "s" if name == "t" else CHANNELS.get(name)
         si = UNITS[unit]
         if expected is not None and si.si != expected:
             raise MeasurementFileError(
-                f"channel {name} needs a unit of {expected}, got {unit!r}", source=source, line=line, column=column
+                f"channel {name} needs a unit of {expected}, got {unit!r}", source=source, line=line, column=number
             )
-        if name in names:
-            raise MeasurementFileError(f"channel {name} appears twice", source=source, line=line, column=column)
-        names.append(name)
         units[name] = si.si
         if si.factor != 1.0 or si.offset != 0.0:  # SI columns as they are
-            columns[column - 1] = si.factor * columns[column - 1] + si.offset
-    if "t" not in names:
-        raise MeasurementFileError("no time column 't [s]' in the header", source=source, line=line)
+            columns[number - 1] = si.factor * columns[number - 1] + si.offset
     if columns.shape[1] < 2:
         raise MeasurementFileError(f"{columns.shape[1]} sample(s); a measurement needs at least two", source=source)
-    it = names.index("t")
+    it = next(c.number - 1 for c in file_columns if c.channel == "t")
     t = columns[it]
     steps = np.diff(t)
     bad = np.flatnonzero(steps <= 0.0)
@@ -233,9 +252,9 @@ def read_measurement(path: str | os.PathLike[str]) -> Measurement:
             line=table.line_of(k),
             column=it + 1,
         )
-    channels = {n: columns[j] for j, n in enumerate(names) if n != "t"}
+    by_name = {c.channel: columns[c.number - 1] for c in file_columns if c.channel != "t"}
     del units["t"]
-    return Measurement(path, t, channels, units, _read_sidecar(path))
+    return Measurement(path, t, by_name, units, metadata, tuple(file_columns))
 
 
 def write_measurement(

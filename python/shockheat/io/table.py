@@ -1,12 +1,13 @@
 """The one reader of numeric text tables: measurement files and road profiles both use it.
 
 A table is UTF-8 text (a byte-order mark is allowed; gzip-compressed when the file name ends in
-``.gz``), comma separated, one header row, then
-one row of numbers a line. Lines that are blank (also a trailing one) or whose first non-blank
+``.gz``; ``\n``, ``\r\n`` or ``\r`` line ends), one header row, then one row of numbers a line,
+the cells separated by ``,``, ``;``, a tab or blanks, with a decimal point or (not with ``,``) a
+decimal comma (:mod:`shockheat.io.dialect` finds which from the header and the rows). Lines that are blank (also a trailing one) or whose first non-blank
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
-Reading is vectorised. The fast path: the rows below the header are read in one pass by the
+Reading is vectorised. The fast path (comma separated files): the rows below the header are read in one pass by the
 compiled core (``shockheat._core.parse_number_rows``: in place, the GIL released, each cell by
 ``std::from_chars``, which rounds as Python's and NumPy's readers do, so the numbers are the same
 to the bit) wherever they are plain rows of finite numbers with the header's cell count. Anything
@@ -37,6 +38,7 @@ from ..errors import (
     RoadProfileError,
     RoadProfileNotFoundError,
 )
+from .dialect import COMMA, Dialect, detect_dialect, split_header, with_decimal
 
 __all__ = ["NumericTable", "format_number", "read_numeric_table"]
 
@@ -54,7 +56,7 @@ class NumericTable:
 
     ``source``: the file path; ``header``: the header cells (stripped); ``header_line``: its
     1-based line number; ``data``: (rows, columns) array of finite floats; ``lines``: the
-    1-based line number of each data row.
+    1-based line number of each data row; ``dialect``: its separator and decimal mark.
     """
 
     source: str
@@ -62,6 +64,7 @@ class NumericTable:
     header_line: int
     data: FloatArray = field(repr=False)
     lines: NDArray[np.int64] = field(repr=False)
+    dialect: Dialect = COMMA
 
     def line_of(self, row: int) -> int:
         """Line number [1-based] of data row ``row`` [0-based]."""
@@ -113,10 +116,12 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
     """Read a numeric table; every problem raises ``error`` (a subclass of
     :class:`~shockheat.errors.InputError`) naming the file and, where it applies, line and column.
 
-    A missing file raises the matching ``...NotFoundError`` (also a :class:`FileNotFoundError`);
-    a binary or non-UTF-8 file, an empty file (no header), a row with another number of cells
-    than the header, a cell that is not a finite number each raise ``error``. A header with no
-    data rows gives a table of zero rows (the caller decides how many it needs).
+    The separator and decimal mark are found from the header line and the rows
+    (:mod:`shockheat.io.dialect`); double quotes around a cell are dropped. A missing file raises
+    the matching ``...NotFoundError`` (also a :class:`FileNotFoundError`); a binary or non-UTF-8
+    file, an empty file (no header), an ambiguous separator or decimal mark, a row with another
+    number of cells than the header, a cell that is not a finite number each raise ``error``. A
+    header with no data rows gives a table of zero rows (the caller decides how many it needs).
     """
     source = os.fspath(path)
     text = _decode(source, error)
@@ -135,39 +140,68 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
         if not _is_skipped(text[start:end]):
             break
         start = end + 1
-    header = tuple(cell.strip() for cell in text[start:end].split(","))
-    columns = _parse_plain(text, end + 1, len(header))
-    if columns is not None:  # (columns, rows): the table is its transpose, each column contiguous
-        rows = np.arange(header_line + 1, header_line + 1 + columns.shape[1], dtype=np.int64)
-        return NumericTable(source, header, header_line, columns.T, rows)
+    dialect = detect_dialect(text[start:end], _first_row(text, end + 1), error, source, header_line)
+    header = split_header(text[start:end], dialect)
+    empty = NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64), dialect)
+    plain = None
+    if dialect == COMMA:
+        columns = _parse_plain(text, end + 1, len(header))
+        if columns is not None:  # (columns, rows): the table is its transpose, each column contiguous
+            rows = np.arange(header_line + 1, header_line + 1 + columns.shape[1], dtype=np.int64)
+            return NumericTable(source, header, header_line, columns.T, rows, dialect)
     body = text[end + 1 :].rstrip(" \t\n")
     if not body:
-        return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
-    # no comment or blank line among the rows: the common case
-    plain = _parse_fast(body, len(header), source, header_line) if direct else None
-    plain = _parse_fast(body, len(header)) if plain is None else plain
+        return empty
+    if dialect == COMMA:  # no comment or blank line among the rows: the common case
+        plain = _parse_fast(body, len(header), ",", source, header_line) if direct else None
+        plain = _parse_fast(body, len(header), ",") if plain is None else plain
     if plain is not None:
         data = plain
         numbers = header_line + 1 + np.arange(data.shape[0], dtype=np.int64)
+        lines = body.split("\n")
     else:
         kept = [(n, line) for n, line in enumerate(body.split("\n"), start=header_line + 1) if not _is_skipped(line)]
         if not kept:  # only comments and blank (or whitespace-only) lines below the header
-            return NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64))
+            return empty
         numbers = np.fromiter((n for n, _ in kept), dtype=np.int64, count=len(kept))
-        body = "\n".join(line for _, line in kept)
-        parsed = _parse_fast(body, len(header))
-        data = parsed if parsed is not None else _parse_slow(body, numbers, header, source, error)
+        lines = [line for _, line in kept]
+        dialect = with_decimal(dialect, lines, [n for n, _ in kept], error, source)
+        lines = [_prepared(line, dialect) for line in lines]
+        parsed = _parse_fast("\n".join(lines), len(header), dialect.separator)
+        data = parsed if parsed is not None else _parse_slow(lines, numbers, header, dialect, source, error)
     finite = np.isfinite(data)
     if not finite.all():
         row, column = (int(i) for i in np.argwhere(~finite)[0])
-        cell = body.split("\n")[row].split(",")[column]
+        cell = dialect.split(lines[row])[column]
         raise error(
-            f"{cell.strip()!r} is not finite (NaN or inf) in column {header[column]!r}",
+            f"{cell!r} is not finite (NaN or inf) in column {header[column]!r}",
             source=source,
             line=int(numbers[row]),
             column=column + 1,
         )
-    return NumericTable(source, header, header_line, data, numbers)
+    return NumericTable(source, header, header_line, data, numbers, dialect)
+
+
+def _first_row(text: str, start: int) -> str | None:
+    """The first line of ``text[start:]`` that is not blank or a comment, or None."""
+    while start < len(text):
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        if not _is_skipped(text[start:end]):
+            return text[start:end]
+        start = end + 1
+    return None
+
+
+def _prepared(line: str, dialect: Dialect) -> str:
+    """A data line as numpy's reader takes it: quotes and a trailing separator dropped, a decimal
+    comma made a point (the line's cells unchanged otherwise)."""
+    if dialect.trailing:
+        line = line.rstrip()
+        line = line[:-1] if dialect.separator is not None and line.endswith(dialect.separator) else line
+    if '"' in line:
+        line = line.replace('"', "")
+    return line.replace(",", ".") if dialect.decimal == "," else line
 
 
 def _parse_plain(text: str, start: int, n_columns: int) -> FloatArray | None:
@@ -182,7 +216,9 @@ def _parse_plain(text: str, start: int, n_columns: int) -> FloatArray | None:
     return columns
 
 
-def _parse_fast(body: str, n_columns: int, file: str | None = None, skip: int = 0) -> FloatArray | None:
+def _parse_fast(
+    body: str, n_columns: int, separator: str | None, file: str | None = None, skip: int = 0
+) -> FloatArray | None:
     """All rows at once, or None when a row is a comment or blank, or is not ``n_columns``
     numbers (then the caller filters the rows, or the slow path finds the bad cell). Comment
     and empty lines are found by substring search (whitespace-only lines make the parse fail
@@ -190,7 +226,7 @@ def _parse_fast(body: str, n_columns: int, file: str | None = None, skip: int = 
     :func:`numpy.loadtxt` (its C reader), which refuses any row with another cell count: from
     ``body``'s lines, or (``file``: the file ``body`` was read from, uncompressed, with ``\n``
     line ends) from the file itself after its first ``skip`` lines, where it must find exactly
-    ``body``'s rows."""
+    ``body``'s rows. ``separator``: the cells' separator, None for runs of blanks."""
     if not body or body[0] == "\n" or "#" in body or "\n\n" in body:
         return None
     n_rows = body.count("\n") + 1
@@ -198,7 +234,9 @@ def _parse_fast(body: str, n_columns: int, file: str | None = None, skip: int = 
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # e.g. numpy's warning on an empty row
         try:
-            data = np.loadtxt(rows, delimiter=",", dtype=float, comments=None, ndmin=2, skiprows=skip, encoding="utf-8")
+            data = np.loadtxt(
+                rows, delimiter=separator, dtype=float, comments=None, ndmin=2, skiprows=skip, encoding="utf-8"
+            )
         except (ValueError, UserWarning, OSError):
             return None
     if data.shape != (n_rows, n_columns):
@@ -207,16 +245,22 @@ def _parse_fast(body: str, n_columns: int, file: str | None = None, skip: int = 
 
 
 def _parse_slow(
-    body: str, numbers: NDArray[np.int64], header: tuple[str, ...], source: str, error: type[InputError]
+    lines: list[str],
+    numbers: NDArray[np.int64],
+    header: tuple[str, ...],
+    dialect: Dialect,
+    source: str,
+    error: type[InputError],
 ) -> FloatArray:
     """Cell by cell: raise ``error`` at the first row with a wrong cell count or a bad cell; the
     rows when every cell reads (cells the fast path refuses but Python's float accepts)."""
     data = np.empty((numbers.size, len(header)))
-    for row, line in enumerate(body.split("\n")):
-        cells = line.split(",")
+    hint = f"; the table was read as {dialect.describe()} (from its header line)"
+    for row, line in enumerate(lines):
+        cells = dialect.split(line)
         if len(cells) != len(header):
             raise error(
-                f"{len(cells)} cells, the header has {len(header)} ({', '.join(header)})",
+                f"{len(cells)} cells, the header has {len(header)} ({', '.join(header)}){hint}",
                 source=source,
                 line=int(numbers[row]),
             )
@@ -224,8 +268,9 @@ def _parse_slow(
             try:
                 data[row, column] = float(cell)
             except ValueError:
+                other = any(s in cell.strip() for s in ("\t", ";", ",", " ") if s != dialect.separator)
                 raise error(
-                    f"{cell.strip()!r} is not a number (column {header[column]!r})",
+                    f"{cell!r} is not a number (column {header[column]!r}){hint if other else ''}",
                     source=source,
                     line=int(numbers[row]),
                     column=column + 1,
