@@ -26,7 +26,7 @@ def _digest(path: Path) -> str:
 @pytest.mark.parametrize(
     ("text", "kind", "says"),
     [
-        (GOOD.replace("t [s],", "time [s],"), None, "no time column"),
+        (GOOD.replace("t [s],", "tau [s],"), None, "no time column"),
         (GOOD.replace("zr [m]", "z1 [m]"), None, "driven by the measured 'zr'"),
         (GOOD.replace("a2 [m/s^2]", "a2 [furlong]"), None, "unknown unit"),
         (GOOD.replace("0.02,0,0", "0.005,0,0"), None, "decreasing time"),

@@ -21,14 +21,16 @@ NUMBER_CELLS = st.one_of(
 
 
 def csv_text(headers: st.SearchStrategy[str], max_rows: int = 8) -> st.SearchStrategy[str]:
-    """A CSV: a header row from ``headers``, then rows of number-like cells, any row lengths."""
+    """A table: a header row from ``headers``, then rows of number-like cells, any row lengths,
+    separated by a comma (the own format, drawn most often), a semicolon, a tab or blanks."""
 
     @st.composite
     def build(draw: st.DrawFn) -> str:
         header = draw(st.lists(headers, min_size=0, max_size=5))
         width = max(len(header), 1)
         rows = draw(st.lists(st.lists(NUMBER_CELLS, min_size=width - 1, max_size=width + 1), max_size=max_rows))
-        lines = [",".join(header)] + [",".join(r) for r in rows]
+        separator = draw(st.sampled_from([",", ",", ";", "\t", "  "]))  # the dialects a rig may write
+        lines = [separator.join(header)] + [separator.join(r) for r in rows]
         sep = draw(st.sampled_from(["\n", "\r\n", "\n\n"]))
         return sep.join(lines) + draw(st.sampled_from(["", "\n"]))
 
@@ -38,13 +40,15 @@ def csv_text(headers: st.SearchStrategy[str], max_rows: int = 8) -> st.SearchStr
 def header_cell(names: list[str], units: list[str]) -> st.SearchStrategy[str]:
     return st.one_of(
         st.builds(lambda n, u: f"{n} [{u}]", st.sampled_from(names), st.sampled_from(units)),
+        st.builds(lambda n, u: f"{n} ({u})", st.sampled_from(names), st.sampled_from(units)),
+        st.builds(lambda n, u: f"{n}/{u}", st.sampled_from(names), st.sampled_from(units)),
         st.sampled_from(names),
         st.text(max_size=10),
     )
 
 
 MEASUREMENT_HEADERS = header_cell(
-    ["t", "zr", "z1", "z2", "a2", "dv", "F_sh", "T_sh", "P", "x1", "9bad"],
+    ["t", "zr", "z1", "z2", "a2", "dv", "F_sh", "T_sh", "P", "x1", "9bad", "Time", "Body acc.", "stroke_mm"],
     ["s", "ms", "m", "mm", "m/s", "N", "kN", "K", "degC", "g", "W", "furlong", "", " m "],
 )
 PROFILE_HEADERS = header_cell(["x", "z", "d", "h"], ["m", "cm", "mm", "km", "um", "µm", "ft", ""])
@@ -63,7 +67,7 @@ def _not_json_or_object(text: str) -> bool:
         return True
 
 
-SIDECAR_KEYS = ["speed_m_s", "mileage_km", "ambient_degC", "vehicle", "kind", "description", "other"]
+SIDECAR_KEYS = ["speed_m_s", "mileage_km", "ambient_degC", "vehicle", "kind", "description", "channels", "other"]
 #: Sidecar text: JSON objects (the format), or text that is not JSON. JSON that is valid but not an
 #: object is tested on its own (test_fuzz_parsers.py).
 SIDECAR_TEXT = st.one_of(
