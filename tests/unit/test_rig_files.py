@@ -179,3 +179,24 @@ def test_rig_file_mistakes_name_line_column_and_the_fix(tmp_path, text, channels
     with pytest.raises(MeasurementFileError, match=message) as err:
         read_measurement(path, channels=channels)
     assert err.value.source == str(path) and (err.value.line, err.value.column) == (line, column)
+
+
+def test_a_row_of_units_below_the_header_states_the_units(tmp_path):
+    # a US dyno's export: names, then units in inches and pound-force (1 in = 0.0254 m and
+    # 1 lbf = 4.4482216152605 N exactly, by definition)
+    path = tmp_path / "dyno.csv"
+    path.write_text("Time,Displacement,Velocity,Force\nsec,in,[in/s],lbf\n0,1,0.5,50\n0.01,2,-0.5,60\n")
+    m = read_measurement(path, channels={"dz": "Displacement", "dv": "Velocity", "F_sh": "Force"})
+    np.testing.assert_array_equal(m.t, [0.0, 0.01])
+    np.testing.assert_allclose(m["dz"], [0.0254, 0.0508], rtol=1e-15)
+    np.testing.assert_allclose(m["dv"], [0.0127, -0.0127], rtol=1e-15)
+    np.testing.assert_allclose(m["F_sh"], [222.41108076302500, 266.89329691563], rtol=1e-14)
+    assert list(read_numeric_table(path).lines) == [3, 4]  # the units row is no data row
+
+
+def test_a_row_of_units_that_contradicts_the_header_is_refused(tmp_path):
+    path = tmp_path / "rig.csv"
+    path.write_text("t [s];zr [mm]\ns;m\n0;1\n1;2\n")
+    with pytest.raises(MeasurementFileError, match=r"the header says \[mm\], the row of units below it 'm'") as err:
+        read_measurement(path)
+    assert (err.value.line, err.value.column) == (1, 2)

@@ -88,13 +88,22 @@ def _find_column(spec: str, columns: Sequence[tuple[str, str]]) -> int | None:
 
 
 def assign_channels(
-    header: Sequence[str], mapping: Mapping[str, str], source: str, line: int, origins: Mapping[str, str] | None = None
+    header: Sequence[str],
+    mapping: Mapping[str, str],
+    source: str,
+    line: int,
+    origins: Mapping[str, str] | None = None,
+    row_units: Sequence[str] | None = None,
 ) -> list[FileColumn]:
     """The :class:`FileColumn` of each header cell (see the module's rules). ``mapping``: channel
     -> column text; ``origins``: where each mapping entry came from (``--channel``, the sidecar),
-    for messages. Raises :class:`~shockheat.errors.MeasurementFileError`."""
+    for messages; ``row_units``: the cells of a row of units below the header (line ``line + 1``
+    or later), which state the units the header cells do not. Raises
+    :class:`~shockheat.errors.MeasurementFileError`."""
     origins = origins or {}
     parsed = [(cell, *split_header_cell(cell)) for cell in header]
+    if row_units is not None:
+        parsed = [_with_row_unit(p, u, i, source, line) for i, (p, u) in enumerate(zip(parsed, row_units), start=1)]
     cells = [(cell, name) for cell, name, _ in parsed]
     listing = "; ".join(f"{i} {name!r}" + (f" [{unit}]" if unit else "") for i, (_, name, unit) in enumerate(parsed, 1))
     channel_of: dict[int, str] = {}
@@ -166,6 +175,22 @@ def assign_channels(
                 source=source, line=line, column=column.number, key=column.channel,
             )  # fmt: skip
     return columns
+
+
+def _with_row_unit(
+    parsed: tuple[str, str, str | None], row_unit: str, number: int, source: str, line: int
+) -> tuple[str, str, str | None]:
+    """A header cell's (cell, name, unit) with the unit of the row of units (brackets dropped)."""
+    cell, name, unit = parsed
+    text = row_unit.strip().strip("[]()").strip()
+    if not text:
+        return parsed
+    if unit is not None and unit != text:
+        raise MeasurementFileError(
+            f"column {number} {name!r}: the header says [{unit}], the row of units below it {row_unit!r}",
+            source=source, line=line, column=number,
+        )  # fmt: skip
+    return cell, name, text
 
 
 def _column_text(column: FileColumn, mapping: Mapping[str, str]) -> str:

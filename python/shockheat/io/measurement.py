@@ -217,7 +217,7 @@ def read_measurement(path: str | os.PathLike[str], channels: Mapping[str, str] |
         origins[name] = "--channel"
     source, line = table.source, table.header_line
     columns = np.ascontiguousarray(table.data.T)  # one copy: every column a contiguous row of it
-    file_columns = assign_channels(table.header, mapping, source, line, origins)
+    file_columns = assign_channels(table.header, mapping, source, line, origins, table.units)
     units: dict[str, str] = {}
     for column in file_columns:
         name, unit, number = column.channel, column.unit, column.number

@@ -3,7 +3,9 @@
 A table is UTF-8 text (a byte-order mark is allowed; gzip-compressed when the file name ends in
 ``.gz``; ``\n``, ``\r\n`` or ``\r`` line ends), one header row, then one row of numbers a line,
 the cells separated by ``,``, ``;``, a tab or blanks, with a decimal point or (not with ``,``) a
-decimal comma (:mod:`shockheat.io.dialect` finds which from the header and the rows). Lines that are blank (also a trailing one) or whose first non-blank
+decimal comma (:mod:`shockheat.io.dialect` finds which from the header and the rows). A row
+right below the header whose cells are all text is a row of units (``s;mm;kN``), as rig software
+writes one. Lines that are blank (also a trailing one) or whose first non-blank
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
@@ -56,7 +58,8 @@ class NumericTable:
 
     ``source``: the file path; ``header``: the header cells (stripped); ``header_line``: its
     1-based line number; ``data``: (rows, columns) array of finite floats; ``lines``: the
-    1-based line number of each data row; ``dialect``: its separator and decimal mark.
+    1-based line number of each data row; ``dialect``: its separator and decimal mark; ``units``:
+    the cells of a row of units right below the header (``s;mm;kN``), or None.
     """
 
     source: str
@@ -65,6 +68,7 @@ class NumericTable:
     data: FloatArray = field(repr=False)
     lines: NDArray[np.int64] = field(repr=False)
     dialect: Dialect = COMMA
+    units: tuple[str, ...] | None = None
 
     def line_of(self, row: int) -> int:
         """Line number [1-based] of data row ``row`` [0-based]."""
@@ -140,15 +144,24 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
         if not _is_skipped(text[start:end]):
             break
         start = end + 1
-    dialect = detect_dialect(text[start:end], _first_row(text, end + 1), error, source, header_line)
+    first = _first_row(text, end + 1)
+    dialect = detect_dialect(
+        text[start:end], None if first is None else text[first[0] : first[1]], error, source, header_line
+    )
     header = split_header(text[start:end], dialect)
-    empty = NumericTable(source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64), dialect)
+    units = None
+    if first is not None and _is_units_row(text[first[0] : first[1]], len(header), dialect):
+        units = split_header(text[first[0] : first[1]], dialect)
+        text = text[: first[0]] + text[first[1] :]  # a blank line now: the line numbers stay
+    empty = NumericTable(
+        source, header, header_line, np.empty((0, len(header))), np.empty(0, dtype=np.int64), dialect, units
+    )
     plain = None
     if dialect == COMMA:
         columns = _parse_plain(text, end + 1, len(header))
         if columns is not None:  # (columns, rows): the table is its transpose, each column contiguous
             rows = np.arange(header_line + 1, header_line + 1 + columns.shape[1], dtype=np.int64)
-            return NumericTable(source, header, header_line, columns.T, rows, dialect)
+            return NumericTable(source, header, header_line, columns.T, rows, dialect, units)
     body = text[end + 1 :].rstrip(" \t\n")
     if not body:
         return empty
@@ -179,18 +192,33 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
             line=int(numbers[row]),
             column=column + 1,
         )
-    return NumericTable(source, header, header_line, data, numbers, dialect)
+    return NumericTable(source, header, header_line, data, numbers, dialect, units)
 
 
-def _first_row(text: str, start: int) -> str | None:
-    """The first line of ``text[start:]`` that is not blank or a comment, or None."""
+def _first_row(text: str, start: int) -> tuple[int, int] | None:
+    """Start and end of the first line of ``text[start:]`` that is not blank or a comment, or None."""
     while start < len(text):
         end = text.find("\n", start)
         end = len(text) if end < 0 else end
         if not _is_skipped(text[start:end]):
-            return text[start:end]
+            return start, end
         start = end + 1
     return None
+
+
+def _is_units_row(line: str, n_columns: int, dialect: Dialect) -> bool:
+    """Whether ``line``, the first below the header, is a row of units (``s;mm;kN``): the header's
+    cell count, and no cell a number."""
+    cells = split_header(line, dialect)
+    if len(cells) != n_columns or not any(cells):
+        return False
+    for cell in cells:
+        try:
+            float(cell.replace(",", "."))
+        except ValueError:
+            continue
+        return False
+    return True
 
 
 def _prepared(line: str, dialect: Dialect) -> str:
