@@ -2,7 +2,11 @@
 
 - :mod:`~shockheat.io.table`: the one reader of numeric text tables (measurements and road
   profiles), vectorised, with errors naming file, line and column;
-- :mod:`~shockheat.io.units`: ``name [unit]`` header cells and their conversion to SI;
+- :mod:`~shockheat.io.dialect`: a table's separator and decimal mark, found from its header;
+- :mod:`~shockheat.io.units`: header cells (``name [unit]`` and other spellings) and their
+  conversion to SI;
+- :mod:`~shockheat.io.channels`: which column of a measurement file is which channel (the
+  header's names, a user's mapping);
 - :mod:`~shockheat.io.measurement`: :func:`read_measurement`, :func:`write_measurement`;
 - :mod:`~shockheat.io.output`: output paths checked before the work that fills them, and
   :func:`atomic_files` (every file shockheat writes appears whole or not at all).

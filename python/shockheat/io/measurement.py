@@ -1,10 +1,13 @@
-"""Measurement files: a CSV of ``name [unit]`` columns plus an optional JSON sidecar.
+"""Measurement files: a table of channels with their units plus an optional JSON sidecar.
 
-The CSV's header row is ``t [s]`` (strictly increasing) and any channels, each ``name [unit]``;
-then one sample a line (the table rules of :mod:`shockheat.io.table`: UTF-8, ``#`` comment and
-blank lines skipped). Values are written in SI; the reader also accepts the units of
-:data:`shockheat.io.units.UNITS` and converts them. The sidecar ``<stem>.json`` beside the CSV
-is one JSON object with any of the keys of :data:`SIDECAR_SCHEMA`.
+The package writes a CSV whose header row is ``t [s]`` (strictly increasing) and any channels,
+each ``name [unit]``; then one sample a line (the table rules of :mod:`shockheat.io.table`:
+UTF-8, ``#`` comment and blank lines skipped), values in SI. The reader also takes files as rigs
+write them: other separators and a decimal comma (:mod:`shockheat.io.dialect`), units in other
+spellings, a row of units or none (:mod:`shockheat.io.units`), other column names mapped to the
+channels (:mod:`shockheat.io.channels`), every unit of :data:`shockheat.io.units.UNITS`
+converted to SI. The sidecar ``<stem>.json`` beside the file is one JSON object with any of the
+keys of :data:`SIDECAR_SCHEMA`.
 
 Every problem raises :class:`~shockheat.errors.MeasurementFileError` naming the file and,
 where it applies, line, column or key.
