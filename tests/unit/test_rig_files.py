@@ -165,6 +165,13 @@ def test_bad_sidecar_channel_maps_are_named(tmp_path, sidecar, message):
         ("tau,Weg [mm]\n0,1\n1,2\n", None, 1, None, r"--channel t=tau:s$"),
         ("t [s],Time [s],zr [m]\n0,0,1\n1,1,2\n", None, 1, 2, "could each be the time; name it: --channel t=t"),
         ("time,zr [m]\n0,1\n1,2\n", None, 1, 1, "states no unit; state it: --channel t=time:UNIT"),
+        (
+            "t,zr,a2\n0,1,2\n1,1,2\n",
+            None,
+            1,
+            1,
+            r"in SI units that is --channel t=t:s --channel zr=zr:m --channel a2=a2:m/s\^2$",
+        ),
         ("t [s],Weg\n0,1\n1,2\n", {"dz": "Weg"}, 1, 2, r"--channel dz=Weg:UNIT with UNIT one of m, km"),
         ("t [s],Weg [mm]\n0,1\n1,2\n", {"dz": "Stroke"}, 1, None, r"no column 'Stroke'; its columns are 1 't' \[s\]"),
         ("t [s],Weg [mm]\n0,1\n1,2\n", {"dz": "Weg:inch"}, None, None, "unknown unit 'inch'"),

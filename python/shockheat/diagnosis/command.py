@@ -104,7 +104,8 @@ def run_diagnose(args: argparse.Namespace) -> int:
     write_json(result, args.json)
     print(f"wrote {args.json}")
     if args.report:
-        command = " ".join(["shockheat diagnose", *args.data, "--json", args.json, "--report", args.report])
+        mapped = [f"--channel {channel}={column}" for channel, column in args.channel]
+        command = " ".join(["shockheat diagnose", *args.data, *mapped, "--json", args.json, "--report", args.report])
         write_report(result, args.report, command=command)
         print(f"wrote {args.report}")
     if args.out:

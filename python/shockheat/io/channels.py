@@ -164,16 +164,21 @@ def assign_channels(
             source=source, line=line, key="t",
         )  # fmt: skip
     columns = [FileColumn(i + 1, cell, name, unit_of[i], channel_of[i]) for i, (cell, name, _) in enumerate(parsed)]
-    for column in columns:
-        si = "s" if column.channel == "t" else CHANNELS.get(column.channel)
-        if si is not None and column.unit is None:
-            spec = _column_text(column, mapping)
-            raise MeasurementFileError(
-                f"column {column.number} {column.name!r} is channel {column.channel} but its header states no unit; "
-                f"state it: --channel {column.channel}={spec}:UNIT with UNIT one of {', '.join(units_of(si))} "
-                f"(e.g. --channel {column.channel}={spec}:{si})",
-                source=source, line=line, column=column.number, key=column.channel,
-            )  # fmt: skip
+    unitless = [c for c in columns if c.unit is None and (c.channel == "t" or c.channel in CHANNELS)]
+    if unitless:
+        first = unitless[0]
+        si = "s" if first.channel == "t" else CHANNELS[first.channel]
+        options = " ".join(
+            f"--channel {c.channel}={_column_text(c, mapping)}:{'s' if c.channel == 't' else CHANNELS[c.channel]}"
+            for c in unitless
+        )
+        others = f" (and {len(unitless) - 1} more column(s) without one)" if len(unitless) > 1 else ""
+        raise MeasurementFileError(
+            f"column {first.number} {first.name!r} is channel {first.channel} but its header states no unit{others}; "
+            f"state it: --channel {first.channel}={_column_text(first, mapping)}:UNIT with UNIT one of "
+            f"{', '.join(units_of(si))}; in SI units that is {options}",
+            source=source, line=line, column=first.number, key=first.channel,
+        )  # fmt: skip
     return columns
 
 
