@@ -207,3 +207,15 @@ def test_a_row_of_units_that_contradicts_the_header_is_refused(tmp_path):
     with pytest.raises(MeasurementFileError, match=r"the header says \[mm\], the row of units below it 'm'") as err:
         read_measurement(path)
     assert (err.value.line, err.value.column) == (1, 2)
+
+
+def test_a_loggers_preamble_above_the_header_is_skipped(tmp_path):
+    path = tmp_path / "logger.csv"
+    preamble = "Date: 2026-12-15\nSample rate: 1000 Hz\nDevice;Dyno 3\n"
+    path.write_text(preamble + "Time;Weg;Kraft\ns;mm;kN\n" + "\n".join(_rows(";", ",")) + "\n")
+    table = read_numeric_table(path)
+    assert (table.header, table.header_line, table.units) == (("Time", "Weg", "Kraft"), 4, ("s", "mm", "kN"))
+    m = read_measurement(path, channels={"dz": "Weg", "F_sh": "Kraft"})
+    np.testing.assert_array_equal(m.t, T)
+    np.testing.assert_allclose(m["dz"], DZ * 1e-3, rtol=1e-15)  # the numbers written, in mm
+    np.testing.assert_allclose(m["F_sh"], F * 1e3, rtol=1e-15)

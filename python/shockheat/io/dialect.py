@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 
-__all__ = ["COMMA", "Dialect", "detect_dialect", "split_header", "with_decimal"]
+__all__ = ["COMMA", "Dialect", "detect_dialect", "is_number_row", "is_units_line", "split_header", "with_decimal"]
 
 _SEPARATORS = ("\t", ";", ",")
 _NAMES = {"\t": "tab", ";": "';'", ",": "','", None: "blanks"}
@@ -121,3 +121,41 @@ def with_decimal(
             line=point,
         )
     return Dialect(dialect.separator, ",", dialect.trailing)
+
+
+def _cells_by_each_separator(line: str) -> list[list[str]]:
+    """The cells of ``line`` split by each separator in turn (quotes and blanks stripped)."""
+    out = [line.split()]
+    for separator in _SEPARATORS:
+        text = line.strip()
+        text = text[:-1] if text.endswith(separator) else text
+        out.append([cell.strip().strip('"').strip() for cell in text.split(separator)])
+    return out
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+def is_number_row(line: str) -> bool:
+    """Whether ``line`` reads as a row of numbers by one of the separators (a decimal comma too)."""
+    for cells in _cells_by_each_separator(line):
+        if cells and all(_is_number(c) or _is_number(c.replace(",", ".")) for c in cells):
+            return True
+    return False
+
+
+def is_units_line(line: str) -> bool:
+    """Whether ``line`` is a row of units: by one of the separators, every cell a unit of the
+    format (brackets allowed) or empty, and one at least not empty."""
+    from .units import UNITS
+
+    for cells in _cells_by_each_separator(line):
+        units = [c.strip("[]() ") for c in cells]
+        if any(units) and all(not u or u in UNITS for u in units):
+            return True
+    return False

@@ -5,7 +5,8 @@ A table is UTF-8 text (a byte-order mark is allowed; gzip-compressed when the fi
 the cells separated by ``,``, ``;``, a tab or blanks, with a decimal point or (not with ``,``) a
 decimal comma (:mod:`shockheat.io.dialect` finds which from the header and the rows). A row
 right below the header whose cells are all text is a row of units (``s;mm;kN``), as rig software
-writes one. Lines that are blank (also a trailing one) or whose first non-blank
+writes one; lines of text above the header (a logger's preamble) are skipped: the header is the
+line above the first row of numbers (above its row of units). Lines that are blank (also a trailing one) or whose first non-blank
 character is ``#`` are skipped wherever they are; line numbers in messages count every line of
 the file, from 1.
 
@@ -40,7 +41,7 @@ from ..errors import (
     RoadProfileError,
     RoadProfileNotFoundError,
 )
-from .dialect import COMMA, Dialect, detect_dialect, split_header, with_decimal
+from .dialect import COMMA, Dialect, detect_dialect, is_number_row, is_units_line, split_header, with_decimal
 
 __all__ = ["NumericTable", "format_number", "read_numeric_table"]
 
@@ -144,6 +145,7 @@ def read_numeric_table(path: str | os.PathLike[str], error: type[InputError] = I
         if not _is_skipped(text[start:end]):
             break
         start = end + 1
+    start, end, header_line = _past_preamble(text, start, header_line)
     first = _first_row(text, end + 1)
     dialect = detect_dialect(
         text[start:end], None if first is None else text[first[0] : first[1]], error, source, header_line
@@ -204,6 +206,28 @@ def _first_row(text: str, start: int) -> tuple[int, int] | None:
             return start, end
         start = end + 1
     return None
+
+
+def _past_preamble(text: str, start: int, line: int) -> tuple[int, int, int]:
+    """Start, end and number of the header line, from the first line that is not blank or a
+    comment (at ``start``, number ``line``): that one, or, when lines of text precede the header
+    (a logger's ``Date: ...``, ``Sample rate: ...``), the line right above the first row of
+    numbers (two above when the line between is a row of units). Looked for in the first 64 lines."""
+    found: list[tuple[int, int, int]] = []
+    while start < len(text) and len(found) < 64:
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        if not _is_skipped(text[start:end]):
+            found.append((start, end, line))
+            if is_number_row(text[start:end]):
+                break
+        start, line = end + 1, line + 1
+    numbers = len(found) - 1
+    if numbers < 2 or not is_number_row(text[found[numbers][0] : found[numbers][1]]):
+        return found[0]
+    above = found[numbers - 1]
+    units_between = is_units_line(text[above[0] : above[1]])
+    return found[numbers - 2] if units_between else above
 
 
 def _is_units_row(line: str, n_columns: int, dialect: Dialect) -> bool:
