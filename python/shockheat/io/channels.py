@@ -164,22 +164,28 @@ def assign_channels(
             source=source, line=line, key="t",
         )  # fmt: skip
     columns = [FileColumn(i + 1, cell, name, unit_of[i], channel_of[i]) for i, (cell, name, _) in enumerate(parsed)]
+    _require_units(columns, mapping, source, line)
+    return columns
+
+
+def _require_units(columns: Sequence[FileColumn], mapping: Mapping[str, str], source: str, line: int) -> None:
+    """Refuse a time or format channel without a unit, naming every such column and the options
+    that state their units."""
     unitless = [c for c in columns if c.unit is None and (c.channel == "t" or c.channel in CHANNELS)]
     if unitless:
-        first = unitless[0]
-        si = "s" if first.channel == "t" else CHANNELS[first.channel]
+        missing = unitless[0]
+        si = "s" if missing.channel == "t" else CHANNELS[missing.channel]
         options = " ".join(
             f"--channel {c.channel}={_column_text(c, mapping)}:{'s' if c.channel == 't' else CHANNELS[c.channel]}"
             for c in unitless
         )
         others = f" (and {len(unitless) - 1} more column(s) without one)" if len(unitless) > 1 else ""
         raise MeasurementFileError(
-            f"column {first.number} {first.name!r} is channel {first.channel} but its header states no unit{others}; "
-            f"state it: --channel {first.channel}={_column_text(first, mapping)}:UNIT with UNIT one of "
+            f"column {missing.number} {missing.name!r} is channel {missing.channel} but its header states no unit{others}; "
+            f"state it: --channel {missing.channel}={_column_text(missing, mapping)}:UNIT with UNIT one of "
             f"{', '.join(units_of(si))}; in SI units that is {options}",
-            source=source, line=line, column=first.number, key=first.channel,
+            source=source, line=line, column=missing.number, key=missing.channel,
         )  # fmt: skip
-    return columns
 
 
 def _with_row_unit(
