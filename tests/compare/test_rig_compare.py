@@ -59,7 +59,9 @@ def test_compare_of_a_mapped_rig_export_gives_the_metrics_of_the_own_format(file
     own, rig = files
     assert main(["compare", str(own), "--json", str(tmp_path / "own.json")]) == 0
     status = main(["compare", str(rig), "--kind", "damper_dyno", *MAPPING, "--json", str(tmp_path / "rig.json")])
-    assert status == 0, capsys.readouterr().err
+    printed = capsys.readouterr()
+    assert status == 0, printed.err
+    assert "columns read as: 1 'Zeit' [ms] -> t; 2 'Geschwindigkeit' [mm/s] -> dv; 3 'Weg' [mm] -> dz" in printed.out
     mine, theirs = (json.loads((tmp_path / f"{n}.json").read_text()) for n in ("own", "rig"))
     assert "Temperatur_Raum" in theirs["auxiliary"]  # the unmapped column is tested as an explanation
     for key in ("channels", "windows", "bands", "whiteness", "state_bins"):

@@ -66,6 +66,28 @@ def test_measurement_reader_parses_or_raises_its_own_error(csv, sidecar):
         check_measurement(parse(read_measurement, path), path)
 
 
+#: A user's --channel settings: a channel name, then a column by name, number or with a unit suffix.
+CHANNEL_MAPS = st.dictionaries(
+    st.sampled_from(["t", "zr", "dz", "F_sh", "aux"]),
+    st.one_of(
+        st.sampled_from(["Time", "t", "1", "2", "0", "99", "zr:mm", "x:furlong", "Body acc.", ":", ""]),
+        st.text(max_size=8),
+    ),
+    max_size=3,
+)
+
+
+@given(csv=csv_text(MEASUREMENT_HEADERS), channels=CHANNEL_MAPS)
+def test_measurement_reader_with_a_channel_map_parses_or_raises_its_own_error(csv, channels):
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "m.csv"
+        path.write_text(csv, encoding="utf-8")
+        m = parse(lambda p: read_measurement(p, channels=channels), path)
+        check_measurement(m, path)
+        if not isinstance(m, ValueError):
+            assert set(channels) - {"t"} <= set(m.channels)  # every mapped channel is there
+
+
 @given(content=FILE_CONTENT)
 @example(content=b"\x01\n\x0b")  # found by make fuzz: a body of whitespace-only lines (IndexError before)
 def test_measurement_reader_on_arbitrary_bytes(content):

@@ -145,7 +145,7 @@ def test_the_sidecar_maps_channels_and_the_option_wins(tmp_path):
         ({"channels": ["dz"]}, "channels must map channel names"),
         ({"channels": {"d z": "Displacement"}}, "channels must map channel names"),
         ({"channels": {"dz": 1.5}}, "channels must map channel names"),
-        ({"channels": {"dz": "Stroke"}}, r"channels\.dz dz=Stroke: the file has no column 'Stroke'"),
+        ({"channels": {"dz": "Stroke"}}, r"channels\.dz dz=Stroke: the file has no such column"),
     ],
 )
 def test_bad_sidecar_channel_maps_are_named(tmp_path, sidecar, message):
@@ -173,8 +173,15 @@ def test_bad_sidecar_channel_maps_are_named(tmp_path, sidecar, message):
             r"in SI units that is --channel t=t:s --channel zr=zr:m --channel a2=a2:m/s\^2$",
         ),
         ("t [s],Weg\n0,1\n1,2\n", {"dz": "Weg"}, 1, 2, r"--channel dz=Weg:UNIT with UNIT one of m, km"),
-        ("t [s],Weg [mm]\n0,1\n1,2\n", {"dz": "Stroke"}, 1, None, r"no column 'Stroke'; its columns are 1 't' \[s\]"),
+        (
+            "t [s],Weg [mm]\n0,1\n1,2\n",
+            {"dz": "Stroke"},
+            1,
+            None,
+            r"the file has no such column; its columns are 1 't' \[s\]",
+        ),
         ("t [s],Weg [mm]\n0,1\n1,2\n", {"dz": "Weg:inch"}, None, None, "unknown unit 'inch'"),
+        ("t [s],F [N],F [kN]\n0,1,2\n1,2,3\n", {"F_sh": "F"}, 1, None, r"several columns are named so \(2, 3\): give"),
         ("t [s],Weg [mm]\n0,1\n1,2\n", {"dz": "2", "zr": "Weg"}, 1, 2, "to both dz and zr"),
         ("t [s],Weg [N]\n0,1\n1,2\n", {"dz": "Weg"}, 1, 2, "channel dz needs a unit of m"),
         ("t\tzr [m]\n0\t1\n1\t2 3\n", None, 3, 2, r"'2 3' is not a number .*read as tab separated"),

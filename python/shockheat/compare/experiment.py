@@ -34,7 +34,7 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import InputError, MeasurementFileError
 from ..io import Measurement, read_measurement
-from ..io.channels import missing_channel_message
+from ..io.channels import FileColumn, missing_channel_message
 from ..io.table import format_number
 from ..model.observables import OBSERVABLES
 from ..road.excitation import UNIFORM_TOLERANCE
@@ -71,7 +71,8 @@ class Experiment:
     ``t`` [s] uniform, starting where the file starts; ``channels`` copies of the file's channels
     (resampled when ``resampled``); ``units`` their SI units; ``inputs`` the channels that drive the
     model; ``candidates`` the channels the model may predict; ``auxiliary`` the rest;
-    ``metadata`` the sidecar; ``source`` the file name (or ``"measurement"``).
+    ``metadata`` the sidecar; ``source`` the file name (or ``"measurement"``); ``columns`` the
+    file's columns and the channel each became (empty for a measurement not read from a file).
     """
 
     kind: str
@@ -84,6 +85,7 @@ class Experiment:
     metadata: dict[str, Any]
     source: str
     resampled: bool
+    columns: tuple[FileColumn, ...] = ()
 
     @property
     def sample_step(self) -> float:
@@ -150,7 +152,7 @@ def load_experiment(
     return Experiment(
         kind=chosen, t=t, channels=channels, units=dict(measurement.units), inputs=inputs,
         candidates=candidates, auxiliary=auxiliary, metadata=dict(measurement.metadata), source=source,
-        resampled=resampled,
+        resampled=resampled, columns=measurement.columns,
     )  # fmt: skip
 
 

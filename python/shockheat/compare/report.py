@@ -15,6 +15,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from ..io.channels import describe_columns
 from ..io.output import write_text_atomic
 from .comparison import Comparison
 
@@ -47,6 +48,9 @@ def summary_table(comparison: Comparison) -> str:
         f"{'channel':<10}{'unit':<8}{'fit %':>9}{'NRMSE':>9}{'RMS':>12}{'peak':>12}{'bias':>12}{'noise':>12}"
         f"  flagged windows / bands / bins",
     ]
+    columns = comparison.experiment.columns
+    if any(c.channel != c.name for c in columns):  # a rig's own names: say how they were read
+        lines.insert(1, f"columns read as: {describe_columns(columns)}")
     for name, m in comparison.metrics.items():
         windows = sum(w["flagged"] for w in comparison.windows[name])
         bands = [b for b, v in comparison.bands[name].items() if v["flagged"]]

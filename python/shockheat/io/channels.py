@@ -69,12 +69,12 @@ def identifier(name: str, number: int) -> str:
     return f"c_{text}" if text[0].isdigit() else text
 
 
-def _find_column(spec: str, columns: Sequence[tuple[str, str]]) -> int | None:
-    """0-based index of the column ``spec`` names (number, whole cell, name, or either of those
-    case-insensitively when only one column fits), or None."""
+def _find_column(spec: str, columns: Sequence[tuple[str, str]]) -> list[int]:
+    """0-based indices of the columns ``spec`` names: by 1-based number, else by whole cell or
+    name as written, else case-insensitively (empty: none)."""
     if spec.isdigit():
         number = int(spec)
-        return number - 1 if 1 <= number <= len(columns) else None
+        return [number - 1] if 1 <= number <= len(columns) else []
     for fold in (False, True):
         key = spec.casefold() if fold else spec
         hits = [
@@ -82,9 +82,52 @@ def _find_column(spec: str, columns: Sequence[tuple[str, str]]) -> int | None:
             for i, (cell, name) in enumerate(columns)
             if key in ((cell.casefold(), name.casefold()) if fold else (cell, name))
         ]
-        if len(hits) == 1:
-            return hits[0]
-    return None
+        if hits:
+            return hits
+    return []
+
+
+def _mapped(
+    mapping: Mapping[str, str],
+    cells: Sequence[tuple[str, str]],
+    listing: str,
+    origins: Mapping[str, str],
+    source: str,
+    line: int,
+) -> tuple[dict[int, str], dict[int, str]]:
+    """The channel of each mapped column and the unit a ``:UNIT`` suffix states, by 0-based index."""
+    channel_of: dict[int, str] = {}
+    unit_of: dict[int, str] = {}
+    for channel, spec in mapping.items():
+        where = origins.get(channel, "the channel mapping")
+        hits, unit = _find_column(spec, cells), None
+        if not hits and ":" in spec:
+            column_text, _, unit = spec.rpartition(":")
+            hits, unit = _find_column(column_text.strip(), cells), unit.strip()
+        if len(hits) != 1:
+            found = (
+                f"several columns are named so ({', '.join(str(i + 1) for i in hits)}): give its number"
+                if hits
+                else "the file has no such column"
+            )
+            raise MeasurementFileError(
+                f"{where} {channel}={spec}: {found}; its columns are {listing}", source=source, line=line, key=channel
+            )
+        index = hits[0]
+        if index in channel_of:
+            raise MeasurementFileError(
+                f"{where} maps column {index + 1} {cells[index][1]!r} to both {channel_of[index]} and {channel}",
+                source=source, line=line, column=index + 1, key=channel,
+            )  # fmt: skip
+        if unit is not None:
+            if unit not in UNITS:
+                raise MeasurementFileError(
+                    f"{where} {channel}={spec}: unknown unit {unit!r}; known: {', '.join(UNITS)}",
+                    source=source, key=channel,
+                )  # fmt: skip
+            unit_of[index] = unit
+        channel_of[index] = channel
+    return channel_of, unit_of
 
 
 def assign_channels(
@@ -106,32 +149,8 @@ def assign_channels(
         parsed = [_with_row_unit(p, u, i, source, line) for i, (p, u) in enumerate(zip(parsed, row_units), start=1)]
     cells = [(cell, name) for cell, name, _ in parsed]
     listing = "; ".join(f"{i} {name!r}" + (f" [{unit}]" if unit else "") for i, (_, name, unit) in enumerate(parsed, 1))
-    channel_of: dict[int, str] = {}
-    unit_of: dict[int, str | None] = {i: unit for i, (_, _, unit) in enumerate(parsed)}
-    for channel, spec in mapping.items():
-        where = origins.get(channel, "the channel mapping")
-        index, unit = _find_column(spec, cells), None
-        if index is None and ":" in spec:
-            column_text, _, unit = spec.rpartition(":")
-            index, unit = _find_column(column_text.strip(), cells), unit.strip()
-        if index is None:
-            raise MeasurementFileError(
-                f"{where} {channel}={spec}: the file has no column {spec!r}; its columns are {listing}",
-                source=source, line=line, key=channel,
-            )  # fmt: skip
-        if index in channel_of:
-            raise MeasurementFileError(
-                f"{where} maps column {index + 1} {cells[index][1]!r} to both {channel_of[index]} and {channel}",
-                source=source, line=line, column=index + 1, key=channel,
-            )  # fmt: skip
-        if unit is not None:
-            if unit not in UNITS:
-                raise MeasurementFileError(
-                    f"{where} {channel}={spec}: unknown unit {unit!r}; known: {', '.join(UNITS)}",
-                    source=source, key=channel,
-                )  # fmt: skip
-            unit_of[index] = unit
-        channel_of[index] = channel
+    channel_of, stated = _mapped(mapping, cells, listing, origins, source, line)
+    unit_of: dict[int, str | None] = {i: stated.get(i, unit) for i, (_, _, unit) in enumerate(parsed)}
     if "t" not in mapping:
         times = [i for i, (_, name, _) in enumerate(parsed) if i not in channel_of and name.casefold() in TIME_NAMES]
         if len(times) > 1:

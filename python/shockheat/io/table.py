@@ -6,19 +6,19 @@ the cells separated by ``,``, ``;``, a tab or blanks, with a decimal point or (n
 decimal comma (:mod:`shockheat.io.dialect` finds which from the header and the rows). A row
 right below the header whose cells are all text is a row of units (``s;mm;kN``), as rig software
 writes one; lines of text above the header (a logger's preamble) are skipped: the header is the
-line above the first row of numbers (above its row of units). Lines that are blank (also a trailing one) or whose first non-blank
-character is ``#`` are skipped wherever they are; line numbers in messages count every line of
-the file, from 1.
+line above the first row of numbers (above its row of units). Lines that are blank (also a
+trailing one) or whose first non-blank character is ``#`` are skipped wherever they are; line
+numbers in messages count every line of the file, from 1.
 
-Reading is vectorised. The fast path (comma separated files): the rows below the header are read in one pass by the
-compiled core (``shockheat._core.parse_number_rows``: in place, the GIL released, each cell by
-``std::from_chars``, which rounds as Python's and NumPy's readers do, so the numbers are the same
-to the bit) wherever they are plain rows of finite numbers with the header's cell count. Anything
-else goes the general way: comment and blank lines are found by substring search (only when
-there are some are the rows filtered line by line), and all rows are parsed by one call of
-:func:`numpy.loadtxt` (its C reader). Only when that fails does a second pass go cell by cell to
-name the first offending line and column (the slow path). NaN/inf cells are found by one
-vectorised test and named the same way.
+Reading is vectorised. The fast path (comma separated files): the rows below the header are read
+in one pass by the compiled core (``shockheat._core.parse_number_rows``: in place, the GIL
+released, each cell by ``std::from_chars``, which rounds as Python's and NumPy's readers do, so
+the numbers are the same to the bit) wherever they are plain rows of finite numbers with the
+header's cell count. Anything else goes the general way: comment and blank lines are found by
+substring search (only when there are some are the rows filtered line by line), and all rows are
+parsed by one call of :func:`numpy.loadtxt` (its C reader). Only when that fails does a second
+pass go cell by cell to name the first offending line and column (the slow path). NaN/inf cells
+are found by one vectorised test and named the same way.
 """
 
 from __future__ import annotations
