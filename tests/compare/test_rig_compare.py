@@ -74,7 +74,7 @@ def test_compare_without_the_mapping_says_which_option_to_write(files, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and str(rig) in err  # one line, naming the file
     assert "2 'Geschwindigkeit' [mm/s]" in err and "3 'Weg' [mm]" in err and "4 'Kraft' [kN]" in err
-    assert "--channel dz=Weg" in err  # the one column in a length unit
+    assert "--channel dz=Weg --channel F_sh=Kraft" in err  # the one column in a length unit, in a force unit
 
 
 def test_a_channel_mapped_twice_is_refused_by_the_option(files, capsys):

@@ -125,21 +125,24 @@ def load_experiment(
     if chosen not in KINDS:
         raise InputError(f"kind must be one of {', '.join(KINDS)}, got {chosen!r}", source=source, key="kind")
     required, optional = INPUTS[chosen]
+    inputs = required + tuple(n for n in optional if n in measurement.channels)
+    candidates = tuple(n for n in PREDICTED[chosen] if n in measurement.channels and n not in inputs)
+    compared = "a2" if chosen == "vehicle" else "F_sh"  # the most common sensor of each kind
     for name in required:
         if name not in measurement.channels:
             message = f"a {chosen} comparison is driven by the measured {name!r}"
+            if not candidates:
+                message += f" and compares a channel the model predicts ({', '.join(PREDICTED[chosen])})"
             if measurement.columns:
-                message = missing_channel_message(message, name, _MEANING[name], measurement.columns)
+                needed = {name: _MEANING[name]} | ({} if candidates else {compared: _MEANING[compared]})
+                message = missing_channel_message(message, needed, measurement.columns)
             else:
                 message += f"; the measurement has {', '.join(measurement.channels) or 'no channels'}"
             raise MeasurementFileError(message, source=source, key=name)
-    inputs = required + tuple(n for n in optional if n in measurement.channels)
-    candidates = tuple(n for n in PREDICTED[chosen] if n in measurement.channels and n not in inputs)
     if not candidates:
         message = f"no channel the {chosen} model can be compared on: it predicts {', '.join(PREDICTED[chosen])}"
         if measurement.columns:
-            first = "a2" if chosen == "vehicle" else "F_sh"  # the most common sensor of each kind
-            message = missing_channel_message(message, first, _MEANING[first], measurement.columns)
+            message = missing_channel_message(message, {compared: _MEANING[compared]}, measurement.columns)
         else:
             message += f", the measurement has {', '.join(measurement.channels)}"
         raise MeasurementFileError(message, source=source)

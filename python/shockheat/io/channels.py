@@ -231,17 +231,22 @@ def _column_text(column: FileColumn, mapping: Mapping[str, str]) -> str:
     return spec.rpartition(":")[0] if ":" in spec and spec.rpartition(":")[2].strip() in UNITS else spec
 
 
-def missing_channel_message(lead: str, needed: str, what: str, columns: Sequence[FileColumn]) -> str:
-    """``lead`` (why the channel ``needed`` is wanted), what it is (``what``, its units), the
-    file's columns, and the ``--channel`` option that maps one of them (a column in a unit of the
-    channel's SI unit, else any column that is no channel of the format)."""
-    si = CHANNELS[needed]
+def missing_channel_message(lead: str, needed: Mapping[str, str], columns: Sequence[FileColumn]) -> str:
+    """``lead`` (why the channels are wanted), what each channel of ``needed`` (channel -> what
+    it holds) is and its units, the file's columns, and the ``--channel`` options that map them:
+    each to a column in a unit of the channel's SI unit, else to any column that is no channel of
+    the format, a column suggested once."""
     free = [c for c in columns if c.channel != "t" and c.channel not in CHANNELS]
-    fitting = [c for c in free if c.unit in UNITS and UNITS[c.unit].si == si] or free
-    name = fitting[0].name if fitting else "COLUMN"
-    option = f'"{name}"' if " " in name else name
+    said, options, sidecar = [], [], []
+    for channel, what in needed.items():
+        si = CHANNELS[channel]
+        fitting = [c for c in free if c.unit in UNITS and UNITS[c.unit].si == si] or free
+        name = fitting[0].name if fitting else "COLUMN"
+        free = [c for c in free if c.name != name]
+        said.append(f"{channel} is {what}, in a unit of {si} ({', '.join(units_of(si))})")
+        options.append(f"--channel {channel}={chr(34) + name + chr(34) if ' ' in name else name}")
+        sidecar.append(f'"{channel}": "{name}"')
     return (
-        f"{lead}; {needed} is {what}, in a unit of {si} ({', '.join(units_of(si))}); "
-        f"the file's columns are {describe_columns(columns)}; name the column that holds {needed}, "
-        f'e.g. --channel {needed}={option} (or in the sidecar: "channels": {{"{needed}": "{name}"}})'
+        f"{lead}; {'; '.join(said)}; the file's columns are {describe_columns(columns)}; name the column that "
+        f'holds {" and ".join(needed)}, e.g. {" ".join(options)} (or in the sidecar: "channels": {{{", ".join(sidecar)}}})'
     )
