@@ -15,9 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from shockheat.cli import main
+from shockheat.compare import load_experiment
 from shockheat.diagnosis.synth import write_synthetic
 from shockheat.io import read_measurement
-from synthetic import dyno_measurement, write
+from synthetic import dyno_measurement, vehicle_measurement, write
 
 MAPPING = ["--channel", "t=Zeit", "--channel", "dz=Weg", "--channel", "dv=2", "--channel", "F_sh=Kraft"]
 
@@ -101,3 +102,27 @@ def test_diagnose_of_a_mapped_rig_export_finds_the_hidden_effect(tmp_path, capsy
     status = main(["diagnose", str(rig), "--kind", "damper_dyno", *MAPPING, "--json", str(tmp_path / "d.json")])
     assert status == 0, capsys.readouterr().err
     assert json.loads((tmp_path / "d.json").read_text())["verdict"]["effects"] == ["coulomb_friction"]
+
+
+def test_a_mapped_four_post_rig_export_is_the_vehicle_experiment_of_its_arrays(tmp_path):
+    # names and units of a four-post rig's logger; the arrays are the package format's, so the
+    # experiment must hold them (converted back to SI) with the same roles
+    from shockheat.compare import load_experiment
+    from synthetic import vehicle_measurement
+
+    m, _ = vehicle_measurement(duration=4.0, rate=100.0, channels=("a1", "a2"))
+    own = load_experiment(write(m, tmp_path / "own.csv"))
+    rig = tmp_path / "post.txt"
+    rows = zip(m.t, m["zr"] * 1e3, m["a2"] / 9.80665, m["a1"] / 9.80665, np.arange(m.t.size))
+    rig.write_text(
+        "TIME [s]\tActuator (mm)\tBody acc. (g)\tWheel acc. (g)\tSample\n"
+        + "\n".join("\t".join(repr(float(x)) for x in row) for row in rows)
+        + "\n"
+    )
+    mapped = load_experiment(
+        read_measurement(rig, channels={"zr": "Actuator", "a2": "body acc.", "a1": "Wheel acc. (g)"}), kind="vehicle"
+    )
+    assert (mapped.inputs, mapped.candidates, mapped.auxiliary) == (own.inputs, own.candidates, ("Sample",))
+    np.testing.assert_array_equal(mapped.t, own.t)
+    for name in ("zr", "a1", "a2"):
+        np.testing.assert_allclose(mapped.channels[name], own.channels[name], rtol=1e-14, atol=1e-300)
