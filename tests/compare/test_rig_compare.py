@@ -107,9 +107,6 @@ def test_diagnose_of_a_mapped_rig_export_finds_the_hidden_effect(tmp_path, capsy
 def test_a_mapped_four_post_rig_export_is_the_vehicle_experiment_of_its_arrays(tmp_path):
     # names and units of a four-post rig's logger; the arrays are the package format's, so the
     # experiment must hold them (converted back to SI) with the same roles
-    from shockheat.compare import load_experiment
-    from synthetic import vehicle_measurement
-
     m, _ = vehicle_measurement(duration=4.0, rate=100.0, channels=("a1", "a2"))
     own = load_experiment(write(m, tmp_path / "own.csv"))
     rig = tmp_path / "post.txt"
