@@ -34,6 +34,7 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import InputError, MeasurementFileError
 from ..io import Measurement, read_measurement
+from ..io.channels import FileColumn, missing_channel_message
 from ..io.table import format_number
 from ..model.observables import OBSERVABLES
 from ..road.excitation import UNIFORM_TOLERANCE
@@ -53,6 +54,14 @@ PREDICTED: dict[str, tuple[str, ...]] = {
     "vehicle": tuple(o.name for o in OBSERVABLES if o.name != "zr"),
     "damper_dyno": ("F_sh", "T_sh"),
 }
+#: What the channels a message may ask for hold, in words.
+_MEANING = {
+    "zr": "the road's displacement under the tyre",
+    "dz": "the damper's stroke",
+    "F_sh": "the damper force",
+    "a1": "the wheel's acceleration",
+    "a2": "the body's acceleration",
+}
 
 
 @dataclass(frozen=True)
@@ -62,7 +71,8 @@ class Experiment:
     ``t`` [s] uniform, starting where the file starts; ``channels`` copies of the file's channels
     (resampled when ``resampled``); ``units`` their SI units; ``inputs`` the channels that drive the
     model; ``candidates`` the channels the model may predict; ``auxiliary`` the rest;
-    ``metadata`` the sidecar; ``source`` the file name (or ``"measurement"``).
+    ``metadata`` the sidecar; ``source`` the file name (or ``"measurement"``); ``columns`` the
+    file's columns and the channel each became (empty for a measurement not read from a file).
     """
 
     kind: str
@@ -75,6 +85,7 @@ class Experiment:
     metadata: dict[str, Any]
     source: str
     resampled: bool
+    columns: tuple[FileColumn, ...] = ()
 
     @property
     def sample_step(self) -> float:
@@ -114,22 +125,27 @@ def load_experiment(
     if chosen not in KINDS:
         raise InputError(f"kind must be one of {', '.join(KINDS)}, got {chosen!r}", source=source, key="kind")
     required, optional = INPUTS[chosen]
-    for name in required:
-        if name not in measurement.channels:
-            raise MeasurementFileError(
-                f"a {chosen} comparison is driven by the measured {name!r}; the file has "
-                f"{', '.join(measurement.channels) or 'no channels'}",
-                source=source,
-                key=name,
-            )
     inputs = required + tuple(n for n in optional if n in measurement.channels)
     candidates = tuple(n for n in PREDICTED[chosen] if n in measurement.channels and n not in inputs)
+    compared = "a2" if chosen == "vehicle" else "F_sh"  # the most common sensor of each kind
+    for name in required:
+        if name not in measurement.channels:
+            message = f"a {chosen} comparison is driven by the measured {name!r}"
+            if not candidates:
+                message += f" and compares a channel the model predicts ({', '.join(PREDICTED[chosen])})"
+            if measurement.columns:
+                needed = {name: _MEANING[name]} | ({} if candidates else {compared: _MEANING[compared]})
+                message = missing_channel_message(message, needed, measurement.columns)
+            else:
+                message += f"; the measurement has {', '.join(measurement.channels) or 'no channels'}"
+            raise MeasurementFileError(message, source=source, key=name)
     if not candidates:
-        raise MeasurementFileError(
-            f"no channel the {chosen} model can be compared on: it predicts {', '.join(PREDICTED[chosen])}, "
-            f"the file has {', '.join(measurement.channels)}",
-            source=source,
-        )
+        message = f"no channel the {chosen} model can be compared on: it predicts {', '.join(PREDICTED[chosen])}"
+        if measurement.columns:
+            message = missing_channel_message(message, {compared: _MEANING[compared]}, measurement.columns)
+        else:
+            message += f", the measurement has {', '.join(measurement.channels)}"
+        raise MeasurementFileError(message, source=source)
     for name in (*inputs, *candidates):
         values = measurement.channels[name]
         if not np.all(np.isfinite(values)):
@@ -139,7 +155,7 @@ def load_experiment(
     return Experiment(
         kind=chosen, t=t, channels=channels, units=dict(measurement.units), inputs=inputs,
         candidates=candidates, auxiliary=auxiliary, metadata=dict(measurement.metadata), source=source,
-        resampled=resampled,
+        resampled=resampled, columns=measurement.columns,
     )  # fmt: skip
 
 
