@@ -6,7 +6,10 @@ at 200 000 km, a straight line from 1 at 0 km, extrapolated past 200 000 km as t
 Nothing here reads the product's mapping except the value under test.
 """
 
+import dataclasses
+
 import pytest
+from shockheat.errors import ParameterError
 from shockheat.model import BASE_PARAMETERS
 from shockheat.parameters import DegradationFactors, load_parameter_set
 
@@ -109,3 +112,13 @@ def test_line_is_refused_where_a_factor_reaches_zero():
         DegradationFactors().at(zero_km * 1.001)
     with pytest.raises(ValueError, match="mileage"):
         DegradationFactors().at(-1.0)
+
+
+def test_a_degradation_factor_that_overflows_a_parameter_is_refused() -> None:
+    # tyre factor 7e303 at 200 000 km: xi = 3.5e303 at 100 000 km, times c4 = 5e5 N/m^2 overflows
+    # the largest double (1.8e308); found by the parameter-file fuzz test
+    pset = load_parameter_set("zastava1100-consistent")
+    worn = dataclasses.replace(pset, degradation=DegradationFactors(tyre=7e303)).at_mileage(100_000.0)
+    with pytest.raises(ParameterError, match="make c4, c5 overflow") as err:
+        worn.model_values()
+    assert err.value.key == "degradation"

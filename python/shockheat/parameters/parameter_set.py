@@ -193,6 +193,18 @@ class ParameterSet:
         :attr:`mileage_km`, and a fixed ``sigma_dz`` (an iterated one starts at 0.01 m).
         """
         xi = self.degradation.at(self.mileage_km)
+        values = self._degraded_values(xi)
+        overflown = sorted(k for k, value in values.items() if not math.isfinite(value))
+        if overflown:
+            raise ParameterError(
+                f"{self.name}: at {self.mileage_km:g} km the degradation factors {xi} make {', '.join(overflown)} "
+                "overflow (not a finite number); state factors of a physical size in [degradation]",
+                key="degradation",
+            )
+        return values
+
+    def _degraded_values(self, xi: Mapping[str, float]) -> dict[str, float]:
+        """:meth:`model_values` before the check that every value is finite."""
         v = dict(self.values)
         if self.piecewise_damper is not None:
             common = {k: v[k] * xi[e] for k, e in (("c1", "spring"), ("c2", "spring"), ("c3", "tyre"), ("c4", "tyre"),
