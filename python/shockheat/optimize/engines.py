@@ -6,9 +6,8 @@ squared metrics and give IPOPT the exact Hessian of its Lagrangian from forward 
 - :class:`KernelEngine` (``engine="kernel"``, the default): the squares are a
   :class:`~.kernel_nlp.SquaresFunction` of the decisions, evaluated by the core's loop over the
   design kernel (:mod:`.design_kernel`), compiled once per model structure, so a new problem
-  (another vehicle, record, length, set of decisions, limits) compiles nothing. On the 10.24 s
-  standard problem (``benchmarks/bench_optimize.py``) a rollout takes 1.5 ms, with first-order
-  sensitivities of 2 decisions 3.2 ms, with second-order ones 9.8 ms (the least of 30).
+  (another vehicle, record, length, set of decisions, limits) compiles nothing
+  (``benchmarks/bench_optimize.py`` times both engines).
 - :class:`CasadiEngine` (``engine="casadi"``): the squares are CasADi expressions through the
   whole rollout (:class:`~.transcription.ShootingTranscription`), run in CasADi's virtual machine
   or compiled to C once per problem shape (:mod:`.compiled_nlp`). It is the kernel's independent
